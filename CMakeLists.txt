@@ -1,0 +1,115 @@
+cmake_minimum_required(VERSION 3.25)
+project(smplsynth VERSION 0.1.0 DESCRIPTION "Synthetic SMPL data for 3D pose transfer" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(SMPLSYNTH_NATIVE "Compile everything with -march=native (not portable)" OFF)
+option(SMPLSYNTH_TESTS "Build the tests" ON)
+option(SMPLSYNTH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(SMPLSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SMPLSYNTH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(SMPLSYNTH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # target_clones (ifunc resolvers) run before the sanitizer runtime is ready.
+  add_compile_definitions(SMPLSYNTH_NO_CLONES)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Debian's libzip CMake config also wants the zip tools binaries; pkg-config needs only the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(CLI11 REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(PNG REQUIRED)
+
+# --- the library ------------------------------------------------------------------------------
+add_library(smplsynth STATIC
+  src/core/error.cpp
+  src/core/random.cpp
+  src/core/sha256.cpp
+  src/core/suggest.cpp
+  src/core/threading.cpp
+  src/io/file.cpp
+  src/io/ndarray.cpp
+  src/io/npy.cpp
+  src/io/npz.cpp
+  src/io/numpy_pickle.cpp
+  src/io/pickle.cpp
+  src/io/zip_archive.cpp
+  src/body/blend_basis.cpp
+  src/body/default_body.cpp
+  src/body/forward.cpp
+  src/body/mesh_topology.cpp
+  src/body/model.cpp
+  src/body/model_file.cpp
+  src/body/random_model.cpp
+  src/body/rotation.cpp
+  src/body/self_intersection.cpp
+  src/body/skinning.cpp
+  src/body/synth/body_plan.cpp
+  src/body/synth/isosurface.cpp
+  src/body/synth/remesh.cpp
+  src/body/synth/rig.cpp
+  src/render/camera.cpp
+  src/render/png.cpp
+  src/render/rasterizer.cpp
+  src/render/shade.cpp
+)
+target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG)
+
+# --- the command ------------------------------------------------------------------------------
+add_library(smplsynth_cli STATIC
+  src/cli/app.cpp
+  src/cli/bench_lbs.cpp
+  src/cli/forward.cpp
+  src/cli/model_convert.cpp
+  src/cli/model_info.cpp
+  src/cli/model_synth.cpp
+)
+target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
+
+add_executable(smplsynth-cli src/cli/main.cpp)
+set_target_properties(smplsynth-cli PROPERTIES OUTPUT_NAME smplsynth)
+target_link_libraries(smplsynth-cli PRIVATE smplsynth_cli)
+
+# --- the default body: made by the tool itself at build time (docs/default-body.md) -------------
+include(GNUInstallDirs)
+set(SMPLSYNTH_DEFAULT_BODY ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
+file(GLOB SMPLSYNTH_SYNTH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/body/synth/*)
+add_custom_command(
+  OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
+  COMMAND smplsynth-cli model synth --quiet --out ${SMPLSYNTH_DEFAULT_BODY}
+  DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/default_body.cpp
+  COMMENT "Synthesising the default body"
+  VERBATIM)
+add_custom_target(default_body ALL DEPENDS ${SMPLSYNTH_DEFAULT_BODY})
+
+install(TARGETS smplsynth-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${SMPLSYNTH_DEFAULT_BODY} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
+
+# --- tests ------------------------------------------------------------------------------------
+if(SMPLSYNTH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(tools/pictures)
+endif()
+if(SMPLSYNTH_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

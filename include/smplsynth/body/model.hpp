@@ -1,0 +1,69 @@
+// An SMPL-family body model: template, blend shapes, joint regressor, skinning weights, skeleton.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace smplsynth::body {
+
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using SparseRowMatrixXf = Eigen::SparseMatrix<float, Eigen::RowMajor, int>;
+using FaceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+// SMPL's 24 joints (DESIGN.md §4): names and parents (−1 for the root, the pelvis).
+std::span<const std::string> smpl_joint_names();
+std::span<const int> smpl_parents();
+inline constexpr int kSmplJointCount = 24;
+
+// The arrays of a model in SMPL's layout, float32. Symbols: V vertices, F faces, J joints (root
+// included), K shape components (betas), P = 9(J−1) pose-blend features.
+struct ModelArrays {
+  RowMatrixXf v_template;         // V×3, metres: the rest-pose (T-pose) mesh at betas = 0
+  RowMatrixXf shapedirs;          // 3V×K, metres per unit beta; row 3v+c is vertex v, axis c —
+                                  // the memory of SMPL's (V,3,K) array
+  RowMatrixXf posedirs;           // 3V×P, metres; column p multiplies pose feature p (§4); may
+                                  // have 0 columns when the model has no pose correctives
+  SparseRowMatrixXf j_regressor;  // J×V: rest joints = J_regressor · v_shaped
+  SparseRowMatrixXf weights;      // V×J skinning weights; each row sums to 1
+  std::vector<int> parents;       // J; parents[0] = −1, parents[j] < j
+  FaceMatrix faces;               // F×3, 0-based vertex indices, counter-clockwise = outward
+  std::vector<std::string> joint_names;  // J
+};
+
+namespace detail {
+struct ModelData;
+}
+
+// A validated model, prepared for the forward pass (packed blend bases, sparse weights). Cheap to
+// copy: copies share the immutable data.
+class Model {
+ public:
+  // Checks the arrays against each other: consistent V, J, K, P; finite values; weights rows
+  // summing to 1 (±1e-3); parents[0] = −1 and parents[j] < j; face indices in [0, V).
+  // Failures throw Error naming `source` and the array, in SMPL's file layout:
+  //   "model.pkl: posedirs: expected (6890,3,207), got (6890,3,200)".
+  Model(ModelArrays arrays, std::string source);
+
+  const ModelArrays& arrays() const;
+  // Where the model came from: a file path, or "default body".
+  const std::string& source() const;
+
+  int vertex_count() const;  // V
+  int face_count() const;    // F
+  int joint_count() const;   // J
+  int shape_count() const;   // K: the most betas this model uses
+  // False when posedirs is absent or all zero: the forward pass then skips the pose blend.
+  bool has_pose_blend() const;
+
+  const detail::ModelData& data() const { return *data_; }
+
+ private:
+  std::shared_ptr<const detail::ModelData> data_;
+};
+
+}  // namespace smplsynth::body

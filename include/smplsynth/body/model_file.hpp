@@ -1,0 +1,36 @@
+// SMPL model files: the official .pkl (read directly, no Python) and .npz, and the canonical npz.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "smplsynth/body/model.hpp"
+
+namespace smplsynth::body {
+
+enum class ModelFileFormat { kNpz, kPickle };
+std::string_view to_string(ModelFileFormat format);  // "npz (numpy zip archive)", ...
+
+// Recognises a model file by its first bytes; Error when it is neither kind.
+ModelFileFormat detect_model_format(const std::filesystem::path& path);
+
+// Reads an SMPL-family model file, recognised by its content, not its name:
+//  * .npz — numpy arrays under the official keys;
+//  * .pkl — the official Python 2 pickle (chumpy Ch arrays, scipy csc J_regressor), or the same
+//    objects pickled by Python 3 at protocol 2.
+// Keys (DESIGN.md §4): v_template (V,3), shapedirs (V,3,K) with any K, posedirs (V,3,9(J−1)) or
+// absent, J_regressor (J,V) dense or scipy-sparse, weights (V,J), kintree_table (2,J) whose root
+// parent is −1 or 4294967295, f (F,3) of any integer type. Other keys are ignored. All values are
+// converted to float32 / int32. Errors name the file and key.
+Model load_model(const std::filesystem::path& path);
+
+// Writes `model` as the canonical npz, atomically:
+//   v_template float32 (V,3); shapedirs float32 (V,3,K); posedirs float32 (V,3,P) (omitted when
+//   the model has none); J_regressor float32 (J,V) dense; weights float32 (V,J) dense;
+//   kintree_table uint32 (2,J) with the root's parent 4294967295, as in the official files;
+//   f uint32 (F,3).
+// The bytes depend only on the model, so converting the .pkl and the .npz of one model gives the
+// same file.
+void save_model_npz(const Model& model, const std::filesystem::path& path);
+
+}  // namespace smplsynth::body

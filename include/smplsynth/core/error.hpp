@@ -1,0 +1,36 @@
+// The one exception type of smplsynth, and helpers that give every message its context.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace smplsynth {
+
+// An error in user input or in the environment (a file, a key, a value). Its message names
+// where the problem is and what was expected, e.g.
+//   "model.pkl: posedirs: expected (6890,3,207), got (6890,3,200)".
+// Internal invariants are not Errors: they are CHECKs (a bug, not bad input).
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Joins the non-empty parts with ": " — the house style for "file: key: message".
+std::string join_context(std::string_view where, std::string_view what);
+
+// Throws Error("where: message").
+[[noreturn]] void fail(std::string_view where, std::string_view message);
+
+// Internal invariant; on failure aborts with both the expression and location. Never used for
+// user input (that is fail()).
+#define SMPLSYNTH_CHECK(cond)                                                  \
+  do {                                                                         \
+    if (!(cond)) ::smplsynth::detail::check_failed(#cond, __FILE__, __LINE__); \
+  } while (0)
+
+namespace detail {
+[[noreturn]] void check_failed(const char* expression, const char* file, int line);
+}  // namespace detail
+
+}  // namespace smplsynth

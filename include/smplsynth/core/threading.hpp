@@ -1,0 +1,16 @@
+// How many threads parallel work uses. All parallel loops in smplsynth are OpenMP loops whose
+// results do not depend on the thread count (see DESIGN.md §3, determinism).
+#pragma once
+
+namespace smplsynth {
+
+// `requested` threads, or all processors when requested <= 0.
+int resolve_thread_count(int requested);
+
+// Sets the thread count for the parallel loops that follow (OpenMP's default team size).
+void set_thread_count(int requested);
+
+// The team size the next parallel loop will use.
+int thread_count();
+
+}  // namespace smplsynth

@@ -1,0 +1,25 @@
+// What a Model holds beyond its arrays: the layouts the forward pass runs on.
+#pragma once
+
+#include <string>
+
+#include "aligned_buffer.hpp"
+#include "blend_basis.hpp"
+#include "skinning.hpp"
+#include "smplsynth/body/model.hpp"
+
+namespace smplsynth::body::detail {
+
+struct ModelData {
+  ModelArrays arrays;
+  std::string source;
+  bool has_pose_blend = false;
+
+  BlendBasis shape_basis;       // shapedirs, N = 3V, P = K
+  BlendBasis pose_basis;        // posedirs, N = 3V, P = 9(J−1); empty without pose blend
+  AlignedFloats template_flat;  // v_template as 3V floats, zero-padded to the tile length
+
+  SkinningWeights skinning;  // weights in the skinning kernel's layouts
+};
+
+}  // namespace smplsynth::body::detail

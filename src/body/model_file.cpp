@@ -1,0 +1,275 @@
+#include "smplsynth/body/model_file.hpp"
+
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/io/npz.hpp"
+#include "smplsynth/io/numpy_pickle.hpp"
+
+namespace smplsynth::body {
+namespace {
+
+constexpr std::int64_t kUint32Root = 4294967295;
+
+// One model array from either file kind: dense, or (J_regressor in .pkl files) sparse.
+struct Entry {
+  std::optional<io::NdArray> dense{};
+  std::optional<io::SparseArray> sparse{};
+};
+
+// Looks up model keys in a file, decoding an entry only when it is asked for (a .pkl's other
+// objects, such as chumpy expressions, are never touched).
+using EntryLookup = std::function<std::optional<Entry>(const std::string& key)>;
+
+class ModelReader {
+ public:
+  ModelReader(std::string source, EntryLookup lookup)
+      : source_(std::move(source)), lookup_(std::move(lookup)) {}
+
+  ModelArrays read() const {
+    ModelArrays a;
+    a.v_template = dense_matrix("v_template", dense("v_template"), 2);
+    a.shapedirs = dense_matrix("shapedirs", dense("shapedirs"), 3);
+    if (std::optional<Entry> posedirs = lookup_("posedirs")) {
+      if (!posedirs->dense) fail(where("posedirs"), "expected a dense array, got a sparse matrix");
+      a.posedirs = dense_matrix("posedirs", *posedirs->dense, 3);
+    }
+    a.parents = parents();
+    a.j_regressor = sparse_matrix("J_regressor");
+    a.weights = sparse_matrix("weights");
+    a.faces = faces();
+    const auto J = static_cast<int>(a.parents.size());
+    for (int j = 0; j < J; ++j)
+      a.joint_names.push_back(J == kSmplJointCount ? smpl_joint_names()[j]
+                                                   : "joint_" + std::to_string(j));
+    if (a.posedirs.rows() == 0) a.posedirs.resize(a.v_template.size(), 0);
+    return a;
+  }
+
+ private:
+  std::string where(const std::string& key) const { return join_context(source_, key); }
+
+  Entry required(const std::string& key) const {
+    std::optional<Entry> entry = lookup_(key);
+    if (!entry) fail(source_, "missing key '" + key + "'");
+    return std::move(*entry);
+  }
+
+  io::NdArray dense(const std::string& key) const {
+    Entry entry = required(key);
+    if (!entry.dense) fail(where(key), "expected a dense array, got a sparse matrix");
+    return std::move(*entry.dense);
+  }
+
+  // A (V,3) array (dims 2) or a (V,3,K) array (dims 3) as a row-major V×3 or 3V×K matrix.
+  RowMatrixXf dense_matrix(const std::string& key, const io::NdArray& array,
+                           std::size_t dims) const {
+    const bool ok = array.shape.size() == dims && array.shape[1] == 3;
+    if (!ok)
+      fail(where(key), std::string("expected ") + (dims == 2 ? "(V,3)" : "(V,3,K)") + ", got " +
+                           array.shape_string());
+    const std::int64_t rows = dims == 2 ? array.shape[0] : array.shape[0] * 3;
+    const std::int64_t cols = dims == 2 ? 3 : array.shape[2];
+    const std::vector<float> values = io::to_c_order<float>(array, where(key));
+    return Eigen::Map<const RowMatrixXf>(values.data(), rows, cols);
+  }
+
+  // J_regressor (J,V) or weights (V,J), dense or sparse, with zeros dropped.
+  SparseRowMatrixXf sparse_matrix(const std::string& key) const {
+    Entry entry = required(key);
+    std::vector<Eigen::Triplet<float>> triplets;
+    std::int64_t rows = 0, cols = 0;
+    if (entry.dense) {
+      if (entry.dense->shape.size() != 2)
+        fail(where(key), "expected a 2-d array, got " + entry.dense->shape_string());
+      rows = entry.dense->shape[0];
+      cols = entry.dense->shape[1];
+      const std::vector<float> values = io::to_c_order<float>(*entry.dense, where(key));
+      for (std::int64_t r = 0; r < rows; ++r)
+        for (std::int64_t c = 0; c < cols; ++c)
+          if (values[r * cols + c] != 0.0f) triplets.emplace_back(r, c, values[r * cols + c]);
+    } else {
+      rows = entry.sparse->rows;
+      cols = entry.sparse->cols;
+      triplets = sparse_triplets(*entry.sparse, where(key));
+    }
+    if (rows > std::numeric_limits<int>::max() || cols > std::numeric_limits<int>::max())
+      fail(where(key), "matrix too large");
+    SparseRowMatrixXf matrix(rows, cols);
+    matrix.setFromTriplets(triplets.begin(), triplets.end());
+    matrix.makeCompressed();
+    return matrix;
+  }
+
+  static std::vector<Eigen::Triplet<float>> sparse_triplets(const io::SparseArray& s,
+                                                            const std::string& where) {
+    const std::vector<float> data = io::to_c_order<float>(s.data, where);
+    const std::vector<std::int64_t> indices = io::to_c_order<std::int64_t>(s.indices, where);
+    const std::vector<std::int64_t> indptr = io::to_c_order<std::int64_t>(s.indptr, where);
+    const std::int64_t outer = s.column_major ? s.cols : s.rows;
+    const std::int64_t inner = s.column_major ? s.rows : s.cols;
+    if (static_cast<std::int64_t>(indptr.size()) != outer + 1 || indices.size() != data.size())
+      fail(where, "sparse matrix: indptr must have " + std::to_string(outer + 1) +
+                      " entries and indices as many as data");
+    if (indptr.front() != 0 || indptr.back() != static_cast<std::int64_t>(data.size()))
+      fail(where, "sparse matrix: indptr must run from 0 to the number of nonzeros");
+    std::vector<Eigen::Triplet<float>> triplets;
+    for (std::int64_t o = 0; o < outer; ++o) {
+      if (indptr[o] > indptr[o + 1]) fail(where, "sparse matrix: indptr must not decrease");
+      for (std::int64_t i = indptr[o]; i < indptr[o + 1]; ++i) {
+        if (indices[i] < 0 || indices[i] >= inner)
+          fail(where, "sparse matrix: index " + std::to_string(indices[i]) + " out of range");
+        if (data[i] == 0.0f) continue;
+        const std::int64_t r = s.column_major ? indices[i] : o;
+        const std::int64_t c = s.column_major ? o : indices[i];
+        triplets.emplace_back(r, c, data[i]);
+      }
+    }
+    return triplets;
+  }
+
+  std::vector<int> parents() const {
+    const io::NdArray table = dense("kintree_table");
+    if (table.shape.size() != 2 || table.shape[0] != 2)
+      fail(where("kintree_table"), "expected (2,J), got " + table.shape_string());
+    const std::vector<std::int64_t> values =
+        io::to_c_order<std::int64_t>(table, where("kintree_table"));
+    std::vector<int> parents(table.shape[1]);
+    for (std::size_t j = 0; j < parents.size(); ++j) {
+      const std::int64_t parent = values[j];
+      if (parent == kUint32Root || parent == -1)
+        parents[j] = -1;
+      else if (parent < 0 || parent >= static_cast<std::int64_t>(parents.size()))
+        fail(where("kintree_table"), "parent of joint " + std::to_string(j) + " is " +
+                                         std::to_string(parent) + ", not a joint");
+      else
+        parents[j] = static_cast<int>(parent);
+    }
+    return parents;
+  }
+
+  FaceMatrix faces() const {
+    const io::NdArray f = dense("f");
+    if (f.shape.size() != 2 || f.shape[1] != 3)
+      fail(where("f"), "expected (F,3), got " + f.shape_string());
+    if (f.dtype == io::DType::kFloat32 || f.dtype == io::DType::kFloat64 ||
+        f.dtype == io::DType::kBool)
+      fail(where("f"), "expected an integer array, got " + std::string(io::to_string(f.dtype)));
+    const std::vector<std::int32_t> values = io::to_c_order<std::int32_t>(f, where("f"));
+    return Eigen::Map<const FaceMatrix>(values.data(), f.shape[0], 3);
+  }
+
+  std::string source_;
+  EntryLookup lookup_;
+};
+
+bool starts_with(const std::vector<std::byte>& bytes, std::string_view prefix) {
+  return bytes.size() >= prefix.size() &&
+         std::memcmp(bytes.data(), prefix.data(), prefix.size()) == 0;
+}
+
+Model load_npz(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  auto arrays = std::make_shared<io::NpzArrays>(io::read_npz(path));
+  const EntryLookup lookup = [arrays](const std::string& key) -> std::optional<Entry> {
+    const auto found = arrays->find(key);
+    if (found == arrays->end()) return std::nullopt;
+    return Entry{.dense = found->second};
+  };
+  return Model(ModelReader(source, lookup).read(), source);
+}
+
+Model load_pkl(const std::filesystem::path& path, const std::vector<std::byte>& bytes) {
+  const std::string source = path.string();
+  const auto graph =
+      std::make_shared<io::PickleGraph>(io::unpickle(bytes, io::smpl_pickle_policy(), source));
+  if (graph->at(graph->root()).kind != io::PickleKind::kDict)
+    fail(source, "expected a pickled dict of model arrays, got a " +
+                     std::string(io::to_string(graph->at(graph->root()).kind)));
+  const EntryLookup lookup = [graph, source](const std::string& key) -> std::optional<Entry> {
+    const auto ref = graph->find(graph->root(), key);
+    if (!ref) return std::nullopt;
+    const std::string where = join_context(source, key);
+    if (auto sparse = io::decode_sparse(*graph, *ref, where)) return Entry{.sparse = *sparse};
+    if (auto dense = io::decode_ndarray(*graph, *ref, where)) return Entry{.dense = *dense};
+    fail(where,
+         "expected a numpy array, chumpy Ch or scipy sparse matrix, got " +
+             (graph->class_name(*ref).empty() ? std::string(io::to_string(graph->at(*ref).kind))
+                                              : std::string(graph->class_name(*ref))));
+  };
+  return Model(ModelReader(source, lookup).read(), source);
+}
+
+template <class T>
+io::NdArray array_of(const std::vector<T>& values, std::vector<std::int64_t> shape) {
+  return io::make_ndarray<T>(std::span<const T>(values), std::move(shape));
+}
+
+std::optional<ModelFileFormat> format_of(const std::vector<std::byte>& head) {
+  if (starts_with(head, "PK\x03\x04") || starts_with(head, "PK\x05\x06"))
+    return ModelFileFormat::kNpz;
+  // Protocol 2+ pickles start with PROTO (0x80); protocol 0/1 dicts with MARK or EMPTY_DICT.
+  if (starts_with(head, "\x80") || starts_with(head, "(") || starts_with(head, "}"))
+    return ModelFileFormat::kPickle;
+  return std::nullopt;
+}
+
+ModelFileFormat expect_format(const std::vector<std::byte>& head,
+                              const std::filesystem::path& path) {
+  const std::optional<ModelFileFormat> format = format_of(head);
+  if (!format)
+    fail(path.string(), "not an SMPL model file (expected an .npz archive or a .pkl pickle)");
+  return *format;
+}
+
+}  // namespace
+
+std::string_view to_string(ModelFileFormat format) {
+  return format == ModelFileFormat::kNpz ? "npz (numpy zip archive)" : "pkl (Python pickle)";
+}
+
+ModelFileFormat detect_model_format(const std::filesystem::path& path) {
+  return expect_format(io::read_file_head(path, 4), path);
+}
+
+Model load_model(const std::filesystem::path& path) {
+  const std::vector<std::byte> bytes = io::read_file_bytes(path);
+  if (expect_format(bytes, path) == ModelFileFormat::kNpz) return load_npz(path);
+  return load_pkl(path, bytes);
+}
+
+void save_model_npz(const Model& model, const std::filesystem::path& path) {
+  const ModelArrays& a = model.arrays();
+  const std::int64_t V = model.vertex_count(), J = model.joint_count();
+  io::NpzArrays out;
+  const auto flat = [](const RowMatrixXf& m) {
+    return std::vector<float>(m.data(), m.data() + m.size());
+  };
+  const auto dense = [](const SparseRowMatrixXf& m) {
+    const RowMatrixXf d = RowMatrixXf(m);
+    return std::vector<float>(d.data(), d.data() + d.size());
+  };
+  out["v_template"] = array_of(flat(a.v_template), {V, 3});
+  out["shapedirs"] = array_of(flat(a.shapedirs), {V, 3, a.shapedirs.cols()});
+  if (a.posedirs.cols() != 0)
+    out["posedirs"] = array_of(flat(a.posedirs), {V, 3, a.posedirs.cols()});
+  out["J_regressor"] = array_of(dense(a.j_regressor), {J, V});
+  out["weights"] = array_of(dense(a.weights), {V, J});
+  std::vector<std::uint32_t> kintree(2 * J);
+  for (std::int64_t j = 0; j < J; ++j) {
+    kintree[j] = a.parents[j] < 0 ? static_cast<std::uint32_t>(kUint32Root)
+                                  : static_cast<std::uint32_t>(a.parents[j]);
+    kintree[J + j] = static_cast<std::uint32_t>(j);
+  }
+  out["kintree_table"] = array_of(kintree, {2, J});
+  const std::vector<std::uint32_t> faces(a.faces.data(), a.faces.data() + a.faces.size());
+  out["f"] = array_of(faces, {a.faces.rows(), 3});
+  io::write_npz(path, out);
+}
+
+}  // namespace smplsynth::body

@@ -1,0 +1,193 @@
+#include "skinning.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#include "kernel_clones.hpp"
+
+namespace smplsynth::body::detail {
+namespace {
+
+constexpr int kLanes = SkinningWeights::kBlock;
+constexpr int kEntries = SkinningWeights::kDeltaEntries;
+typedef float VecF __attribute__((vector_size(kLanes * sizeof(float))));
+typedef std::int32_t VecI __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+
+// The helpers below are always inlined into the per-ISA clones, so the vector-ABI note GCC gives
+// for passing 64-byte vectors by value does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+[[gnu::always_inline]] inline VecF load(const float* p) {
+  VecF v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline VecI load(const std::int32_t* p) {
+  VecI v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store(float* p, VecF v) {
+  std::memcpy(p, &v, sizeof v);
+}
+[[gnu::always_inline]] inline VecF splat(float x) {
+  return VecF{} + x;
+}
+// Lane k of the result is lane mask[k] of the 32 lanes (low, high): vpermt2ps on AVX-512.
+[[gnu::always_inline]] inline VecF shuffle(VecF low, VecF high, VecI mask) {
+#if defined(__clang__)
+  VecF out;  // clang has no variable two-source shuffle builtin
+  for (int k = 0; k < kLanes; ++k)
+    out[k] = mask[k] < kLanes ? low[mask[k]] : high[mask[k] - kLanes];
+  return out;
+#else
+  return __builtin_shuffle(low, high, mask);
+#endif
+}
+
+// Shuffle masks that turn 16 interleaved (x,y,z) vertices — three vectors a, b, c — into x, y
+// and z vectors and back.
+using Mask = std::array<std::int32_t, kLanes>;
+struct ShuffleMasks {
+  Mask gather_ab[3];  // axis from (a, b): the lanes 3k + axis that lie in a or b
+  Mask gather_c[3];   // then from (that, c): keep those lanes, take the rest from c
+  Mask pack_xy[3];    // output vector q from (x, y); its z lanes are filled next
+  Mask pack_z[3];     // then from (that, z)
+};
+constexpr ShuffleMasks make_masks() {
+  ShuffleMasks m{};
+  for (int axis = 0; axis < 3; ++axis)
+    for (int k = 0; k < kLanes; ++k) {
+      const int lane = 3 * k + axis;  // in the 48 lanes of (a, b, c)
+      m.gather_ab[axis][k] = lane < 2 * kLanes ? lane : 0;
+      m.gather_c[axis][k] = lane < 2 * kLanes ? k : kLanes + lane - 2 * kLanes;
+    }
+  for (int q = 0; q < 3; ++q)
+    for (int k = 0; k < kLanes; ++k) {
+      const int lane = q * kLanes + k, vertex = lane / 3, axis = lane % 3;
+      m.pack_xy[q][k] = axis == 0 ? vertex : axis == 1 ? kLanes + vertex : 0;
+      m.pack_z[q][k] = axis == 2 ? kLanes + vertex : k;
+    }
+  return m;
+}
+constexpr ShuffleMasks kMasks = make_masks();
+
+// Blocks [first_block, last_block) of 16 vertices. The delta table has ≤ 32 columns, so a lane's
+// entry D_i(j) is one two-source shuffle of the table's row i (vpermt2ps on AVX-512).
+SMPLSYNTH_KERNEL_CLONES
+void skin_blocks(int first_block, int last_block, int slots, const std::int32_t* block_joint,
+                 const float* block_weight, const float* delta, int delta_stride,
+                 const float* posed, const float* transl, float* out) {
+  VecI gather_ab[3], gather_c[3], pack_xy[3], pack_z[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    gather_ab[axis] = load(kMasks.gather_ab[axis].data());
+    gather_c[axis] = load(kMasks.gather_c[axis].data());
+    pack_xy[axis] = load(kMasks.pack_xy[axis].data());
+    pack_z[axis] = load(kMasks.pack_z[axis].data());
+  }
+  VecF table_low[kEntries], table_high[kEntries];
+  for (int i = 0; i < kEntries; ++i) {
+    table_low[i] = load(delta + i * delta_stride);
+    table_high[i] = load(delta + i * delta_stride + kLanes);
+  }
+  const VecF tx = splat(transl[0]), ty = splat(transl[1]), tz = splat(transl[2]);
+  for (int block = first_block; block < last_block; ++block) {
+    // 1. T = Σ_s w_s (A_{j_s} − I), entry by entry, for 16 vertices at once.
+    VecF t[kEntries] = {};
+    for (int s = 0; s < slots; ++s) {
+      const std::size_t at = (static_cast<std::size_t>(block) * slots + s) * kLanes;
+      const VecI joint = load(block_joint + at);
+      const VecF weight = load(block_weight + at);
+      for (int i = 0; i < kEntries; ++i)
+        t[i] += weight * shuffle(table_low[i], table_high[i], joint);
+    }
+    // 2. The block's positions as x, y, z vectors.
+    const float* p = posed + static_cast<std::size_t>(block) * 3 * kLanes;
+    const VecF a = load(p), b = load(p + kLanes), c = load(p + 2 * kLanes);
+    VecF xyz[3];
+    for (int axis = 0; axis < 3; ++axis)
+      xyz[axis] = shuffle(shuffle(a, b, gather_ab[axis]), c, gather_c[axis]);
+    // 3. v = p + T·[p; 1] + transl.
+    VecF moved[3];
+    const VecF shift[3] = {tx, ty, tz};
+    for (int r = 0; r < 3; ++r)
+      moved[r] =
+          xyz[r] +
+          (t[4 * r] * xyz[0] + t[4 * r + 1] * xyz[1] + t[4 * r + 2] * xyz[2] + t[4 * r + 3]) +
+          shift[r];
+    // 4. Back to interleaved (x,y,z) triples.
+    float* o = out + static_cast<std::size_t>(block) * 3 * kLanes;
+    for (int q = 0; q < 3; ++q)
+      store(o + q * kLanes, shuffle(shuffle(moved[0], moved[1], pack_xy[q]), moved[2], pack_z[q]));
+  }
+}
+
+// One vertex at a time: the tail that does not fill a block, and models with more than 32
+// joints. Same formula as skin_blocks.
+void skin_vertices(int first, int last, int slots, const std::int32_t* slot_joint,
+                   const float* slot_weight, const float* delta, int delta_stride,
+                   const float* posed, const float* transl, float* out) {
+  for (int v = first; v < last; ++v) {
+    float t[kEntries] = {};
+    for (int s = 0; s < slots; ++s) {
+      const float w = slot_weight[v * slots + s];
+      const int j = slot_joint[v * slots + s];
+      for (int i = 0; i < kEntries; ++i)
+        t[i] += w * delta[i * delta_stride + j];
+    }
+    const float* p = posed + 3 * v;
+    for (int r = 0; r < 3; ++r)
+      out[3 * v + r] =
+          p[r] + (t[4 * r] * p[0] + t[4 * r + 1] * p[1] + t[4 * r + 2] * p[2] + t[4 * r + 3]) +
+          transl[r];
+  }
+}
+
+}  // namespace
+
+SkinningWeights::SkinningWeights(const SparseRowMatrixXf& weights)
+    : vertices_(static_cast<int>(weights.rows())) {
+  const int J = static_cast<int>(weights.cols());
+  delta_stride_ = std::max(2 * kLanes, (J + kLanes - 1) / kLanes * kLanes);
+  vectorised_ = J <= 2 * kLanes;
+  slots_ = 1;
+  for (int v = 0; v < vertices_; ++v)
+    slots_ = std::max(
+        slots_, static_cast<int>(weights.outerIndexPtr()[v + 1] - weights.outerIndexPtr()[v]));
+  // Unused slots: weight 0 on joint 0, which adds exactly nothing.
+  slot_joint_.assign(static_cast<std::size_t>(vertices_) * slots_, 0);
+  slot_weight_.assign(static_cast<std::size_t>(vertices_) * slots_, 0.0f);
+  const int blocks = vertices_ / kLanes;
+  block_joint_.assign(static_cast<std::size_t>(blocks) * slots_ * kLanes, 0);
+  block_weight_.assign(block_joint_.size(), 0.0f);
+  for (int v = 0; v < vertices_; ++v) {
+    int s = 0;
+    for (SparseRowMatrixXf::InnerIterator it(weights, v); it; ++it, ++s) {
+      slot_joint_[v * slots_ + s] = static_cast<std::int32_t>(it.col());
+      slot_weight_[v * slots_ + s] = it.value();
+      if (v / kLanes < blocks) {
+        const std::size_t at =
+            (static_cast<std::size_t>(v / kLanes) * slots_ + s) * kLanes + v % kLanes;
+        block_joint_[at] = static_cast<std::int32_t>(it.col());
+        block_weight_[at] = it.value();
+      }
+    }
+  }
+}
+
+void SkinningWeights::skin(int first, int last, const float* delta, const float* posed,
+                           const float* transl, float* out) const {
+  int v = first;
+  if (vectorised_) {
+    const int last_block = last / kLanes;
+    if (first / kLanes < last_block) {
+      skin_blocks(first / kLanes, last_block, slots_, block_joint_.data(), block_weight_.data(),
+                  delta, delta_stride_, posed, transl, out);
+      v = last_block * kLanes;
+    }
+  }
+  skin_vertices(v, last, slots_, slot_joint_.data(), slot_weight_.data(), delta, delta_stride_,
+                posed, transl, out);
+}
+
+}  // namespace smplsynth::body::detail

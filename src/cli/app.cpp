@@ -1,0 +1,74 @@
+#include "cli/app.hpp"
+
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/suggest.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+// CLI11 reports a mistyped subcommand as an unexpected argument; name the one that was meant.
+std::string suggestion(const CLI::App& app, const std::vector<std::string>& args) {
+  std::vector<std::string> names;
+  const CLI::App* scope = &app;
+  std::size_t i = 0;
+  // Walk down the subcommands that were typed correctly, then look at the next word.
+  for (; i < args.size(); ++i) {
+    const CLI::App* child = nullptr;
+    for (const CLI::App* sub : scope->get_subcommands({})) {
+      if (sub->get_name() == args[i]) child = sub;
+    }
+    if (child == nullptr) break;
+    scope = child;
+  }
+  if (i == args.size() || args[i].starts_with("-")) return {};
+  for (const CLI::App* sub : scope->get_subcommands({}))
+    names.push_back(sub->get_name());
+  const auto match = closest_match(args[i], names);
+  return match ? " (did you mean '" + *match + "'?)" : std::string();
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  CLI::App app{"smplsynth: synthetic SMPL bodies for 3D pose transfer", "smplsynth"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "smplsynth 0.1.0");
+  Output output{out, err};
+
+  CLI::App* model = app.add_subcommand("model", "Inspect and convert SMPL model files");
+  model->require_subcommand(1);
+  setup_model_info(*model, output);
+  setup_model_convert(*model, output);
+  setup_model_synth(*model, output);
+  setup_forward(app, output);
+  CLI::App* bench = app.add_subcommand("bench", "Measure throughput");
+  bench->require_subcommand(1);
+  setup_bench_lbs(*bench, output);
+
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e, out, err);
+  } catch (const CLI::ParseError& e) {
+    err << "smplsynth: usage error: " << e.what() << suggestion(app, args) << "\n"
+        << "Run 'smplsynth --help' for the commands and their options.\n";
+    return kExitUsage;
+  } catch (const Error& e) {
+    err << "smplsynth: error: " << e.what() << "\n";
+    return kExitFailure;
+  } catch (const std::bad_alloc&) {
+    err << "smplsynth: error: out of memory\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace smplsynth::cli

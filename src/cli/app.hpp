@@ -1,0 +1,20 @@
+// The `smplsynth` command line, callable in-process (tests run it exactly as main does).
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace smplsynth::cli {
+
+// Exit statuses (ninja's convention).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// Runs `smplsynth args...` (args excludes the program name), printing to out and err.
+// Returns the exit status: 0 ok, 1 failure (an smplsynth::Error: "smplsynth: error: ..."),
+// 2 bad usage.
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+
+}  // namespace smplsynth::cli

@@ -1,0 +1,104 @@
+// smplsynth forward --model M --params P.npz --out O.npz — the scriptable forward pass.
+#include "smplsynth/body/forward.hpp"
+
+#include <algorithm>
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "smplsynth/body/model_file.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/threading.hpp"
+#include "smplsynth/io/npz.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+constexpr int kChunk = 64;  // bodies per forward call: bounds the scratch memory
+
+struct ForwardOptions {
+  std::string model;
+  std::string params;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+};
+
+// A (K, columns) parameter array from P.npz as a float matrix.
+body::RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
+                                 const std::string& key, std::int64_t rows, std::int64_t columns) {
+  const std::string where = file + ": " + key;
+  const io::NdArray& array = arrays.at(key);
+  if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
+    fail(where, "expected float32 or float64, got " + std::string(io::to_string(array.dtype)));
+  const bool ok = array.shape.size() == 2 && (rows < 0 || array.shape[0] == rows) &&
+                  (columns < 0 || array.shape[1] == columns);
+  if (!ok)
+    fail(where, "expected (" + (rows < 0 ? std::string("K") : std::to_string(rows)) + "," +
+                    (columns < 0 ? std::string("B") : std::to_string(columns)) + "), got " +
+                    array.shape_string());
+  const std::vector<float> values = io::to_c_order<float>(array, where);
+  return Eigen::Map<const body::RowMatrixXf>(values.data(), array.shape[0], array.shape[1]);
+}
+
+void run_forward(const ForwardOptions& options, Output& output) {
+  set_thread_count(options.threads);
+  const body::Model model = body::load_model(options.model);
+  const io::NpzArrays params = io::read_npz(options.params);
+  for (const char* key : {"betas", "pose"})
+    if (!params.contains(key)) fail(options.params, std::string("missing key '") + key + "'");
+
+  const body::RowMatrixXf pose =
+      read_parameter(params, options.params, "pose", -1, 3 * model.joint_count());
+  const std::int64_t K = pose.rows();
+  const body::RowMatrixXf betas = read_parameter(params, options.params, "betas", K, -1);
+  if (betas.cols() > model.shape_count())
+    fail(options.params + ": betas", "has " + std::to_string(betas.cols()) +
+                                         " components, the model only " +
+                                         std::to_string(model.shape_count()));
+  const body::RowMatrixXf transl = params.contains("transl")
+                                       ? read_parameter(params, options.params, "transl", K, 3)
+                                       : body::RowMatrixXf::Zero(K, 3);
+
+  const std::int64_t V = model.vertex_count(), J = model.joint_count();
+  std::vector<float> vertices(K * V * 3), joints(K * J * 3);
+  body::ForwardPass pass(model);
+  body::BodyBatch batch;
+  for (std::int64_t first = 0; first < K; first += kChunk) {
+    const std::int64_t count = std::min<std::int64_t>(kChunk, K - first);
+    pass.run(betas.middleRows(first, count), pose.middleRows(first, count),
+             transl.middleRows(first, count), batch);
+    std::copy_n(batch.vertices.data(), batch.vertices.size(), vertices.data() + first * V * 3);
+    std::copy_n(batch.joints.data(), batch.joints.size(), joints.data() + first * J * 3);
+  }
+
+  const body::FaceMatrix& f = model.arrays().faces;
+  io::NpzArrays result;
+  result["vertices"] = io::make_ndarray<float>(vertices, {K, V, 3});
+  result["joints"] = io::make_ndarray<float>(joints, {K, J, 3});
+  result["faces"] = io::make_ndarray<std::int32_t>(std::span(f.data(), f.size()), {f.rows(), 3});
+  io::write_npz(options.out, result);
+  if (!options.quiet)
+    output.out << "posed " << K << " bodies of " << V << " vertices; wrote " << options.out << "\n";
+}
+
+}  // namespace
+
+void setup_forward(CLI::App& app, Output& output) {
+  auto options = std::make_shared<ForwardOptions>();
+  CLI::App* command = app.add_subcommand(
+      "forward", "Pose bodies: P.npz (betas, pose, transl) to O.npz (vertices, joints, faces)");
+  command->add_option("--model", options->model, "SMPL model file (.pkl or .npz)")->required();
+  command
+      ->add_option("--params", options->params,
+                   "npz with betas (K,B), pose (K,72) axis-angle radians, optional transl (K,3)")
+      ->required();
+  command->add_option("--out", options->out, "output npz: vertices (K,V,3), joints (K,24,3), faces")
+      ->required();
+  command->add_option("--threads", options->threads, "threads (0 = all cores)")
+      ->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "print nothing on success");
+  command->callback([options, &output] { run_forward(*options, output); });
+}
+
+}  // namespace smplsynth::cli

@@ -1,0 +1,67 @@
+// smplsynth model info FILE — what a model file holds.
+#include <algorithm>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "smplsynth/body/model_file.hpp"
+#include "smplsynth/core/sha256.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct ModelInfoOptions {
+  std::string file;
+};
+
+void print_vector(std::ostream& out, const Eigen::RowVector3f& v) {
+  out << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+}
+
+void run_model_info(const ModelInfoOptions& options, Output& output) {
+  const body::Model model = body::load_model(options.file);
+  const body::ModelArrays& a = model.arrays();
+  std::ostream& out = output.out;
+  out << std::fixed << std::setprecision(4);
+  out << "file:        " << options.file << "\n";
+  out << "format:      " << body::to_string(body::detect_model_format(options.file)) << "\n";
+  out << "sha256:      " << sha256_file(options.file) << "\n";
+  out << "vertices:    " << model.vertex_count() << "\n";
+  out << "faces:       " << model.face_count() << "\n";
+  out << "joints:      " << model.joint_count() << "\n";
+  out << "betas:       " << model.shape_count() << " shape components\n";
+  out << "posedirs:    "
+      << (a.posedirs.cols() == 0 ? "absent (no pose correctives)"
+          : model.has_pose_blend()
+              ? "present (" + std::to_string(a.posedirs.cols()) + " pose features)"
+              : "present, all zero (the pose blend is skipped)")
+      << "\n";
+  int most = 0;
+  for (Eigen::Index v = 0; v < a.weights.outerSize(); ++v)
+    most = std::max(most, a.weights.outerIndexPtr()[v + 1] - a.weights.outerIndexPtr()[v]);
+  out << "weights:     " << a.weights.nonZeros() << " nonzeros, at most " << most
+      << " per vertex\n";
+  out << "bbox:        min ";
+  print_vector(out, a.v_template.colwise().minCoeff());
+  out << " max ";
+  print_vector(out, a.v_template.colwise().maxCoeff());
+  out << " metres (rest pose, betas 0)\n";
+  out << "skeleton:\n";
+  for (int j = 0; j < model.joint_count(); ++j)
+    out << "  " << std::setw(2) << j << "  " << std::left << std::setw(16) << a.joint_names[j]
+        << std::right << " parent " << std::setw(2) << a.parents[j]
+        << (a.parents[j] >= 0 ? "  (" + a.joint_names[a.parents[j]] + ")" : std::string()) << "\n";
+}
+
+}  // namespace
+
+void setup_model_info(CLI::App& model, Output& output) {
+  auto options = std::make_shared<ModelInfoOptions>();
+  CLI::App* command =
+      model.add_subcommand("info", "Print a model file's sizes, skeleton and SHA-256");
+  command->add_option("file", options->file, "SMPL model file (.pkl or .npz)")->required();
+  command->callback([options, &output] { run_model_info(*options, output); });
+}
+
+}  // namespace smplsynth::cli

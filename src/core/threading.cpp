@@ -1,0 +1,19 @@
+#include "smplsynth/core/threading.hpp"
+
+#include <omp.h>
+
+namespace smplsynth {
+
+int resolve_thread_count(int requested) {
+  return requested > 0 ? requested : omp_get_num_procs();
+}
+
+void set_thread_count(int requested) {
+  omp_set_num_threads(resolve_thread_count(requested));
+}
+
+int thread_count() {
+  return omp_get_max_threads();
+}
+
+}  // namespace smplsynth

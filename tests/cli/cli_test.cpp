@@ -1,0 +1,127 @@
+// The `smplsynth` command, run in-process exactly as main() runs it.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "cli/app.hpp"
+#include "smplsynth/core/sha256.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/io/npz.hpp"
+#include "support/test_data.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+using smplsynth::testing::data_path;
+using smplsynth::testing::ScratchDir;
+
+struct Result {
+  int status;
+  std::string out;
+  std::string err;
+};
+
+Result smplsynth(std::vector<std::string> args) {
+  std::ostringstream out, err;
+  const int status = run(args, out, err);
+  return {status, out.str(), err.str()};
+}
+
+TEST(Cli, ModelInfoDescribesTheFile) {
+  const std::string file = data_path("tiny_model_py2.pkl").string();
+  const Result r = smplsynth({"model", "info", file});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("vertices:    42"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("faces:       80"), std::string::npos);
+  EXPECT_NE(r.out.find("betas:       10"), std::string::npos);
+  EXPECT_NE(r.out.find("present (207 pose features)"), std::string::npos);
+  EXPECT_NE(r.out.find("18  left_elbow       parent 16  (left_shoulder)"), std::string::npos);
+  EXPECT_NE(r.out.find("sha256:      " + sha256_file(file)), std::string::npos);
+  EXPECT_NE(r.out.find("pkl (Python pickle)"), std::string::npos);
+}
+
+TEST(Cli, ConvertAgreesBitForBitAcrossFormats) {
+  ScratchDir dir;
+  ASSERT_EQ(smplsynth({"model", "convert", data_path("tiny_model_py2.pkl").string(),
+                       (dir / "a.npz").string()})
+                .status,
+            0);
+  ASSERT_EQ(smplsynth({"model", "convert", data_path("tiny_model.npz").string(),
+                       (dir / "b.npz").string(), "--quiet"})
+                .status,
+            0);
+  EXPECT_EQ(io::read_file_bytes(dir / "a.npz"), io::read_file_bytes(dir / "b.npz"));
+  const Result info = smplsynth({"model", "info", (dir / "a.npz").string()});
+  EXPECT_NE(info.out.find("npz (numpy zip archive)"), std::string::npos);
+}
+
+TEST(Cli, ForwardWritesVerticesJointsAndFaces) {
+  ScratchDir dir;
+  const std::string params = data_path("tiny_forward_ref.npz").string();
+  for (const char* model : {"tiny_model_py2.pkl", "tiny_model.npz"}) {
+    const Result r = smplsynth({"forward", "--model", data_path(model).string(), "--params", params,
+                                "--out", (dir / (std::string(model) + ".out.npz")).string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(io::read_file_bytes(dir / "tiny_model_py2.pkl.out.npz"),
+            io::read_file_bytes(dir / "tiny_model.npz.out.npz"));
+  const io::NpzArrays out = io::read_npz(dir / "tiny_model.npz.out.npz");
+  const io::NpzArrays ref = io::read_npz(params);
+  EXPECT_EQ(out.at("vertices").shape, (std::vector<std::int64_t>{6, 42, 3}));
+  EXPECT_EQ(out.at("vertices").dtype, io::DType::kFloat32);
+  EXPECT_EQ(out.at("joints").shape, (std::vector<std::int64_t>{6, 24, 3}));
+  EXPECT_EQ(out.at("faces").shape, (std::vector<std::int64_t>{80, 3}));
+  const auto got = io::to_c_order<double>(out.at("vertices"), "");
+  const auto want = io::to_c_order<double>(ref.at("vertices"), "");
+  for (std::size_t i = 0; i < got.size(); ++i)
+    ASSERT_NEAR(got[i], want[i], 1e-5) << i;
+}
+
+TEST(Cli, ForwardRejectsBadParameters) {
+  ScratchDir dir;
+  io::NpzArrays params = io::read_npz(data_path("tiny_forward_ref.npz"));
+  params.erase("pose");
+  io::write_npz(dir / "p.npz", params);
+  const Result r =
+      smplsynth({"forward", "--model", data_path("tiny_model.npz").string(), "--params",
+                 (dir / "p.npz").string(), "--out", (dir / "o.npz").string()});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("smplsynth: error: "), std::string::npos);
+  EXPECT_NE(r.err.find("p.npz: missing key 'pose'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o.npz"));
+}
+
+TEST(Cli, MistypedSubcommandGetsASuggestionAndUsageStatus) {
+  const Result r = smplsynth({"frward", "--model", "m.npz"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("did you mean 'forward'?"), std::string::npos) << r.err;
+  const Result nested = smplsynth({"model", "inf", "x"});
+  EXPECT_EQ(nested.status, 2);
+  EXPECT_NE(nested.err.find("did you mean 'info'?"), std::string::npos) << nested.err;
+  EXPECT_EQ(smplsynth({}).status, 2);
+}
+
+TEST(Cli, MissingFileIsAFailureNamingIt) {
+  const Result r = smplsynth({"model", "info", "/nonexistent/model.pkl"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("smplsynth: error: /nonexistent/model.pkl: no such file"), std::string::npos)
+      << r.err;
+}
+
+TEST(Cli, BenchLbsEndsWithTheFigure) {
+  const Result r = smplsynth({"bench", "lbs", "--model", data_path("tiny_model.npz").string(),
+                              "--batch", "4", "--threads", "1", "--seconds", "0.05"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::size_t at = r.out.rfind("bodies_per_s=");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stoll(r.out.substr(at + 13)), 0);
+  EXPECT_EQ(r.out.back(), '\n');
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(smplsynth({"--help"}).status, 0);
+  EXPECT_NE(smplsynth({"--version"}).out.find("smplsynth 0.1.0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace smplsynth::cli

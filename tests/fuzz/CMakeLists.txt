@@ -1,0 +1,42 @@
+# libFuzzer targets for the file readers that meet untrusted bytes: .npy, .npz and pickles.
+# Included by the top-level CMakeLists.txt when SMPLSYNTH_FUZZ=ON; configure with the `fuzz`
+# preset (clang++-14), build with `cmake --build build/fuzz`, run with tools/fuzz.sh.
+#
+# The whole smplsynth library is compiled with coverage instrumentation and ASan/UBSan here, so
+# that a fuzzer sees (and checks) the library's own code, not just its entry points. Every UBSan
+# finding aborts (-fno-sanitize-recover), so libFuzzer reports it as a crash with a reproducer.
+
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SMPLSYNTH_FUZZ needs clang's libFuzzer: configure with `cmake --preset fuzz` "
+                      "(CMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
+
+set(SMPLSYNTH_FUZZ_SANITIZERS "address,undefined")
+set(SMPLSYNTH_FUZZ_FLAGS -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+
+# Instrument the library; anything that links it (the fuzzers, and the CLI, which the default
+# build target also builds) gets the sanitizer runtimes, which also define the coverage hooks.
+target_compile_options(smplsynth PRIVATE
+  -fsanitize=fuzzer-no-link,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
+target_link_options(smplsynth INTERFACE -fsanitize=${SMPLSYNTH_FUZZ_SANITIZERS})
+
+foreach(name IN ITEMS npy_fuzz npz_fuzz pickle_fuzz)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE
+    -fsanitize=fuzzer,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,${SMPLSYNTH_FUZZ_SANITIZERS})
+  target_link_libraries(${name} PRIVATE smplsynth)
+endforeach()
+
+# The command-line tool is not fuzzed; keep it out of this build's default target so that
+# `cmake --build build/fuzz` builds (and instruments) only what the fuzzers need.
+set_target_properties(smplsynth_cli smplsynth-cli PROPERTIES EXCLUDE_FROM_ALL ON)
+
+# Regression check: every committed seed once (-runs=0), with no fuzzing. Run it with
+# `ctest --test-dir build/fuzz/tests/fuzz`, or `tools/fuzz.sh --regress` (which also builds).
+enable_testing()
+foreach(format IN ITEMS npy npz pickle)
+  add_test(NAME ${format}_fuzz_regress
+           COMMAND ${format}_fuzz -runs=0 -rss_limit_mb=2048 -timeout=25
+                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
+endforeach()

@@ -1,0 +1,39 @@
+// Shared test helpers: fixture paths, scratch directories, error-message checks.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <initializer_list>
+#include <string>
+#include <string_view>
+
+namespace smplsynth::testing {
+
+// A file under tests/data/ (the small committed fixtures; see tests/data/README.md).
+std::filesystem::path data_path(std::string_view name);
+
+// A fresh, empty directory for this test, removed when the object goes away.
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::filesystem::path operator/(std::string_view name) const { return path_ / name; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Writes bytes to a file (for malformed-input tests).
+void write_bytes(const std::filesystem::path& path, std::string_view bytes);
+std::string read_text(const std::filesystem::path& path);
+
+// Passes when `action` throws smplsynth::Error whose message contains every fragment.
+::testing::AssertionResult throws_error_with(const std::function<void()>& action,
+                                             std::initializer_list<std::string_view> fragments);
+
+}  // namespace smplsynth::testing

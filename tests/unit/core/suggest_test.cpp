@@ -1,0 +1,68 @@
+// Tests for smplsynth/core/suggest.hpp: edit distance and "did you mean".
+#include "smplsynth/core/suggest.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace smplsynth {
+namespace {
+
+TEST(EditDistance, KnownValues) {
+  EXPECT_EQ(edit_distance("", ""), 0u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("abc", ""), 3u);
+  EXPECT_EQ(edit_distance("same", "same"), 0u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);  // the textbook example
+  EXPECT_EQ(edit_distance("flaw", "lawn"), 2u);
+  EXPECT_EQ(edit_distance("frward", "forward"), 1u);  // one insertion
+  EXPECT_EQ(edit_distance("forwad", "forward"), 1u);
+  EXPECT_EQ(edit_distance("ab", "ba"), 2u);  // a transposition is two edits, not one
+  EXPECT_EQ(edit_distance("intention", "execution"), 5u);
+}
+
+TEST(EditDistance, IsSymmetric) {
+  const std::vector<std::string> words = {"", "a", "pose", "poses", "betas", "transl", "body_pose"};
+  for (const std::string& a : words)
+    for (const std::string& b : words)
+      EXPECT_EQ(edit_distance(a, b), edit_distance(b, a)) << a << " / " << b;
+}
+
+TEST(ClosestMatch, FindsTheIntendedSubcommand) {
+  const std::vector<std::string> commands = {"model-info", "model-convert", "forward", "bench-lbs"};
+  EXPECT_EQ(closest_match("frward", commands), std::optional<std::string>("forward"));
+  EXPECT_EQ(closest_match("forwrad", commands), std::optional<std::string>("forward"));
+  EXPECT_EQ(closest_match("model-inf", commands), std::optional<std::string>("model-info"));
+  EXPECT_EQ(closest_match("forward", commands), std::optional<std::string>("forward"));
+}
+
+TEST(ClosestMatch, NoMatchForUnrelatedWords) {
+  const std::vector<std::string> commands = {"model-info", "model-convert", "forward", "bench-lbs"};
+  EXPECT_EQ(closest_match("xyzzy", commands), std::nullopt);
+  EXPECT_EQ(closest_match("render", commands), std::nullopt);
+  EXPECT_EQ(closest_match("", commands), std::nullopt);
+  EXPECT_EQ(closest_match("forward", std::vector<std::string>{}), std::nullopt);
+}
+
+TEST(ClosestMatch, BudgetIsAThirdOfTheWordAndAtLeastOne) {
+  const std::vector<std::string> joints = {"head", "neck", "spine1"};
+  // "hed": 3 letters → budget 1; one edit from "head".
+  EXPECT_EQ(closest_match("hed", joints), std::optional<std::string>("head"));
+  // "hx": 2 letters → budget still 1, but "head" is 3 edits away.
+  EXPECT_EQ(closest_match("hx", joints), std::nullopt);
+  // "spn": budget 1, but "spine1" is 3 edits away.
+  EXPECT_EQ(closest_match("spn", joints), std::nullopt);
+  // "spinee" (6 letters, budget 2): 2 edits from "spine1".
+  EXPECT_EQ(closest_match("spinee", joints), std::optional<std::string>("spine1"));
+}
+
+TEST(ClosestMatch, TiesGoToTheEarliestCandidate) {
+  const std::vector<std::string> candidates = {"cat", "bat", "hat"};
+  EXPECT_EQ(closest_match("mat", candidates), std::optional<std::string>("cat"));
+  const std::vector<std::string> reversed = {"hat", "bat", "cat"};
+  EXPECT_EQ(closest_match("mat", reversed), std::optional<std::string>("hat"));
+}
+
+}  // namespace
+}  // namespace smplsynth

@@ -1,0 +1,128 @@
+// Tests for smplsynth/render/camera.hpp: each view's axes as camera.hpp documents them, the
+// projection formulas, and fit_camera's framing of a bounding box.
+#include "smplsynth/render/camera.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <limits>
+
+#include "smplsynth/core/error.hpp"
+#include "support/test_data.hpp"
+
+namespace smplsynth::render {
+namespace {
+
+using smplsynth::testing::throws_error_with;
+
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX();
+const Eigen::Vector3d kY = Eigen::Vector3d::UnitY();
+const Eigen::Vector3d kZ = Eigen::Vector3d::UnitZ();
+
+// Where the view puts a world direction, in camera axes (x right, y up, z towards the viewer).
+Eigen::Vector3d seen(View view, const Eigen::Vector3d& world) {
+  return view_rotation(view) * world;
+}
+
+TEST(ViewRotation, IsAProperRotation) {
+  for (View view : {View::kFront, View::kSide, View::kBack, View::kTop}) {
+    const Eigen::Matrix3d r = view_rotation(view);
+    EXPECT_TRUE((r * r.transpose()).isIdentity(1e-12)) << to_string(view);
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-12) << to_string(view);
+  }
+}
+
+TEST(ViewRotation, AxesAsDocumented) {
+  // Front: the body faces the camera, its left (+x) on the image's right.
+  EXPECT_TRUE(seen(View::kFront, kZ).isApprox(kZ));
+  EXPECT_TRUE(seen(View::kFront, kX).isApprox(kX));
+  EXPECT_TRUE(seen(View::kFront, kY).isApprox(kY));
+  // Side: from the body's left; it faces image-left.
+  EXPECT_TRUE(seen(View::kSide, kX).isApprox(kZ));
+  EXPECT_TRUE(seen(View::kSide, kZ).isApprox(-kX));
+  EXPECT_TRUE(seen(View::kSide, kY).isApprox(kY));
+  // Back: the body's back towards the camera, its left on the image's left.
+  EXPECT_TRUE(seen(View::kBack, -kZ).isApprox(kZ));
+  EXPECT_TRUE(seen(View::kBack, kX).isApprox(-kX));
+  // Top: looking down, the front at the image's bottom, the left on the right.
+  EXPECT_TRUE(seen(View::kTop, kY).isApprox(kZ));
+  EXPECT_TRUE(seen(View::kTop, kZ).isApprox(-kY));
+  EXPECT_TRUE(seen(View::kTop, kX).isApprox(kX));
+}
+
+TEST(ViewRotation, Names) {
+  EXPECT_EQ(to_string(View::kFront), "front");
+  EXPECT_EQ(to_string(View::kSide), "side");
+  EXPECT_EQ(to_string(View::kBack), "back");
+  EXPECT_EQ(to_string(View::kTop), "top");
+}
+
+TEST(Camera, ProjectsRightUpAndDepth) {
+  Camera camera;
+  camera.rotation = view_rotation(View::kFront);
+  camera.centre = Eigen::Vector3d(1, 2, 5);
+  camera.pixels_per_metre = 10;
+  camera.width = 40;
+  camera.height = 30;
+  EXPECT_TRUE(camera.project({1, 2, 5}).isApprox(Eigen::Vector3d(20, 15, 0)));
+  // 1 m right, 0.5 m up and 2 m in front of the camera plane.
+  EXPECT_TRUE(camera.project({2, 2.5, 3}).isApprox(Eigen::Vector3d(30, 10, 2)));
+}
+
+TEST(FitCamera, FramesTheBoundingBoxInsideTheMargins) {
+  // A box 2 m wide (x), 1 m tall (y), 0.5 m deep (z), off the origin.
+  RowMatrixXf vertices(2, 3);
+  vertices << 1, 2, 3, 3, 3, 3.5;
+  const Camera camera = fit_camera(View::kFront, vertices, 200, 200, 0.1);
+  // Width limits: 160 usable pixels for 2 m.
+  EXPECT_DOUBLE_EQ(camera.pixels_per_metre, 80.0);
+  const Eigen::Vector3d low = camera.project({1, 2, 3.5});
+  const Eigen::Vector3d high = camera.project({3, 3, 3});
+  EXPECT_NEAR(low.x(), 20.0, 1e-9);    // left margin
+  EXPECT_NEAR(high.x(), 180.0, 1e-9);  // right margin
+  EXPECT_NEAR(low.y(), 140.0, 1e-9);   // centred vertically: 80 pixels tall
+  EXPECT_NEAR(high.y(), 60.0, 1e-9);
+  EXPECT_NEAR(low.z(), kFitStandoff, 1e-9);  // the nearest point
+  EXPECT_NEAR(high.z(), kFitStandoff + 0.5, 1e-9);
+}
+
+TEST(FitCamera, TallBoxIsLimitedByTheHeight) {
+  RowMatrixXf vertices(2, 3);
+  vertices << -0.2, 0, -0.1, 0.2, 1.8, 0.1;
+  const Camera camera = fit_camera(View::kSide, vertices, 512, 256, 0.05);
+  // The vertices are float32: 1.8f and 0.2f are off by ~1e-8 relative.
+  EXPECT_NEAR(camera.pixels_per_metre, 0.9 * 256 / 1.8, 1e-5);
+  EXPECT_NEAR(camera.project({0.2f, 0.9, 0}).z(), kFitStandoff, 1e-9);  // +x is nearest
+  EXPECT_NEAR(camera.project({0, 0.9, 0}).x(), 256.0, 1e-4);
+}
+
+TEST(FitCamera, OnePointFramesOneMetre) {
+  RowMatrixXf vertices(1, 3);
+  vertices << 0.5, 0.5, 0.5;
+  const Camera camera = fit_camera(View::kTop, vertices, 100, 50, 0.0);
+  EXPECT_DOUBLE_EQ(camera.pixels_per_metre, 50.0);
+  EXPECT_TRUE(camera.project({0.5, 0.5, 0.5}).isApprox(Eigen::Vector3d(50, 25, kFitStandoff)));
+}
+
+TEST(FitCamera, RejectsBadInput) {
+  RowMatrixXf vertices(2, 3);
+  vertices << 0, 0, 0, 1, 1, 1;
+  EXPECT_TRUE(throws_error_with([&] { fit_camera(View::kFront, RowMatrixXf(0, 3), 10, 10); },
+                                {"fit_camera", "vertices", "none"}));
+  EXPECT_TRUE(throws_error_with([&] { fit_camera(View::kFront, RowMatrixXf(4, 2), 10, 10); },
+                                {"fit_camera", "vertices", "(V,3)"}));
+  RowMatrixXf nan = vertices;
+  nan(1, 1) = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(throws_error_with([&] { fit_camera(View::kFront, nan, 10, 10); },
+                                {"fit_camera", "NaN or infinity"}));
+  EXPECT_TRUE(throws_error_with([&] { fit_camera(View::kFront, vertices, 0, 10); },
+                                {"fit_camera", "0x10"}));
+  EXPECT_TRUE(throws_error_with([&] { fit_camera(View::kFront, vertices, 10, 10, 0.5); },
+                                {"fit_camera", "margin"}));
+  EXPECT_TRUE(throws_error_with(
+      [&] { fit_camera(View::kFront, vertices, 10, 10, std::numeric_limits<double>::quiet_NaN()); },
+      {"fit_camera", "margin"}));
+}
+
+}  // namespace
+}  // namespace smplsynth::render

@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# smplsynth developer entry point: installs what is missing, builds, and runs.
+#
+#   tools/dev.sh demo     build, then run the main job on a small model and show the results
+#   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
+#   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
+#   tools/dev.sh bench    smplsynth bench lbs next to the PyTorch peer (tools/bench/)
+#   tools/dev.sh build    just configure and build the release preset
+#
+# Debian 12, as root (or with sudo). Packages come only from Debian's archive; nothing else is
+# downloaded. Idempotent: it installs only what is missing, and 'apt-get update' runs at most once.
+set -euo pipefail
+
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+JOBS=$(nproc)
+
+# What each command needs from Debian.
+BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
+  libgtest-dev)
+FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
+BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
+
+log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
+
+install_packages() {
+  local missing=()
+  for package in "$@"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q 'install ok installed' ||
+      missing+=("$package")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  log "installing ${missing[*]}"
+  if [ ! -f /tmp/.smplsynth-apt-updated ]; then
+    $sudo apt-get update -qq >/dev/null
+    touch /tmp/.smplsynth-apt-updated
+  fi
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
+}
+
+build_preset() {
+  local preset=$1
+  log "building ($preset)"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" -j "$JOBS"
+}
+
+run_demo() {
+  install_packages "${BUILD_PACKAGES[@]}"
+  build_preset release
+  local bin=build/release/smplsynth out=build/demo
+  mkdir -p "$out"
+  log "smplsynth model info tests/data/tiny_model_py2.pkl   (the official .pkl layout, read in C++)"
+  "$bin" model info tests/data/tiny_model_py2.pkl
+  log "smplsynth forward: 6 bodies from tests/data/tiny_forward_ref.npz"
+  "$bin" forward --model tests/data/tiny_model_py2.pkl --params tests/data/tiny_forward_ref.npz \
+    --out "$out/forward.npz"
+  log "smplsynth bench lbs (random model of SMPL size, batch 64)"
+  "$bin" bench lbs --batch 64 --seconds 2
+}
+
+run_tests() {
+  install_packages "${BUILD_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+  build_preset release
+  log "tests (release)"
+  ctest --preset release -j "$JOBS"
+  build_preset asan
+  log "tests (AddressSanitizer + UBSan)"
+  ctest --preset asan -j "$JOBS"
+  log "fuzz corpora replay"
+  tools/fuzz.sh --regress
+}
+
+run_bench() {
+  install_packages "${BUILD_PACKAGES[@]}" "${BENCH_PACKAGES[@]}"
+  build_preset release
+  tools/bench/lbs_vs_torch.sh "$@"
+}
+
+command=${1:-}
+[ $# -gt 0 ] && shift
+case "$command" in
+  demo) run_demo ;;
+  test) run_tests ;;
+  fuzz)
+    install_packages "${BUILD_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+    tools/fuzz.sh "$@"
+    ;;
+  bench) run_bench "$@" ;;
+  build)
+    install_packages "${BUILD_PACKAGES[@]}"
+    build_preset release
+    ;;
+  *)
+    sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+    exit 2
+    ;;
+esac
