@@ -97,9 +97,14 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
   COMMAND smplsynth-cli model synth --quiet --out ${SMPLSYNTH_DEFAULT_BODY}
   DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/default_body.cpp
+          ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
   COMMENT "Synthesising the default body"
   VERBATIM)
-add_custom_target(default_body ALL DEPENDS ${SMPLSYNTH_DEFAULT_BODY})
+if(SMPLSYNTH_FUZZ)
+  add_custom_target(default_body DEPENDS ${SMPLSYNTH_DEFAULT_BODY})  # fuzzers do not need it
+else()
+  add_custom_target(default_body ALL DEPENDS ${SMPLSYNTH_DEFAULT_BODY})
+endif()
 
 install(TARGETS smplsynth-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${SMPLSYNTH_DEFAULT_BODY} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # smplsynth developer entry point: installs what is missing, builds, and runs.
 #
-#   tools/dev.sh demo     build, then run the main job on a small model and show the results
+#   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
 #   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
 #   tools/dev.sh bench    smplsynth bench lbs next to the PyTorch peer (tools/bench/)
@@ -16,7 +16,7 @@ JOBS=$(nproc)
 
 # What each command needs from Debian.
 BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
-  libgtest-dev)
+  libgtest-dev libopenmesh-dev libpng-dev)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
 
@@ -52,13 +52,16 @@ run_demo() {
   build_preset release
   local bin=build/release/smplsynth out=build/demo
   mkdir -p "$out"
-  log "smplsynth model info tests/data/tiny_model_py2.pkl   (the official .pkl layout, read in C++)"
-  "$bin" model info tests/data/tiny_model_py2.pkl
-  log "smplsynth forward: 6 bodies from tests/data/tiny_forward_ref.npz"
-  "$bin" forward --model tests/data/tiny_model_py2.pkl --params tests/data/tiny_forward_ref.npz \
-    --out "$out/forward.npz"
+  log "smplsynth model info   (no file: the built-in default body, made by the build)"
+  "$bin" model info
+  log "smplsynth forward: 6 bodies (tests/data/tiny_forward_ref.npz) on the default body"
+  "$bin" forward --params tests/data/tiny_forward_ref.npz --out "$out/forward.npz"
+  log "the official .pkl layout, read in C++: smplsynth model info tests/data/tiny_model_py2.pkl"
+  "$bin" model info tests/data/tiny_model_py2.pkl | head -9
   log "smplsynth bench lbs (random model of SMPL size, batch 64)"
   "$bin" bench lbs --batch 64 --seconds 2
+  log "pictures of the default body: $out/*.png"
+  build/release/tools/pictures/default_body_pictures "$out" build/release/share/smplsynth/default_body.npz
 }
 
 run_tests() {

@@ -243,7 +243,8 @@ Model load_model(const std::filesystem::path& path) {
   return load_pkl(path, bytes);
 }
 
-void save_model_npz(const Model& model, const std::filesystem::path& path) {
+void save_model_npz(const Model& model, const std::filesystem::path& path,
+                    io::NpzCompression compression) {
   const ModelArrays& a = model.arrays();
   const std::int64_t V = model.vertex_count(), J = model.joint_count();
   io::NpzArrays out;
@@ -269,7 +270,7 @@ void save_model_npz(const Model& model, const std::filesystem::path& path) {
   out["kintree_table"] = array_of(kintree, {2, J});
   const std::vector<std::uint32_t> faces(a.faces.data(), a.faces.data() + a.faces.size());
   out["f"] = array_of(faces, {a.faces.rows(), 3});
-  io::write_npz(path, out);
+  io::write_npz(path, out, compression);
 }
 
 }  // namespace smplsynth::body

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -43,7 +44,8 @@ body::RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string&
 
 void run_forward(const ForwardOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const body::Model model = body::load_model(options.model);
+  const body::Model model =
+      options.model.empty() ? body::load_default_model() : body::load_model(options.model);
   const io::NpzArrays params = io::read_npz(options.params);
   for (const char* key : {"betas", "pose"})
     if (!params.contains(key)) fail(options.params, std::string("missing key '") + key + "'");
@@ -88,7 +90,8 @@ void setup_forward(CLI::App& app, Output& output) {
   auto options = std::make_shared<ForwardOptions>();
   CLI::App* command = app.add_subcommand(
       "forward", "Pose bodies: P.npz (betas, pose, transl) to O.npz (vertices, joints, faces)");
-  command->add_option("--model", options->model, "SMPL model file (.pkl or .npz)")->required();
+  command->add_option("--model", options->model,
+                      "SMPL model file (.pkl or .npz); default: the built-in default body");
   command
       ->add_option("--params", options->params,
                    "npz with betas (K,B), pose (K,72) axis-angle radians, optional transl (K,3)")

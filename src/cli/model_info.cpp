@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/sha256.hpp"
 
@@ -20,13 +21,16 @@ void print_vector(std::ostream& out, const Eigen::RowVector3f& v) {
 }
 
 void run_model_info(const ModelInfoOptions& options, Output& output) {
-  const body::Model model = body::load_model(options.file);
+  const bool is_default = options.file.empty();
+  const std::string file = is_default ? body::default_model_path().string() : options.file;
+  const body::Model model = body::load_model(file);
   const body::ModelArrays& a = model.arrays();
   std::ostream& out = output.out;
   out << std::fixed << std::setprecision(4);
-  out << "file:        " << options.file << "\n";
-  out << "format:      " << body::to_string(body::detect_model_format(options.file)) << "\n";
-  out << "sha256:      " << sha256_file(options.file) << "\n";
+  out << "file:        " << file << (is_default ? "  (the default body: no --model given)" : "")
+      << "\n";
+  out << "format:      " << body::to_string(body::detect_model_format(file)) << "\n";
+  out << "sha256:      " << sha256_file(file) << "\n";
   out << "vertices:    " << model.vertex_count() << "\n";
   out << "faces:       " << model.face_count() << "\n";
   out << "joints:      " << model.joint_count() << "\n";
@@ -60,7 +64,8 @@ void setup_model_info(CLI::App& model, Output& output) {
   auto options = std::make_shared<ModelInfoOptions>();
   CLI::App* command =
       model.add_subcommand("info", "Print a model file's sizes, skeleton and SHA-256");
-  command->add_option("file", options->file, "SMPL model file (.pkl or .npz)")->required();
+  command->add_option("file", options->file,
+                      "SMPL model file (.pkl or .npz); the built-in default body when absent");
   command->callback([options, &output] { run_model_info(*options, output); });
 }
 

@@ -17,7 +17,8 @@ struct ModelSynthOptions {
 
 void run_model_synth(const ModelSynthOptions& options, Output& output) {
   const body::Model model = body::synthesize_default_body(options.seed);
-  body::save_model_npz(model, options.out);
+  // Deflated: the zero posedirs are 17 of its 19.5 MB.
+  body::save_model_npz(model, options.out, io::NpzCompression::kDeflate);
   if (!options.quiet)
     output.out << "wrote " << options.out << ": the default body (seed " << options.seed << "), "
                << model.vertex_count() << " vertices, " << model.face_count() << " faces\n";

@@ -77,6 +77,19 @@ TEST(Cli, ForwardWritesVerticesJointsAndFaces) {
     ASSERT_NEAR(got[i], want[i], 1e-5) << i;
 }
 
+TEST(Cli, TheDefaultBodyIsUsedWhenNoModelIsGiven) {
+  const Result info = smplsynth({"model", "info"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find("(the default body: no --model given)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("vertices:    6890"), std::string::npos);
+  ScratchDir dir;
+  const Result posed = smplsynth({"forward", "--params", data_path("tiny_forward_ref.npz").string(),
+                                  "--out", (dir / "o.npz").string(), "--quiet"});
+  ASSERT_EQ(posed.status, 0) << posed.err;
+  EXPECT_TRUE(posed.out.empty());
+  EXPECT_EQ(io::read_npz(dir / "o.npz").at("vertices").shape, (std::vector<std::int64_t>{6, 6890, 3}));
+}
+
 TEST(Cli, ForwardRejectsBadParameters) {
   ScratchDir dir;
   io::NpzArrays params = io::read_npz(data_path("tiny_forward_ref.npz"));

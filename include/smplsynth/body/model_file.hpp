@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/io/npz.hpp"
 
 namespace smplsynth::body {
 
@@ -31,6 +32,7 @@ Model load_model(const std::filesystem::path& path);
 //   f uint32 (F,3).
 // The bytes depend only on the model, so converting the .pkl and the .npz of one model gives the
 // same file.
-void save_model_npz(const Model& model, const std::filesystem::path& path);
+void save_model_npz(const Model& model, const std::filesystem::path& path,
+                    io::NpzCompression compression = io::NpzCompression::kStored);
 
 }  // namespace smplsynth::body

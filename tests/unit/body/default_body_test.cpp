@@ -250,7 +250,7 @@ TEST(DefaultBody, HundredTable5PosesStayFiniteWithoutStretchedEdges) {
 TEST(DefaultBody, SynthesisIsDeterministicAndMatchesTheBuiltFile) {
   // A fresh synthesis in this process writes the same bytes as the build's `model synth` did.
   smplsynth::testing::ScratchDir dir;
-  save_model_npz(synthesize_default_body(), dir / "fresh.npz");
+  save_model_npz(synthesize_default_body(), dir / "fresh.npz", io::NpzCompression::kDeflate);
   EXPECT_EQ(io::read_file_bytes(dir / "fresh.npz"), io::read_file_bytes(default_model_path()));
 }
 
