@@ -69,6 +69,9 @@ add_library(smplsynth STATIC
   src/render/rasterizer.cpp
   src/render/shade.cpp
 )
+# The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
+# vector ABI (which only matters across compilation units) is noise there.
+set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG)
 

@@ -6,7 +6,7 @@ add_library(smplsynth_npt_table5 STATIC support/npt_table5.cpp)
 target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
-add_library(smplsynth_test_support STATIC support/test_data.cpp)
+add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp)
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(smplsynth_test_support PUBLIC
   SMPLSYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

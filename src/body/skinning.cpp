@@ -14,9 +14,8 @@ constexpr int kEntries = SkinningWeights::kDeltaEntries;
 typedef float VecF __attribute__((vector_size(kLanes * sizeof(float))));
 typedef std::int32_t VecI __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
 
-// The helpers below are always inlined into the per-ISA clones, so the vector-ABI note GCC gives
-// for passing 64-byte vectors by value does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
+// The helpers below are always inlined into the per-ISA clones (CMakeLists.txt silences GCC's
+// vector-ABI note for this file).
 [[gnu::always_inline]] inline VecF load(const float* p) {
   VecF v;
   std::memcpy(&v, p, sizeof v);

@@ -123,12 +123,12 @@ DType parse_descr(const std::string& descr, std::string_view where) {
                     "); expected little-endian bool, uint8, int32, int64, uint32, uint64, "
                     "float32 or float64");
   };
+  if (descr.size() >= 2 && descr[1] == 'O') refuse("object arrays need pickle");
   if (descr.size() < 3) refuse("not a simple numeric type");
   const char order = descr[0];
   const char kind = descr[1];
   if (order == '>') refuse("big-endian");
   if (order != '<' && order != '|' && order != '=') refuse("unknown byte order");
-  if (kind == 'O') refuse("object arrays need pickle");
   std::size_t size = 0;
   for (std::size_t i = 2; i < descr.size(); ++i) {
     if (!std::isdigit(static_cast<unsigned char>(descr[i])) || size > 64)

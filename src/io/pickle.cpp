@@ -2,7 +2,6 @@
 
 #include <bit>
 #include <charconv>
-#include <cstdlib>
 #include <cstring>
 #include <unordered_map>
 
@@ -215,10 +214,11 @@ class Unpickler {
     return value;
   }
 
+  // Python's repr of a float; from_chars, unlike strtod, ignores the locale.
   double parse_float(const std::string& text) {
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size())
+    double value = 0;
+    const auto [end, status] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || status != std::errc() || end != text.data() + text.size())
       error("bad float literal '" + text + "'");
     return value;
   }
@@ -241,7 +241,8 @@ class Unpickler {
         out.push_back(kSimple[at + 1]);
       } else if (c == 'x') {
         if (i + 3 >= line.size()) error("bad \\x escape in STRING");
-        out.push_back(static_cast<char>(hex_value(line[i + 1]) * 16 + hex_value(line[i + 2])));
+        out.push_back(static_cast<char>(hex_value(line[i + 1], "STRING") * 16 +
+                                        hex_value(line[i + 2], "STRING")));
         i += 2;
       } else if (c >= '0' && c <= '7') {
         int value = 0;
@@ -256,11 +257,11 @@ class Unpickler {
     }
     return out;
   }
-  int hex_value(char c) const {
+  int hex_value(char c, const char* opcode) const {
     if (c >= '0' && c <= '9') return c - '0';
     if (c >= 'a' && c <= 'f') return c - 'a' + 10;
     if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    error("bad hex digit in STRING");
+    error(std::string("bad hex digit in ") + opcode);
   }
 
   // A protocol-0 UNICODE argument ("raw-unicode-escape"): \uXXXX and \UXXXXXXXX escapes, all
@@ -278,7 +279,7 @@ class Unpickler {
       if (i + 2 + digits > line.size()) error("bad \\u escape in UNICODE");
       std::uint32_t code = 0;
       for (std::size_t d = 0; d < digits; ++d)
-        code = code * 16 + hex_value(line[i + 2 + d]);
+        code = code * 16 + hex_value(line[i + 2 + d], "UNICODE");
       if (code > 0x10FFFF) error("code point out of range in UNICODE");
       append_utf8(out, code);
       i += 1 + digits;
@@ -391,11 +392,23 @@ class Unpickler {
     if (name == "copyreg._reconstructor" && args.size() == 3) {
       if (object(args[0]).kind != PickleKind::kGlobal) error("_reconstructor expects a class");
       const PickleRef empty = make_sequence(PickleKind::kTuple, {});
-      return make(
-          PickleObject{.kind = PickleKind::kObject, .callable = args[0], .arguments = empty});
+      return make_instance(args[0], empty);
     }
-    return make(
-        PickleObject{.kind = PickleKind::kObject, .callable = callable, .arguments = arguments});
+    return make_instance(callable, arguments);
+  }
+
+  // An instance of the class `cls` (a kGlobal) made from the tuple `arguments`, kept inert.
+  PickleRef make_instance(PickleRef cls, PickleRef arguments) {
+    return make(PickleObject{.kind = PickleKind::kObject, .callable = cls, .arguments = arguments});
+  }
+
+  // NEWOBJ and NEWOBJ_EX: cls.__new__(cls, *arguments); keyword arguments are ignored.
+  PickleRef new_object(const char* opcode) {
+    const PickleRef arguments = pop();
+    const PickleRef cls = pop();
+    tuple_at(arguments, opcode);
+    if (object(cls).kind != PickleKind::kGlobal) error(std::string(opcode) + " expects a class");
+    return make_instance(cls, arguments);
   }
 
   // -- containers ------------------------------------------------------------------------------
@@ -634,31 +647,15 @@ class Unpickler {
         push(call(callable, arguments, "REDUCE"));
         break;
       }
-      case 0x81: {  // NEWOBJ: cls.__new__(cls, *args)
-        const PickleRef arguments = pop();
-        const PickleRef cls = pop();
-        tuple_at(arguments, "NEWOBJ");
-        if (object(cls).kind != PickleKind::kGlobal) error("NEWOBJ expects a class");
-        push(make(
-            PickleObject{.kind = PickleKind::kObject, .callable = cls, .arguments = arguments}));
-        break;
-      }
-      case 0x92: {  // NEWOBJ_EX: keyword arguments are ignored
+      case 0x81: push(new_object("NEWOBJ")); break;
+      case 0x92:  // NEWOBJ_EX
         pop();
-        const PickleRef arguments = pop();
-        const PickleRef cls = pop();
-        tuple_at(arguments, "NEWOBJ_EX");
-        if (object(cls).kind != PickleKind::kGlobal) error("NEWOBJ_EX expects a class");
-        push(make(
-            PickleObject{.kind = PickleKind::kObject, .callable = cls, .arguments = arguments}));
+        push(new_object("NEWOBJ_EX"));
         break;
-      }
       case 'i': {  // INST: module and name lines, arguments above the mark
         std::string module = read_line();
         const PickleRef cls = make_global(std::move(module), read_line());
-        const PickleRef arguments = make_sequence(PickleKind::kTuple, pop_mark());
-        push(make(
-            PickleObject{.kind = PickleKind::kObject, .callable = cls, .arguments = arguments}));
+        push(make_instance(cls, make_sequence(PickleKind::kTuple, pop_mark())));
         break;
       }
       case 'o': {  // OBJ: class and arguments above the mark
@@ -667,9 +664,7 @@ class Unpickler {
           error("OBJ expects a class");
         const PickleRef cls = items[0];
         items.erase(items.begin());
-        const PickleRef arguments = make_sequence(PickleKind::kTuple, std::move(items));
-        push(make(
-            PickleObject{.kind = PickleKind::kObject, .callable = cls, .arguments = arguments}));
+        push(make_instance(cls, make_sequence(PickleKind::kTuple, std::move(items))));
         break;
       }
       case 'b': {  // BUILD: attach state (the argument of __setstate__)

@@ -176,12 +176,11 @@ TEST(Forward, RotatingTheRootRotatesEverything) {
   const Model model = tiny_model();
   Params p = random_params(model, 1, 4);
   p.pose.leftCols(3).setZero();
-  const RowMatrixXf no_transl(1, 3);
   const BodyBatch upright = forward_batch(model, p.betas, p.pose, RowMatrixXf::Zero(1, 3));
-  const Eigen::Vector3f omega(0.4f, -1.1f, 0.7f);
-  p.pose.leftCols(3) = omega.transpose();
+  const Eigen::Vector3d omega(0.4, -1.1, 0.7);
+  p.pose.leftCols(3) = omega.cast<float>().transpose();
   const BodyBatch turned = forward_batch(model, p.betas, p.pose, RowMatrixXf::Zero(1, 3));
-  const Eigen::Matrix3f r = Eigen::AngleAxisf(omega.norm(), omega.normalized()).matrix();
+  const Eigen::Matrix3f r = Eigen::AngleAxisd(omega.norm(), omega.normalized()).matrix().cast<float>();
   const Eigen::Vector3f pelvis = upright.joints.row(0).head<3>().transpose();
   EXPECT_LT((turned.joints.row(0).head<3>().transpose() - pelvis).norm(), 1e-6);
   for (int v = 0; v < 42; ++v) {

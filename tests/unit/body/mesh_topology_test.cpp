@@ -2,154 +2,23 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
+#include <array>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <utility>
 #include <vector>
 
 #include "support/test_data.hpp"
+#include "support/test_meshes.hpp"
 
 namespace smplsynth::body {
 namespace {
 
-using smplsynth::testing::throws_error_with;
+using namespace smplsynth::testing;  // throws_error_with; Mesh and its builders
 
-// A mesh built in the test: V×3 metres and F×3 indices.
-struct Mesh {
-  RowMatrixXf vertices;
-  FaceMatrix faces;
-};
-
-Mesh make_mesh(const std::vector<Eigen::Vector3d>& points,
-               const std::vector<std::array<int, 3>>& triangles) {
-  Mesh mesh{RowMatrixXf(static_cast<Eigen::Index>(points.size()), 3),
-            FaceMatrix(static_cast<Eigen::Index>(triangles.size()), 3)};
-  for (std::size_t v = 0; v < points.size(); ++v)
-    mesh.vertices.row(v) = points[v].cast<float>().transpose();
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    mesh.faces.row(f) << triangles[f][0], triangles[f][1], triangles[f][2];
-  return mesh;
-}
-
-// Appends b to a (indices shifted).
-Mesh combine(const Mesh& a, const Mesh& b) {
-  Mesh mesh{RowMatrixXf(a.vertices.rows() + b.vertices.rows(), 3),
-            FaceMatrix(a.faces.rows() + b.faces.rows(), 3)};
-  mesh.vertices << a.vertices, b.vertices;
-  mesh.faces << a.faces, (b.faces.array() + static_cast<int>(a.vertices.rows())).matrix();
-  return mesh;
-}
-
-// The unit cube [0,1]³ (plus `offset`), 12 triangles counter-clockwise seen from outside.
+// The unit cube [0,1]³ (plus `offset`): testing::cube, vertex v = x + 2y + 4z, 12 outward faces.
 Mesh unit_cube(const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
-  std::vector<Eigen::Vector3d> points;
-  for (int v = 0; v < 8; ++v)
-    points.push_back(offset + Eigen::Vector3d(v & 1, (v >> 1) & 1, v >> 2));
-  // Vertex v = x + 2y + 4z. Each square as two triangles, wound so (b−a)×(c−a) points outward.
-  return make_mesh(points, {{0, 2, 1},
-                            {1, 2, 3},  // z = 0, normal −z
-                            {4, 5, 6},
-                            {5, 7, 6},  // z = 1, +z
-                            {0, 1, 4},
-                            {1, 5, 4},  // y = 0, −y
-                            {2, 6, 3},
-                            {3, 6, 7},  // y = 1, +y
-                            {0, 4, 2},
-                            {2, 4, 6},  // x = 0, −x
-                            {1, 3, 5},
-                            {3, 7, 5}});  // x = 1, +x
-}
-
-// Flips every face in [begin, end) that faces the point `inside`: for star-shaped test meshes, an
-// orientation independent of the code under test.
-void orient_away_from(Mesh& mesh, const Eigen::Vector3d& inside, Eigen::Index begin = 0,
-                      Eigen::Index end = -1) {
-  if (end < 0) end = mesh.faces.rows();
-  for (Eigen::Index f = begin; f < end; ++f) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0)).cast<double>().transpose();
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1)).cast<double>().transpose();
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2)).cast<double>().transpose();
-    if ((b - a).cross(c - a).dot((a + b + c) / 3 - inside) < 0)
-      std::swap(mesh.faces(f, 1), mesh.faces(f, 2));
-  }
-}
-
-// An icosahedron subdivided `levels` times (each triangle into 4), on the unit sphere:
-// V = 10·4ⁿ + 2, F = 20·4ⁿ.
-Mesh icosphere(int levels) {
-  const double phi = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> points;
-  for (const double s : {-1.0, 1.0})
-    for (const double t : {-phi, phi}) {
-      points.emplace_back(s, t, 0);
-      points.emplace_back(0, s, t);
-      points.emplace_back(t, 0, s);
-    }
-  for (auto& p : points)
-    p.normalize();
-  // The 20 faces: triples of mutually nearest vertices (edge length 2 before normalising).
-  std::vector<std::array<int, 3>> triangles;
-  double nearest = INFINITY;
-  for (int j = 1; j < 12; ++j)
-    nearest = std::min(nearest, (points[0] - points[j]).squaredNorm());
-  const auto adjacent = [&](int i, int j) {
-    return std::abs((points[i] - points[j]).squaredNorm() - nearest) < 1e-9;
-  };
-  for (int i = 0; i < 12; ++i)
-    for (int j = i + 1; j < 12; ++j)
-      for (int k = j + 1; k < 12; ++k)
-        if (adjacent(i, j) && adjacent(j, k) && adjacent(i, k)) triangles.push_back({i, j, k});
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> midpoints;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto [it, inserted] = midpoints.try_emplace(key, static_cast<int>(points.size()));
-      if (inserted) points.push_back((points[a] + points[b]).normalized());
-      return it->second;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : triangles) {
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
-    }
-    triangles = std::move(finer);
-  }
-  Mesh mesh = make_mesh(points, triangles);
-  orient_away_from(mesh, Eigen::Vector3d::Zero());
-  return mesh;
-}
-
-// A torus of n×m quads (2nm triangles), tube radius r about a circle of radius R in the xy plane.
-Mesh torus(int n, int m, double big_r = 1.0, double small_r = 0.3) {
-  std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
-      points.emplace_back((big_r + small_r * std::cos(v)) * std::cos(u),
-                          (big_r + small_r * std::cos(v)) * std::sin(u), small_r * std::sin(v));
-    }
-  const auto id = [&](int i, int j) { return (i % n) * m + (j % m); };
-  std::vector<std::array<int, 3>> triangles;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  Mesh mesh = make_mesh(points, triangles);
-  // Outward = away from the tube's centre line.
-  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.faces(f, 0)).cast<double>().transpose();
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.faces(f, 1)).cast<double>().transpose();
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.faces(f, 2)).cast<double>().transpose();
-    const Eigen::Vector3d centroid = (a + b + c) / 3;
-    const Eigen::Vector3d axis =
-        big_r * Eigen::Vector3d(centroid.x(), centroid.y(), 0).normalized();
-    if ((b - a).cross(c - a).dot(centroid - axis) < 0)
-      std::swap(mesh.faces(f, 1), mesh.faces(f, 2));
-  }
-  return mesh;
+  return cube(1.0, offset + Eigen::Vector3d::Constant(0.5));
 }
 
 TopologyReport analyse(const Mesh& mesh) {

@@ -33,7 +33,7 @@ TEST(Rodrigues, HalfTurnAboutX) {
 
 TEST(Rodrigues, AgreesWithEigenAngleAxis) {
   // Eigen's AngleAxis builds the matrix from the normalised axis: an independent formula.
-  for (const Eigen::Vector3d omega :
+  for (const Eigen::Vector3d& omega :
        {Eigen::Vector3d(0.3, -1.2, 0.7), Eigen::Vector3d(2.9, 0.1, -0.4),
         Eigen::Vector3d(1e-3, 2e-3, -1e-3), Eigen::Vector3d(-3.1, 0.0, 0.05)}) {
     const Eigen::Matrix3d expected = Eigen::AngleAxisd(omega.norm(), omega.normalized()).matrix();

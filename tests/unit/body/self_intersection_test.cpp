@@ -7,102 +7,25 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <random>
 #include <utility>
 #include <vector>
 
 #include "support/test_data.hpp"
+#include "support/test_meshes.hpp"
 
 namespace smplsynth::body {
 namespace {
 
-using smplsynth::testing::throws_error_with;
+using namespace smplsynth::testing;  // throws_error_with; Mesh and its builders
 using Vec3 = Eigen::Vector3d;
 using Triangle = std::array<Vec3, 3>;
 
 // ---- meshes built in the test ------------------------------------------------------------------
 
-struct Mesh {
-  RowMatrixXf vertices;  // V×3 metres
-  FaceMatrix faces;      // F×3
-};
-
-Mesh make_mesh(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles) {
-  Mesh mesh{RowMatrixXf(static_cast<Eigen::Index>(points.size()), 3),
-            FaceMatrix(static_cast<Eigen::Index>(triangles.size()), 3)};
-  for (std::size_t v = 0; v < points.size(); ++v)
-    mesh.vertices.row(v) = points[v].cast<float>().transpose();
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    mesh.faces.row(f) << triangles[f][0], triangles[f][1], triangles[f][2];
-  return mesh;
-}
-
-Mesh combine(const Mesh& a, const Mesh& b) {
-  Mesh mesh{RowMatrixXf(a.vertices.rows() + b.vertices.rows(), 3),
-            FaceMatrix(a.faces.rows() + b.faces.rows(), 3)};
-  mesh.vertices << a.vertices, b.vertices;
-  mesh.faces << a.faces, (b.faces.array() + static_cast<int>(a.vertices.rows())).matrix();
-  return mesh;
-}
-
 Vec3 corner(const Mesh& mesh, Eigen::Index f, int k) {
   return mesh.vertices.row(mesh.faces(f, k)).cast<double>().transpose();
-}
-
-// Orients every face away from `inside` (star-shaped meshes only).
-void orient_away_from(Mesh& mesh, const Vec3& inside) {
-  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f) {
-    const Vec3 a = corner(mesh, f, 0), b = corner(mesh, f, 1), c = corner(mesh, f, 2);
-    if ((b - a).cross(c - a).dot((a + b + c) / 3 - inside) < 0)
-      std::swap(mesh.faces(f, 1), mesh.faces(f, 2));
-  }
-}
-
-// An icosahedron subdivided `levels` times, radius `radius` about `centre`.
-Mesh icosphere(int levels, double radius = 1.0, const Vec3& centre = Vec3::Zero()) {
-  const double phi = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> points;
-  for (const double s : {-1.0, 1.0})
-    for (const double t : {-phi, phi}) {
-      points.emplace_back(s, t, 0);
-      points.emplace_back(0, s, t);
-      points.emplace_back(t, 0, s);
-    }
-  for (auto& p : points)
-    p.normalize();
-  double nearest = INFINITY;
-  for (int j = 1; j < 12; ++j)
-    nearest = std::min(nearest, (points[0] - points[j]).squaredNorm());
-  const auto adjacent = [&](int i, int j) {
-    return std::abs((points[i] - points[j]).squaredNorm() - nearest) < 1e-9;
-  };
-  std::vector<std::array<int, 3>> triangles;
-  for (int i = 0; i < 12; ++i)
-    for (int j = i + 1; j < 12; ++j)
-      for (int k = j + 1; k < 12; ++k)
-        if (adjacent(i, j) && adjacent(j, k) && adjacent(i, k)) triangles.push_back({i, j, k});
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> midpoints;
-    const auto midpoint = [&](int a, int b) {
-      const auto [it, inserted] =
-          midpoints.try_emplace(std::minmax(a, b), static_cast<int>(points.size()));
-      if (inserted) points.push_back((points[a] + points[b]).normalized());
-      return it->second;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : triangles) {
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      finer.insert(finer.end(), {{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}});
-    }
-    triangles = std::move(finer);
-  }
-  for (auto& p : points)
-    p = centre + radius * p;
-  Mesh mesh = make_mesh(points, triangles);
-  orient_away_from(mesh, centre);
-  return mesh;
 }
 
 // A latitude–longitude sphere: two poles and `rings` rings of `segments` vertices, 2·rings·segments
@@ -131,25 +54,6 @@ Mesh uv_sphere(int rings, int segments) {
   Mesh mesh = make_mesh(points, triangles);
   orient_away_from(mesh, Vec3::Zero());
   return mesh;
-}
-
-// A torus: n×m quads, tube radius 0.3 about the unit circle in the xy plane (orientation as built).
-Mesh torus(int n, int m) {
-  std::vector<Vec3> points;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
-      points.emplace_back((1 + 0.3 * std::cos(v)) * std::cos(u),
-                          (1 + 0.3 * std::cos(v)) * std::sin(u), 0.3 * std::sin(v));
-    }
-  const auto id = [&](int i, int j) { return (i % n) * m + (j % m); };
-  std::vector<std::array<int, 3>> triangles;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  return make_mesh(points, triangles);
 }
 
 // ---- an independent triangle–triangle test: separating axes ----------------------------------

@@ -16,6 +16,7 @@
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
 #include "smplsynth/io/pickle.hpp"
+#include "support/pickle_bytes.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::io {
@@ -195,33 +196,9 @@ TEST(NumpyPickle, Py3ShapedirsIsStoredInFortranOrder) {
 // -- hand-assembled numpy pickles
 // -------------------------------------------------------------------
 
-std::string byte(int value) {
-  return std::string(1, static_cast<char>(value));
-}
-std::string le(std::uint64_t value, int width) {
-  std::string out;
-  for (int i = 0; i < width; ++i)
-    out.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
-  return out;
-}
-std::string binint1(int value) {
-  return "K" + byte(value);
-}
-std::string binint(std::int32_t value) {
-  return "J" + le(static_cast<std::uint32_t>(value), 4);
-}
-std::string short_binstring(std::string_view s) {
-  return "U" + byte(static_cast<int>(s.size())) + std::string(s);
-}
-std::string binstring(std::string_view s) {
-  return "T" + le(s.size(), 4) + std::string(s);
-}
-std::string global(std::string_view module, std::string_view name) {
-  return "c" + std::string(module) + "\n" + std::string(name) + "\n";
-}
-const std::string kProto2 = byte(0x80) + byte(2);
-const std::string kTuple1 = byte(0x85), kTuple2 = byte(0x86), kTuple3 = byte(0x87);
-const std::string kNewTrue = byte(0x88), kNewFalse = byte(0x89), kNewObj = byte(0x81);
+using namespace smplsynth::testing::pickle_bytes;
+
+const std::string kProto2 = proto(2);
 
 template <class T>
 std::string raw(std::initializer_list<T> values) {

@@ -16,6 +16,7 @@
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/numpy_pickle.hpp"
+#include "support/pickle_bytes.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::io {
@@ -27,57 +28,7 @@ constexpr std::string_view kWhere = "test.pkl";
 
 // -- assembling pickles ------------------------------------------------------------------------
 
-std::string byte(int value) {
-  return std::string(1, static_cast<char>(value));
-}
-std::string le(std::uint64_t value, int width) {
-  std::string out;
-  for (int i = 0; i < width; ++i)
-    out.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
-  return out;
-}
-std::string proto(int version) {
-  return byte(0x80) + byte(version);
-}
-std::string binint1(int value) {
-  return "K" + byte(value);
-}
-std::string binint2(int value) {
-  return "M" + le(static_cast<std::uint64_t>(value), 2);
-}
-std::string binint(std::int32_t value) {
-  return "J" + le(static_cast<std::uint32_t>(value), 4);
-}
-std::string short_binstring(std::string_view s) {
-  return "U" + byte(static_cast<int>(s.size())) + std::string(s);
-}
-std::string binstring(std::string_view s) {
-  return "T" + le(s.size(), 4) + std::string(s);
-}
-std::string binunicode(std::string_view s) {
-  return "X" + le(s.size(), 4) + std::string(s);
-}
-std::string short_binunicode(std::string_view s) {
-  return byte(0x8c) + byte(static_cast<int>(s.size())) + std::string(s);
-}
-std::string binput(int index) {
-  return "q" + byte(index);
-}
-std::string binget(int index) {
-  return "h" + byte(index);
-}
-std::string long_binput(std::uint32_t index) {
-  return "r" + le(index, 4);
-}
-std::string long_binget(std::uint32_t index) {
-  return "j" + le(index, 4);
-}
-std::string global(std::string_view module, std::string_view name) {
-  return "c" + std::string(module) + "\n" + std::string(name) + "\n";
-}
-const std::string kTuple1 = byte(0x85), kTuple2 = byte(0x86), kTuple3 = byte(0x87);
-const std::string kNewTrue = byte(0x88), kNewFalse = byte(0x89), kNewObj = byte(0x81);
-const std::string kStackGlobal = byte(0x93);
+using namespace smplsynth::testing::pickle_bytes;
 
 std::span<const std::byte> as_span(const std::string& bytes) {
   return std::as_bytes(std::span(bytes.data(), bytes.size()));
@@ -577,7 +528,7 @@ TEST(PickleGlobals, NoGlobalsAllowedByDefault) {
 TEST(PickleErrors, UnknownOpcodeNamesItsHex) {
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binint1(1) + byte(0xff) + "."); },
                                 {kWhere, "offset 4", "0xff"}));
-  EXPECT_TRUE(throws_error_with([] { load("N" + byte(0x01)); }, {kWhere, "offset 1", "0x01"}));
+  EXPECT_TRUE(throws_error_with([] { load(op('N', byte(0x01))); }, {kWhere, "offset 1", "0x01"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + byte(0x82) + byte(1) + "."); },
                                 {kWhere, "offset 2", "EXT"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(5) + "N."); }, {kWhere, "offset 0", "protocol 5"}));

@@ -8,80 +8,18 @@
 
 #include <cmath>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <utility>
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/render/camera.hpp"
 #include "support/test_data.hpp"
+#include "support/test_meshes.hpp"
 
 namespace smplsynth::render {
 namespace {
 
-using smplsynth::testing::throws_error_with;
-
-struct Mesh {
-  RowMatrixXf vertices;  // V×3
-  FaceMatrix faces;      // F×3, counter-clockwise = outward
-};
-
-// A unit icosphere: the icosahedron, each face split into 4 `levels` times, vertices pushed
-// onto the sphere. 20·4^levels faces.
-Mesh icosphere(int levels) {
-  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> points = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                         {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                         {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : points)
-    p.normalize();
-  std::vector<std::array<int, 3>> triangles = {
-      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<int, int>, int> midpoints;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto [it, added] = midpoints.try_emplace(key, int(points.size()));
-      if (added) points.push_back((points[a] + points[b]).normalized());
-      return it->second;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : triangles) {
-      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-      finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-    }
-    triangles = std::move(finer);
-  }
-  Mesh mesh;
-  mesh.vertices.resize(Eigen::Index(points.size()), 3);
-  for (std::size_t v = 0; v < points.size(); ++v)
-    mesh.vertices.row(Eigen::Index(v)) = points[v].cast<float>().transpose();
-  mesh.faces.resize(Eigen::Index(triangles.size()), 3);
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    for (int k = 0; k < 3; ++k)
-      mesh.faces(Eigen::Index(f), k) = triangles[f][k];
-  return mesh;
-}
-
-// An axis-aligned cube of side `side` centred at `centre`, 12 outward triangles.
-Mesh cube(double side, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  Mesh mesh;
-  mesh.vertices.resize(8, 3);
-  for (int v = 0; v < 8; ++v)
-    for (int axis = 0; axis < 3; ++axis)
-      mesh.vertices(v, axis) = float(centre[axis] + ((v >> axis) & 1 ? 0.5 : -0.5) * side);
-  // Corner v has x = bit 0, y = bit 1, z = bit 2.
-  mesh.faces.resize(12, 3);
-  mesh.faces << 0, 2, 3, 0, 3, 1,  // −z
-      4, 5, 7, 4, 7, 6,            // +z
-      0, 1, 5, 0, 5, 4,            // −y
-      2, 6, 7, 2, 7, 3,            // +y
-      0, 4, 6, 0, 6, 2,            // −x
-      1, 3, 7, 1, 7, 5;            // +x
-  return mesh;
-}
+using namespace smplsynth::testing;  // throws_error_with; Mesh and its builders
 
 // A front camera whose plane passes through (0, 0, distance).
 Camera front_camera(int width, int height, double pixels_per_metre, double distance) {
