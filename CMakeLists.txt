@@ -43,6 +43,7 @@ add_library(smplsynth STATIC
   src/core/sha256.cpp
   src/core/suggest.cpp
   src/core/threading.cpp
+  src/core/utf8.cpp
   src/io/file.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp

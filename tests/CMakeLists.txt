@@ -16,6 +16,7 @@ add_executable(smplsynth_tests
   unit/core/suggest_test.cpp
   unit/core/random_test.cpp
   unit/core/sha256_test.cpp
+  unit/core/utf8_test.cpp
   unit/io/npy_test.cpp
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp

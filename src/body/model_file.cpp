@@ -43,10 +43,7 @@ class ModelReader {
     a.j_regressor = sparse_matrix("J_regressor");
     a.weights = sparse_matrix("weights");
     a.faces = faces();
-    const auto J = static_cast<int>(a.parents.size());
-    for (int j = 0; j < J; ++j)
-      a.joint_names.push_back(J == kSmplJointCount ? smpl_joint_names()[j]
-                                                   : "joint_" + std::to_string(j));
+    a.joint_names = joint_names(static_cast<int>(a.parents.size()));
     if (a.posedirs.rows() == 0) a.posedirs.resize(a.v_template.size(), 0);
     return a;
   }
@@ -151,6 +148,22 @@ class ModelReader {
         parents[j] = static_cast<int>(parent);
     }
     return parents;
+  }
+
+  // Our npz files name the joints; official files do not, and get SMPL's names (or joint_<j>).
+  std::vector<std::string> joint_names(int J) const {
+    if (std::optional<Entry> entry = lookup_("joint_names")) {
+      if (!entry->dense) fail(where("joint_names"), "expected a text array");
+      std::vector<std::string> names = io::to_strings(*entry->dense, where("joint_names"));
+      if (static_cast<int>(names.size()) != J)
+        fail(where("joint_names"),
+             "expected " + std::to_string(J) + " names, got " + std::to_string(names.size()));
+      return names;
+    }
+    std::vector<std::string> names;
+    for (int j = 0; j < J; ++j)
+      names.push_back(J == kSmplJointCount ? smpl_joint_names()[j] : "joint_" + std::to_string(j));
+    return names;
   }
 
   FaceMatrix faces() const {
@@ -270,6 +283,7 @@ void save_model_npz(const Model& model, const std::filesystem::path& path,
   out["kintree_table"] = array_of(kintree, {2, J});
   const std::vector<std::uint32_t> faces(a.faces.data(), a.faces.data() + a.faces.size());
   out["f"] = array_of(faces, {a.faces.rows(), 3});
+  out["joint_names"] = io::make_text_array(a.joint_names);
   io::write_npz(path, out, compression);
 }
 

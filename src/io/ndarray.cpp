@@ -1,5 +1,6 @@
 #include "smplsynth/io/ndarray.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -8,6 +9,7 @@
 #include <utility>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/utf8.hpp"
 
 namespace smplsynth::io {
 
@@ -32,6 +34,8 @@ std::string_view to_string(DType dtype) {
       return "float32";
     case DType::kFloat64:
       return "float64";
+    case DType::kUnicode:
+      return "str";
   }
   return "?";
 }
@@ -44,6 +48,7 @@ std::size_t item_size(DType dtype) {
     case DType::kInt32:
     case DType::kUInt32:
     case DType::kFloat32:
+    case DType::kUnicode:
       return 4;
     case DType::kInt64:
     case DType::kUInt64:
@@ -75,7 +80,8 @@ std::optional<DType> dtype_from_code(char kind, std::size_t size) {
   }
 }
 
-std::string numpy_descr(DType dtype) {
+std::string numpy_descr(DType dtype, std::size_t text_width) {
+  if (dtype == DType::kUnicode) return "<U" + std::to_string(text_width);
   const std::size_t size = item_size(dtype);
   const char order = size == 1 ? '|' : '<';
   char kind = 'f';
@@ -85,8 +91,10 @@ std::string numpy_descr(DType dtype) {
   return std::string{order, kind} + std::to_string(size);
 }
 
-std::optional<std::uint64_t> byte_count(DType dtype, std::span<const std::int64_t> shape) {
-  std::uint64_t elements = 1;
+std::optional<std::uint64_t> byte_count(DType dtype, std::span<const std::int64_t> shape,
+                                        std::size_t text_width) {
+  std::uint64_t elements = dtype == DType::kUnicode ? text_width : 1;
+  if (elements == 0) return 0;
   bool empty = false;
   for (const std::int64_t extent : shape) {
     if (extent < 0) return std::nullopt;
@@ -119,6 +127,10 @@ std::int64_t NdArray::element_count() const {
 
 std::string NdArray::shape_string() const {
   return io::shape_string(shape);
+}
+
+std::size_t NdArray::element_size() const {
+  return item_size(dtype) * (dtype == DType::kUnicode ? text_width : 1);
 }
 
 namespace {
@@ -179,7 +191,8 @@ void convert_all(const NdArray& array, std::vector<T>& out, std::string_view whe
 template <class T>
 std::vector<T> to_c_order(const NdArray& array, std::string_view where) {
   const std::int64_t count = array.element_count();
-  SMPLSYNTH_CHECK(array.data.size() == static_cast<std::size_t>(count) * item_size(array.dtype));
+  if (array.dtype == DType::kUnicode) fail(where, "expected numbers, got a text array");
+  SMPLSYNTH_CHECK(array.data.size() == static_cast<std::size_t>(count) * array.element_size());
   std::vector<T> out(static_cast<std::size_t>(count));
   switch (array.dtype) {
     case DType::kBool:
@@ -204,6 +217,8 @@ std::vector<T> to_c_order(const NdArray& array, std::string_view where) {
     case DType::kFloat64:
       convert_all<T, double>(array, out, where);
       break;
+    case DType::kUnicode:  // refused above
+      break;
   }
   return out;
 }
@@ -212,6 +227,42 @@ template std::vector<float> to_c_order<float>(const NdArray&, std::string_view);
 template std::vector<double> to_c_order<double>(const NdArray&, std::string_view);
 template std::vector<std::int64_t> to_c_order<std::int64_t>(const NdArray&, std::string_view);
 template std::vector<std::int32_t> to_c_order<std::int32_t>(const NdArray&, std::string_view);
+
+std::vector<std::string> to_strings(const NdArray& array, std::string_view where) {
+  if (array.dtype != DType::kUnicode || array.shape.size() != 1)
+    fail(where, "expected a 1-d text array, got " + std::string(to_string(array.dtype)) + " " +
+                    array.shape_string());
+  std::vector<std::string> out(static_cast<std::size_t>(array.shape[0]));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t k = 0; k < array.text_width; ++k) {
+      std::uint32_t code = 0;
+      std::memcpy(&code, array.data.data() + (i * array.text_width + k) * 4, 4);
+      if (code == 0) break;
+      if (code > 0x10FFFF || (code >= 0xD800 && code < 0xE000))
+        fail(where, "text element " + std::to_string(i) + " holds an invalid code point");
+      append_utf8(out[i], code);
+    }
+  }
+  return out;
+}
+
+NdArray make_text_array(std::span<const std::string> values) {
+  std::vector<std::vector<std::uint32_t>> points;
+  std::size_t width = 1;
+  for (const std::string& value : values) {
+    auto decoded = decode_utf8(value);
+    SMPLSYNTH_CHECK(decoded.has_value());  // names made by the program are UTF-8
+    points.push_back(std::move(*decoded));
+    width = std::max(width, points.back().size());
+  }
+  NdArray array{.dtype = DType::kUnicode,
+                .shape = {static_cast<std::int64_t>(values.size())},
+                .text_width = width};
+  array.data.resize(values.size() * width * 4);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    std::memcpy(array.data.data() + i * width * 4, points[i].data(), points[i].size() * 4);
+  return array;
+}
 
 namespace {
 template <class T>

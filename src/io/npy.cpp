@@ -5,6 +5,8 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "smplsynth/core/error.hpp"
 
@@ -117,11 +119,12 @@ class HeaderParser {
   std::size_t pos_ = 0;
 };
 
-DType parse_descr(const std::string& descr, std::string_view where) {
-  const auto refuse = [&](const std::string& why) -> DType {
+// The dtype, and for text ('<U<n>') its width in code points.
+std::pair<DType, std::size_t> parse_descr(const std::string& descr, std::string_view where) {
+  const auto refuse = [&](const std::string& why) -> std::pair<DType, std::size_t> {
     fail(where, "unsupported dtype '" + descr + "' (" + why +
                     "); expected little-endian bool, uint8, int32, int64, uint32, uint64, "
-                    "float32 or float64");
+                    "float32, float64 or str ('<U')");
   };
   if (descr.size() >= 2 && descr[1] == 'O') refuse("object arrays need pickle");
   if (descr.size() < 3) refuse("not a simple numeric type");
@@ -135,10 +138,14 @@ DType parse_descr(const std::string& descr, std::string_view where) {
       refuse("not a simple numeric type");
     size = size * 10 + static_cast<std::size_t>(descr[i] - '0');
   }
+  if (kind == 'U') {
+    if (order == '|') refuse("no byte order given for text");
+    return {DType::kUnicode, size};
+  }
   const std::optional<DType> dtype = dtype_from_code(kind, size);
   if (!dtype) refuse("unsupported kind or size");
   if (order == '|' && size != 1) refuse("no byte order given for a multi-byte type");
-  return *dtype;
+  return {*dtype, 0};
 }
 
 std::uint32_t read_le(std::span<const std::byte> bytes, std::size_t offset, std::size_t width) {
@@ -173,13 +180,14 @@ NdArray parse_npy(std::span<const std::byte> bytes, std::string_view where) {
   std::string descr;
   NdArray array;
   HeaderParser(header, where).parse(descr, array.fortran_order, array.shape);
-  array.dtype = parse_descr(descr, where);
+  std::tie(array.dtype, array.text_width) = parse_descr(descr, where);
   if (array.shape.size() > kMaxNpyDimensions)
     fail(where, "expected at most " + std::to_string(kMaxNpyDimensions) + " dimensions, got " +
                     array.shape_string());
 
   // 4. The body: exactly element count × item size bytes.
-  const std::optional<std::uint64_t> expected = byte_count(array.dtype, array.shape);
+  const std::optional<std::uint64_t> expected =
+      byte_count(array.dtype, array.shape, array.text_width);
   if (!expected) fail(where, "array too large: shape " + array.shape_string());
   const std::size_t body = bytes.size() - header_start - header_length;
   if (body != *expected)
@@ -192,7 +200,7 @@ NdArray parse_npy(std::span<const std::byte> bytes, std::string_view where) {
 }
 
 std::vector<std::byte> serialize_npy(const NdArray& array) {
-  std::string header = "{'descr': '" + numpy_descr(array.dtype) +
+  std::string header = "{'descr': '" + numpy_descr(array.dtype, array.text_width) +
                        "', 'fortran_order': " + (array.fortran_order ? "True" : "False") +
                        ", 'shape': " + array.shape_string() + ", }";
   // numpy pads with spaces so that the data starts on a 64-byte boundary, ending in '\n'.

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/utf8.hpp"
 
 namespace smplsynth::io {
 
@@ -286,35 +287,14 @@ class Unpickler {
     }
     return out;
   }
-  static void append_utf8(std::string& out, std::uint32_t code) {
-    if (code < 0x80) {
-      out.push_back(static_cast<char>(code));
-    } else if (code < 0x800) {
-      out.push_back(static_cast<char>(0xC0 | (code >> 6)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    } else if (code < 0x10000) {
-      out.push_back(static_cast<char>(0xE0 | (code >> 12)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 6) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    } else {
-      out.push_back(static_cast<char>(0xF0 | (code >> 18)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 12) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 6) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    }
-  }
   // UTF-8 text whose code points are all < 256, as the bytes they stand for (latin-1).
   std::string latin1_bytes(std::string_view utf8) {
+    const auto codes = decode_utf8(utf8);
+    if (!codes) error("_codecs.encode: text is not UTF-8");
     std::string out;
-    for (std::size_t i = 0; i < utf8.size(); ++i) {
-      const auto c = static_cast<unsigned char>(utf8[i]);
-      if (c < 0x80) {
-        out.push_back(static_cast<char>(c));
-      } else if ((c & 0xE0) == 0xC0 && i + 1 < utf8.size() && c <= 0xC3) {
-        out.push_back(static_cast<char>(((c & 0x1F) << 6) | (utf8[++i] & 0x3F)));
-      } else {
-        error("_codecs.encode: text is not latin-1");
-      }
+    for (const std::uint32_t code : *codes) {
+      if (code > 0xFF) error("_codecs.encode: text is not latin-1");
+      out.push_back(static_cast<char>(code));
     }
     return out;
   }
@@ -647,7 +627,9 @@ class Unpickler {
         push(call(callable, arguments, "REDUCE"));
         break;
       }
-      case 0x81: push(new_object("NEWOBJ")); break;
+      case 0x81:
+        push(new_object("NEWOBJ"));
+        break;
       case 0x92:  // NEWOBJ_EX
         pop();
         push(new_object("NEWOBJ_EX"));

@@ -15,29 +15,52 @@ inline std::string op(int opcode, std::string_view argument = {}) {
   out.append(argument);
   return out;
 }
-inline std::string byte(int value) { return op(value); }
+inline std::string byte(int value) {
+  return op(value);
+}
 // `value` as `width` little-endian bytes.
 inline std::string le(std::uint64_t value, int width) {
   std::string out;
-  for (int i = 0; i < width; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
+  for (int i = 0; i < width; ++i)
+    out.push_back(static_cast<char>((value >> (8 * i)) & 0xFF));
   return out;
 }
-inline std::string proto(int version) { return op(0x80, byte(version)); }
-inline std::string binint1(int value) { return op('K', byte(value)); }
-inline std::string binint2(int value) { return op('M', le(static_cast<std::uint64_t>(value), 2)); }
-inline std::string binint(std::int32_t value) { return op('J', le(static_cast<std::uint32_t>(value), 4)); }
+inline std::string proto(int version) {
+  return op(0x80, byte(version));
+}
+inline std::string binint1(int value) {
+  return op('K', byte(value));
+}
+inline std::string binint2(int value) {
+  return op('M', le(static_cast<std::uint64_t>(value), 2));
+}
+inline std::string binint(std::int32_t value) {
+  return op('J', le(static_cast<std::uint32_t>(value), 4));
+}
 inline std::string short_binstring(std::string_view s) {
   return op('U', byte(static_cast<int>(s.size()))).append(s);
 }
-inline std::string binstring(std::string_view s) { return op('T', le(s.size(), 4)).append(s); }
-inline std::string binunicode(std::string_view s) { return op('X', le(s.size(), 4)).append(s); }
+inline std::string binstring(std::string_view s) {
+  return op('T', le(s.size(), 4)).append(s);
+}
+inline std::string binunicode(std::string_view s) {
+  return op('X', le(s.size(), 4)).append(s);
+}
 inline std::string short_binunicode(std::string_view s) {
   return op(0x8c, byte(static_cast<int>(s.size()))).append(s);
 }
-inline std::string binput(int index) { return op('q', byte(index)); }
-inline std::string binget(int index) { return op('h', byte(index)); }
-inline std::string long_binput(std::uint32_t index) { return op('r', le(index, 4)); }
-inline std::string long_binget(std::uint32_t index) { return op('j', le(index, 4)); }
+inline std::string binput(int index) {
+  return op('q', byte(index));
+}
+inline std::string binget(int index) {
+  return op('h', byte(index));
+}
+inline std::string long_binput(std::uint32_t index) {
+  return op('r', le(index, 4));
+}
+inline std::string long_binget(std::uint32_t index) {
+  return op('j', le(index, 4));
+}
 inline std::string global(std::string_view module, std::string_view name) {
   return op('c', module).append("\n").append(name).append("\n");
 }

@@ -21,7 +21,8 @@ ModelFileFormat detect_model_format(const std::filesystem::path& path);
 //    objects pickled by Python 3 at protocol 2.
 // Keys (DESIGN.md §4): v_template (V,3), shapedirs (V,3,K) with any K, posedirs (V,3,9(J−1)) or
 // absent, J_regressor (J,V) dense or scipy-sparse, weights (V,J), kintree_table (2,J) whose root
-// parent is −1 or 4294967295, f (F,3) of any integer type. Other keys are ignored. All values are
+// parent is −1 or 4294967295, f (F,3) of any integer type, and optionally joint_names (J,) text
+// (SMPL's names otherwise). Other keys are ignored. All values are
 // converted to float32 / int32. Errors name the file and key.
 Model load_model(const std::filesystem::path& path);
 
@@ -29,7 +30,7 @@ Model load_model(const std::filesystem::path& path);
 //   v_template float32 (V,3); shapedirs float32 (V,3,K); posedirs float32 (V,3,P) (omitted when
 //   the model has none); J_regressor float32 (J,V) dense; weights float32 (V,J) dense;
 //   kintree_table uint32 (2,J) with the root's parent 4294967295, as in the official files;
-//   f uint32 (F,3).
+//   f uint32 (F,3); joint_names '<U' (J,) text.
 // The bytes depend only on the model, so converting the .pkl and the .npz of one model gives the
 // same file.
 void save_model_npz(const Model& model, const std::filesystem::path& path,

@@ -180,7 +180,8 @@ TEST(Forward, RotatingTheRootRotatesEverything) {
   const Eigen::Vector3d omega(0.4, -1.1, 0.7);
   p.pose.leftCols(3) = omega.cast<float>().transpose();
   const BodyBatch turned = forward_batch(model, p.betas, p.pose, RowMatrixXf::Zero(1, 3));
-  const Eigen::Matrix3f r = Eigen::AngleAxisd(omega.norm(), omega.normalized()).matrix().cast<float>();
+  const Eigen::Matrix3f r =
+      Eigen::AngleAxisd(omega.norm(), omega.normalized()).matrix().cast<float>();
   const Eigen::Vector3f pelvis = upright.joints.row(0).head<3>().transpose();
   EXPECT_LT((turned.joints.row(0).head<3>().transpose() - pelvis).norm(), 1e-6);
   for (int v = 0; v < 42; ++v) {

@@ -67,6 +67,26 @@ TEST(ModelFile, ConvertGivesTheSameBytesFromPickleAndNpz) {
   EXPECT_EQ(io::to_c_order<std::int64_t>(canonical.at("kintree_table"), "")[0], 4294967295);
   expect_same_arrays(load_model(dir / "a.npz").arrays(),
                      load_model(data_path("tiny_model.npz")).arrays());
+  EXPECT_EQ(io::to_strings(canonical.at("joint_names"), "")[18], "left_elbow");
+}
+
+TEST(ModelFile, JointNamesTravelWithTheModel) {
+  ScratchDir dir;
+  ModelArrays a = load_model(data_path("tiny_model.npz")).arrays();
+  a.joint_names[0] = "root";
+  save_model_npz(Model(a, "renamed"), dir / "named.npz");
+  EXPECT_EQ(load_model(dir / "named.npz").arrays().joint_names, a.joint_names);
+
+  io::NpzArrays arrays = io::read_npz(dir / "named.npz");
+  const std::vector<std::string> short_list = {"a", "b"};
+  arrays["joint_names"] = io::make_text_array(short_list);
+  io::write_npz(dir / "bad.npz", arrays);
+  EXPECT_TRUE(throws_error_with([&] { load_model(dir / "bad.npz"); },
+                                {"bad.npz: joint_names", "expected 24 names, got 2"}));
+  arrays["joint_names"] = arrays.at("v_template");
+  io::write_npz(dir / "bad.npz", arrays);
+  EXPECT_TRUE(
+      throws_error_with([&] { load_model(dir / "bad.npz"); }, {"bad.npz: joint_names", "text"}));
 }
 
 // The fixture's arrays, for writing variants of it.

@@ -167,6 +167,32 @@ TEST(NpyParse, EmptyArrays) {
   EXPECT_TRUE(to_c_order<double>(empty2, kWhere).empty());
 }
 
+TEST(NpyParse, TextArraysAreFixedWidthUtf32) {
+  // np.array(["pelvis", "hé"]) is '<U6': six UTF-32LE code points per element, NUL-padded.
+  std::string data;
+  const auto put = [&](std::u32string_view text) {
+    for (std::size_t k = 0; k < 6; ++k) {
+      const char32_t code = k < text.size() ? text[k] : 0;
+      for (int b = 0; b < 4; ++b)
+        data.push_back(static_cast<char>((code >> (8 * b)) & 0xFF));
+    }
+  };
+  put(U"pelvis");
+  put(U"h\u00e9");
+  const NdArray array = parse(npy(1, dict("<U6", false, "(2,)"), data));
+  EXPECT_EQ(array.dtype, DType::kUnicode);
+  EXPECT_EQ(array.text_width, 6u);
+  EXPECT_EQ(to_strings(array, kWhere), (std::vector<std::string>{"pelvis", "h\xc3\xa9"}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<float>(array, kWhere); }, {kWhere, "text"}));
+  // make_text_array → serialize → parse gives the same strings and the same bytes as numpy's.
+  const std::vector<std::string> names = {"pelvis", "h\xc3\xa9"};
+  const NdArray made = make_text_array(names);
+  EXPECT_EQ(made.data, array.data);
+  const NdArray back = parse(std::string(reinterpret_cast<const char*>(serialize_npy(made).data()),
+                                         serialize_npy(made).size()));
+  EXPECT_EQ(to_strings(back, kWhere), names);
+}
+
 TEST(NpyParse, FortranOrderGivesCOrderValues) {
   // np.asfortranarray(np.arange(6, dtype='<f4').reshape(2, 3)): storage 0 3 1 4 2 5.
   const NdArray matrix =
@@ -357,7 +383,8 @@ TEST(NpyErrors, UnsupportedDtypes) {
   EXPECT_TRUE(refused("<f2", std::string(2, '\0'), {}));
   EXPECT_TRUE(refused("<c16", std::string(16, '\0'), {}));
   EXPECT_TRUE(refused("<i2", std::string(2, '\0'), {}));
-  EXPECT_TRUE(refused("<U4", std::string(16, '\0'), {}));
+  EXPECT_TRUE(refused(">U4", std::string(16, '\0'), {"big-endian"}));
+  EXPECT_TRUE(refused("|U4", std::string(16, '\0'), {}));
   EXPECT_TRUE(refused("|V8", std::string(8, '\0'), {}));
   EXPECT_TRUE(refused("|i4", std::string(4, '\0'), {}));  // a multi-byte type needs an order
   EXPECT_TRUE(refused("f8", std::string(8, '\0'), {}));
