@@ -35,6 +35,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
+find_package(tomlplusplus 3.3 REQUIRED)
 
 # --- the library ------------------------------------------------------------------------------
 add_library(smplsynth STATIC
@@ -65,6 +66,12 @@ add_library(smplsynth STATIC
   src/body/synth/isosurface.cpp
   src/body/synth/remesh.cpp
   src/body/synth/rig.cpp
+  src/ranges/anatomy.cpp
+  src/ranges/clamp.cpp
+  src/ranges/diff.cpp
+  src/ranges/plausibility.cpp
+  src/ranges/sampler.cpp
+  src/ranges/table_file.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
@@ -73,8 +80,10 @@ add_library(smplsynth STATIC
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
+set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG)
+target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC
@@ -84,6 +93,10 @@ add_library(smplsynth_cli STATIC
   src/cli/model_convert.cpp
   src/cli/model_info.cpp
   src/cli/model_synth.cpp
+  src/cli/ranges_clamp.cpp
+  src/cli/ranges_diff.cpp
+  src/cli/ranges_sample.cpp
+  src/cli/ranges_validate.cpp
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
@@ -112,6 +125,7 @@ endif()
 
 install(TARGETS smplsynth-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${SMPLSYNTH_DEFAULT_BODY} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
+install(DIRECTORY ranges/ DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth/ranges)
 
 # --- tests ------------------------------------------------------------------------------------
 if(SMPLSYNTH_TESTS)

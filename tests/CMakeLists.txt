@@ -28,11 +28,19 @@ add_executable(smplsynth_tests
   unit/body/forward_test.cpp
   unit/body/mesh_topology_test.cpp
   unit/body/self_intersection_test.cpp
+  unit/ranges/anatomy_test.cpp
+  unit/ranges/clamp_test.cpp
+  unit/ranges/diff_test.cpp
+  unit/ranges/plausibility_test.cpp
+  unit/ranges/sampler_test.cpp
+  unit/ranges/table_file_test.cpp
   unit/render/camera_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
   unit/render/shade_test.cpp
   cli/cli_test.cpp
+  cli/ranges_cli_test.cpp
+  cli/ranges_sample_clamp_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 add_dependencies(smplsynth_tests default_body)  # default_body_test reads the built model

@@ -16,7 +16,7 @@ JOBS=$(nproc)
 
 # What each command needs from Debian.
 BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
-  libgtest-dev libopenmesh-dev libpng-dev)
+  libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
 
@@ -54,8 +54,11 @@ run_demo() {
   mkdir -p "$out"
   log "smplsynth model info   (no file: the built-in default body, made by the build)"
   "$bin" model info
-  log "smplsynth forward: 6 bodies (tests/data/tiny_forward_ref.npz) on the default body"
-  "$bin" forward --params tests/data/tiny_forward_ref.npz --out "$out/forward.npz"
+  log "smplsynth ranges validate ranges/npt-code.toml --samples 200   (on the default body)"
+  "$bin" ranges validate ranges/npt-code.toml --samples 200 | tail -12
+  log "smplsynth ranges sample (NPT released table) | smplsynth forward (default body)"
+  "$bin" ranges sample --ranges ranges/npt-code.toml --count 400 --seed 1 --out "$out/poses.npz"
+  "$bin" forward --params "$out/poses.npz" --out "$out/bodies.npz"
   log "the official .pkl layout, read in C++: smplsynth model info tests/data/tiny_model_py2.pkl"
   "$bin" model info tests/data/tiny_model_py2.pkl | head -9
   log "smplsynth bench lbs (random model of SMPL size, batch 64)"

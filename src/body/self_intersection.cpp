@@ -314,9 +314,9 @@ bool triangles_intersect(const Vec3& p1, const Vec3& q1, const Vec3& r1, const V
   return coplanar_triangles_intersect(t1, t2, n1);
 }
 
-SelfIntersectionReport find_self_intersections(const Eigen::Ref<const RowMatrixXf>& vertices,
-                                               const FaceMatrix& faces,
-                                               std::span<const int> face_part) {
+SelfIntersectionReport find_self_intersections(
+    const Eigen::Ref<const RowMatrixXf>& vertices, const FaceMatrix& faces,
+    std::span<const int> face_part, const std::function<bool(int, int)>& parts_may_touch) {
   // 1. Input.
   check_mesh_arrays(vertices, faces, "find_self_intersections");
   if (!face_part.empty() && static_cast<Eigen::Index>(face_part.size()) != faces.rows())
@@ -351,6 +351,10 @@ SelfIntersectionReport find_self_intersections(const Eigen::Ref<const RowMatrixX
             const int a = grid.entries[i], b = grid.entries[j];  // a < b
             if (!face_part.empty() && face_part[a] == face_part[b]) continue;
             if (!boxes_overlap(boxes[a], boxes[b])) continue;
+            if (parts_may_touch && !face_part.empty() &&
+                parts_may_touch(std::min(face_part[a], face_part[b]),
+                                std::max(face_part[a], face_part[b])))
+              continue;
             // Test each pair only in the cell holding its boxes' overlap's lowest corner.
             const auto &la = grid.lo_cell[a], &lb = grid.lo_cell[b];
             if (std::max(la[0], lb[0]) != x || std::max(la[1], lb[1]) != y ||

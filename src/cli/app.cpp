@@ -47,6 +47,13 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   CLI::App* bench = app.add_subcommand("bench", "Measure throughput");
   bench->require_subcommand(1);
   setup_bench_lbs(*bench, output);
+  CLI::App* ranges =
+      app.add_subcommand("ranges", "Pose-range tables: validate, compare, sample, clamp");
+  ranges->require_subcommand(1);
+  setup_ranges_validate(*ranges, output);
+  setup_ranges_diff(*ranges, output);
+  setup_ranges_sample(*ranges, output);
+  setup_ranges_clamp(*ranges, output);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {

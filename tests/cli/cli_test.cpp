@@ -3,7 +3,7 @@
 
 #include <sstream>
 
-#include "cli/app.hpp"
+#include "cli/run_smplsynth.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
@@ -14,18 +14,6 @@ namespace {
 
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
-
-struct Result {
-  int status;
-  std::string out;
-  std::string err;
-};
-
-Result smplsynth(std::vector<std::string> args) {
-  std::ostringstream out, err;
-  const int status = run(args, out, err);
-  return {status, out.str(), err.str()};
-}
 
 TEST(Cli, ModelInfoDescribesTheFile) {
   const std::string file = data_path("tiny_model_py2.pkl").string();
@@ -87,7 +75,8 @@ TEST(Cli, TheDefaultBodyIsUsedWhenNoModelIsGiven) {
                                   "--out", (dir / "o.npz").string(), "--quiet"});
   ASSERT_EQ(posed.status, 0) << posed.err;
   EXPECT_TRUE(posed.out.empty());
-  EXPECT_EQ(io::read_npz(dir / "o.npz").at("vertices").shape, (std::vector<std::int64_t>{6, 6890, 3}));
+  EXPECT_EQ(io::read_npz(dir / "o.npz").at("vertices").shape,
+            (std::vector<std::int64_t>{6, 6890, 3}));
 }
 
 TEST(Cli, ForwardRejectsBadParameters) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -26,6 +27,9 @@ struct SelfIntersectionReport {
 //   faces      F×3 vertex indices in [0, V)
 //   face_part  F part labels (e.g. the body part of each face), or empty for none; when given,
 //              pairs of faces with the same label are skipped
+//   parts_may_touch  optional, with face_part only: called with two different labels (a, b),
+//              a < b; pairs of faces whose labels it accepts are skipped too (e.g. a parent and
+//              child body part, which overlap at the joint). Empty: only equal labels are skipped
 // Never counted: faces that share a vertex index (neighbours in the mesh always touch), and faces
 // with zero area (no plane; exactly zero cross product of two edges). Faces that share a vertex
 // *position* under different indices (a split seam) do count.
@@ -35,9 +39,9 @@ struct SelfIntersectionReport {
 // lowest corner lies in this cell (so each pair is tested once), not skipped above, goes to
 // triangles_intersect().
 // Throws Error for bad arrays (check_mesh_arrays) or a face_part of a size other than 0 or F.
-SelfIntersectionReport find_self_intersections(const Eigen::Ref<const RowMatrixXf>& vertices,
-                                               const FaceMatrix& faces,
-                                               std::span<const int> face_part = {});
+SelfIntersectionReport find_self_intersections(
+    const Eigen::Ref<const RowMatrixXf>& vertices, const FaceMatrix& faces,
+    std::span<const int> face_part = {}, const std::function<bool(int, int)>& parts_may_touch = {});
 
 // Whether the closed triangles (p1, q1, r1) and (p2, q2, r2) share a point (touching counts).
 // Guigue & Devillers, "Fast and Robust Triangle-Triangle Overlap Test Using Orientation

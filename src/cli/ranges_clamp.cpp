@@ -1,0 +1,73 @@
+// smplsynth ranges clamp --ranges R --in P.npz --out Q.npz — project given poses into a table.
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <numbers>
+#include <ostream>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/io/npz.hpp"
+#include "smplsynth/ranges/clamp.hpp"
+#include "smplsynth/ranges/table_file.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct RangesClampOptions {
+  std::string ranges;
+  std::string in;
+  std::string out;
+  bool quiet = false;
+};
+
+void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
+  const ranges::RangeTable table = ranges::load_table(options.ranges);
+  io::NpzArrays arrays = io::read_npz(options.in);
+  const std::string where = options.in + ": pose";
+  if (!arrays.contains("pose")) fail(options.in, "missing key 'pose'");
+  const io::NdArray& array = arrays.at("pose");
+  if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
+    fail(where, "expected float32 or float64, got " + std::string(io::to_string(array.dtype)));
+  if (array.shape.size() != 2 || array.shape[1] != 72)
+    fail(where, "expected (N,72), got " + array.shape_string());
+  const std::int64_t N = array.shape[0];
+  std::vector<float> pose = io::to_c_order<float>(array, where);
+  for (std::size_t i = 0; i < pose.size(); ++i)
+    if (!std::isfinite(pose[i]))
+      fail(where, "pose " + std::to_string(i / 72) + ", component " + std::to_string(i % 72) +
+                      ": expected a finite value");
+
+  ranges::ClampStats stats;
+  for (std::int64_t k = 0; k < N; ++k)
+    ranges::clamp_pose(table, std::span<float, 72>(pose.data() + k * 72, 72), stats);
+  arrays["pose"] = io::make_ndarray<float>(pose, {N, 72});  // other keys pass through
+  io::write_npz(options.out, arrays);
+  if (!options.quiet) {
+    constexpr double kDegrees = 180.0 / std::numbers::pi;
+    output.out << std::fixed << std::setprecision(3) << "clamped " << stats.poses << " poses into '"
+               << table.name << "': " << stats.poses_changed << " changed, "
+               << stats.components_changed << " components moved; max change "
+               << stats.max_change * kDegrees << " deg, mean " << stats.mean_change * kDegrees
+               << " deg; wrote " << options.out << "\n";
+  }
+}
+
+}  // namespace
+
+void setup_ranges_clamp(CLI::App& ranges, Output& output) {
+  auto options = std::make_shared<RangesClampOptions>();
+  CLI::App* command = ranges.add_subcommand(
+      "clamp", "Clamp the poses of an npz (pose (N,72) axis-angle radians) into a table");
+  command->add_option("--ranges", options->ranges, "pose-range table (TOML)")->required();
+  command->add_option("--in", options->in, "input npz with pose (N,72) float32 or float64")
+      ->required();
+  command
+      ->add_option("--out", options->out, "output npz: the input's arrays, pose clamped (float32)")
+      ->required();
+  command->add_flag("--quiet", options->quiet, "print nothing on success");
+  command->callback([options, &output] { run_ranges_clamp(*options, output); });
+}
+
+}  // namespace smplsynth::cli

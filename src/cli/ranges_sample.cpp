@@ -1,0 +1,73 @@
+// smplsynth ranges sample --ranges R --count N --seed S --out P.npz [--stream K] — draw betas and
+// poses from a pose-range table, in the `forward --params` format.
+#include <memory>
+#include <ostream>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/threading.hpp"
+#include "smplsynth/io/npz.hpp"
+#include "smplsynth/ranges/sampler.hpp"
+#include "smplsynth/ranges/table_file.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct RangesSampleOptions {
+  std::string ranges;
+  std::int64_t count = 0;
+  std::uint64_t seed = 0;
+  std::uint64_t stream = 0;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+};
+
+void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
+  if (options.count < 1)
+    fail("--count", "expected at least 1, got " + std::to_string(options.count));
+  set_thread_count(options.threads);
+  const ranges::Sampler sampler(ranges::load_table(options.ranges));
+  const std::int64_t N = options.count, B = sampler.table().betas.count;
+  std::vector<float> betas(static_cast<std::size_t>(N * B)), pose(static_cast<std::size_t>(N * 72));
+  // Draw k depends only on (seed, stream, k): the loop's schedule does not change the output.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < N; ++k) {
+    sampler.betas(options.seed, options.stream, static_cast<std::uint64_t>(k),
+                  std::span<float>(betas.data() + k * B, static_cast<std::size_t>(B)));
+    sampler.pose(options.seed, options.stream, static_cast<std::uint64_t>(k),
+                 std::span<float, 72>(pose.data() + k * 72, 72));
+  }
+  io::NpzArrays result;
+  result["betas"] = io::make_ndarray<float>(betas, {N, B});
+  result["pose"] = io::make_ndarray<float>(pose, {N, 72});
+  io::write_npz(options.out, result);
+  if (!options.quiet)
+    output.out << "sampled " << N << " poses and shapes from '" << sampler.table().name
+               << "' (seed " << options.seed << ", stream " << options.stream << "); wrote "
+               << options.out << "\n";
+}
+
+}  // namespace
+
+void setup_ranges_sample(CLI::App& ranges, Output& output) {
+  auto options = std::make_shared<RangesSampleOptions>();
+  CLI::App* command = ranges.add_subcommand(
+      "sample", "Draw betas (N,B) and pose (N,72) from a pose-range table into an npz");
+  command->add_option("--ranges", options->ranges, "pose-range table (TOML)")->required();
+  command->add_option("--count", options->count, "N: how many (betas, pose) pairs")->required();
+  command->add_option("--seed", options->seed, "seed of the counter-based streams")->required();
+  command->add_option("--stream", options->stream, "K: independent stream of the same seed")
+      ->capture_default_str();
+  command
+      ->add_option("--out", options->out,
+                   "output npz: betas (N,B) float32, pose (N,72) float32 axis-angle radians")
+      ->required();
+  command->add_option("--threads", options->threads, "threads (0 = all cores)")
+      ->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "print nothing on success");
+  command->callback([options, &output] { run_ranges_sample(*options, output); });
+}
+
+}  // namespace smplsynth::cli

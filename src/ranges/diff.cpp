@@ -1,0 +1,146 @@
+#include "smplsynth/ranges/diff.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+namespace smplsynth::ranges {
+namespace {
+
+constexpr double kTolerance = 1e-9;  // radians
+constexpr std::string_view kAxes[3] = {"x", "y", "z"};
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << std::setprecision(6) << (v == 0.0 ? 0.0 : v);  // no "-0"
+  return out.str();
+}
+
+bool same(double a, double b) {
+  return std::abs(a - b) <= kTolerance;
+}
+bool same(Bound a, Bound b) {
+  return same(a.lo, b.lo) && same(a.hi, b.hi);
+}
+
+std::string component_name(Component c) {
+  return body::smpl_joint_names()[c.joint] + "." + std::string(kAxes[c.axis]);
+}
+
+std::vector<Component> sorted_members(const Tie& tie) {
+  std::vector<Component> members = tie.members;
+  std::sort(members.begin(), members.end(), [](Component x, Component y) {
+    return std::pair(x.joint, x.axis) < std::pair(y.joint, y.axis);
+  });
+  return members;
+}
+
+bool has_tie(const std::vector<Tie>& ties, const Tie& tie) {
+  const std::vector<Component> members = sorted_members(tie);
+  return std::any_of(ties.begin(), ties.end(),
+                     [&](const Tie& other) { return sorted_members(other) == members; });
+}
+
+std::string interval(double lo, double hi, char close) {
+  std::string text = "[";  // appended piecewise: GCC 12 warns falsely on "[" + ... (-Wrestrict)
+  text.append(number(lo)).append(", ").append(number(hi)).push_back(close);
+  return text;
+}
+
+void compare_betas(const BetaDistribution& a, const BetaDistribution& b,
+                   std::vector<FieldChange>& fields) {
+  using Kind = BetaDistribution::Kind;
+  const auto kind = [](Kind k) { return std::string(k == Kind::kUniform ? "uniform" : "normal"); };
+  if (a.count != b.count)
+    fields.push_back({"betas.count", std::to_string(a.count), std::to_string(b.count)});
+  if (a.kind != b.kind) fields.push_back({"betas.distribution", kind(a.kind), kind(b.kind)});
+  if (a.kind == Kind::kUniform && b.kind == Kind::kUniform &&
+      !(same(a.lo, b.lo) && same(a.hi, b.hi)))
+    fields.push_back({"betas.range", interval(a.lo, a.hi, ')'), interval(b.lo, b.hi, ')')});
+  if (a.kind == Kind::kNormal && b.kind == Kind::kNormal) {
+    if (!same(a.mean, b.mean)) fields.push_back({"betas.mean", number(a.mean), number(b.mean)});
+    if (!same(a.stddev, b.stddev))
+      fields.push_back({"betas.std", number(a.stddev), number(b.stddev)});
+  }
+  const auto clamp = [](const std::optional<Bound>& c) {
+    return c ? interval(c->lo, c->hi, ']') : std::string("none");
+  };
+  if (a.clamp.has_value() != b.clamp.has_value() ||
+      (a.clamp && !(same(a.clamp->lo, b.clamp->lo) && same(a.clamp->hi, b.clamp->hi))))
+    fields.push_back({"betas.clamp", clamp(a.clamp), clamp(b.clamp)});
+}
+
+}  // namespace
+
+std::string format_degrees(Bound bound) {
+  const double scale = 180.0 / std::numbers::pi;
+  if (bound.fixed()) return number(bound.lo * scale);
+  return interval(bound.lo * scale, bound.hi * scale, ']');
+}
+
+TableDiff diff_tables(const RangeTable& a, const RangeTable& b) {
+  TableDiff diff;
+  if (a.representation != b.representation)
+    diff.fields.push_back({"representation", std::string(to_string(a.representation)),
+                           std::string(to_string(b.representation))});
+  for (int j = 0; j < body::kSmplJointCount; ++j)
+    for (int axis = 0; axis < 3; ++axis)
+      if (!same(a.bounds[j][axis], b.bounds[j][axis]))
+        diff.bounds.push_back({{j, axis}, a.bounds[j][axis], b.bounds[j][axis]});
+  for (const Tie& tie : a.ties)
+    if (!has_tie(b.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInA, tie});
+  for (const Tie& tie : b.ties)
+    if (!has_tie(a.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInB, tie});
+  compare_betas(a.betas, b.betas, diff.fields);
+  return diff;
+}
+
+std::string format_diff(const TableDiff& diff, const RangeTable& a, const RangeTable& b) {
+  std::ostringstream out;
+  out << "--- " << a.source.string() << " (" << a.name << ")\n";
+  out << "+++ " << b.source.string() << " (" << b.name << ")\n";
+  const auto field = [&](const std::string& name) {
+    out << std::left << std::setw(20) << name << std::right;
+  };
+  for (const FieldChange& f : diff.fields) {
+    if (f.field != "representation") continue;
+    field(f.field);
+    out << f.a << " -> " << f.b << "\n";
+  }
+  if (!diff.bounds.empty()) out << "bounds (degrees):\n";
+  for (const BoundChange& c : diff.bounds) {
+    out << "  ";
+    field(component_name(c.component));
+    out << format_degrees(c.a) << " -> " << format_degrees(c.b) << "\n";
+  }
+  if (!diff.ties.empty()) out << "ties:\n";
+  for (const TieChange& t : diff.ties) {
+    out << (t.side == TieChange::Side::kOnlyInA ? "  - " : "  + ") << t.tie.name << ":";
+    for (Component c : t.tie.members)
+      out << " " << component_name(c);
+    const RangeTable& owner = t.side == TieChange::Side::kOnlyInA ? a : b;
+    if (!t.tie.members.empty()) {
+      const Component first = t.tie.members.front();
+      out << "  (one draw from " << format_degrees(owner.bounds[first.joint][first.axis]) << ")";
+    }
+    out << "\n";
+  }
+  bool betas_header = false;
+  for (const FieldChange& f : diff.fields) {
+    if (f.field == "representation") continue;
+    if (!betas_header) out << "betas:\n";
+    betas_header = true;
+    out << "  ";
+    field(f.field);
+    out << f.a << " -> " << f.b << "\n";
+  }
+  if (diff.empty())
+    out << "no differences\n";
+  else
+    out << diff.size() << (diff.size() == 1 ? " difference\n" : " differences\n");
+  return out.str();
+}
+
+}  // namespace smplsynth::ranges

@@ -1,0 +1,575 @@
+#include "smplsynth/ranges/table_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <sstream>
+#include <tuple>
+
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/suggest.hpp"
+#include "smplsynth/ranges/anatomy.hpp"
+
+namespace smplsynth::ranges {
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+constexpr int kJoints = body::kSmplJointCount;
+constexpr std::string_view kAxisNames[3] = {"x", "y", "z"};
+// Rounding slack for comparisons against limits that a bound may equal exactly (±180°).
+constexpr double kSlack = 1e-9;
+// SMPL v1.1 has 300 shape components; no model has more.
+constexpr std::int64_t kMostBetas = 300;
+
+std::string component_name(Component c) {
+  return body::smpl_joint_names()[c.joint] + "." + std::string(kAxisNames[c.axis]);
+}
+
+std::string number_text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// A bound as the file wrote it, in the file's units.
+std::string bound_text(Bound b, double scale) {
+  if (b.fixed()) return number_text(b.lo / scale);
+  return "[" + number_text(b.lo / scale) + ", " + number_text(b.hi / scale) + "]";
+}
+
+std::string quoted_list(std::span<const std::string> names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("'" + names[i] + "'");
+  return text;
+}
+
+std::string suggestion(std::string_view word, std::span<const std::string> candidates) {
+  const auto match = closest_match(word, candidates);
+  return match ? " (did you mean " + *match + "?)" : std::string();
+}
+
+std::string_view type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
+  }
+}
+
+// Walks one parsed document, collecting findings and filling a RangeTable.
+class Validator {
+ public:
+  explicit Validator(std::string_view source_name) : source_(source_name) {}
+
+  Validation run(std::string_view text) {
+    table_.source = source_;
+    table_.text = std::string(text);
+    table_.name = std::filesystem::path(source_).stem().string();
+    toml::table document;
+    try {
+      document = toml::parse(text, source_);
+    } catch (const toml::parse_error& e) {
+      // toml++ stops at the first syntax error (duplicate keys included).
+      std::string message(e.description());
+      if (message.find("redefine") != std::string::npos) message += " (duplicate key)";
+      add(Finding::Severity::kError, e.source(), std::move(message));
+      return finish();
+    }
+    read_document(document);
+    return finish();
+  }
+
+ private:
+  using Severity = Finding::Severity;
+
+  struct Positioned {
+    Finding finding;
+    std::uint32_t line, column;
+  };
+
+  void add(Severity severity, const toml::source_region& region, std::string message) {
+    std::string where = source_;
+    if (region.begin.line > 0)
+      where += ":" + std::to_string(region.begin.line) + ":" + std::to_string(region.begin.column);
+    findings_.push_back(
+        {{severity, where, std::move(message)}, region.begin.line, region.begin.column});
+  }
+  void error(const toml::source_region& region, std::string message) {
+    add(Severity::kError, region, std::move(message));
+  }
+  void warning(const toml::source_region& region, std::string message) {
+    add(Severity::kWarning, region, std::move(message));
+  }
+
+  Validation finish() {
+    // File order; findings without a position (line 0) first.
+    std::stable_sort(findings_.begin(), findings_.end(), [](const auto& a, const auto& b) {
+      return std::tie(a.line, a.column) < std::tie(b.line, b.column);
+    });
+    Validation v;
+    for (Positioned& p : findings_)
+      v.findings.push_back(std::move(p.finding));
+    if (v.count(Severity::kError) == 0) v.table = std::move(table_);
+    return v;
+  }
+
+  std::optional<std::string> string_value(const toml::node& node, std::string_view key) {
+    if (const auto* s = node.as_string()) return s->get();
+    error(node.source(),
+          std::string(key) + ": expected a string, got " + std::string(type_name(node)));
+    return std::nullopt;
+  }
+
+  std::optional<double> number_value(const toml::node& node, std::string_view key) {
+    if (!node.is_number()) {
+      error(node.source(),
+            std::string(key) + ": expected a number, got " + std::string(type_name(node)));
+      return std::nullopt;
+    }
+    const double v = node.value<double>().value_or(0.0);
+    if (!std::isfinite(v)) {
+      error(node.source(), std::string(key) + ": expected a finite number, got " + number_text(v));
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  // [lo, hi] (lo ≤ hi, or lo < hi when `strictly`) or, when `allow_fixed`, one number; in the
+  // file's units (scale 1) or converted by `scale`.
+  std::optional<Bound> bound_value(const toml::node& node, std::string_view key, double scale,
+                                   bool allow_fixed, bool strictly = false) {
+    if (allow_fixed && node.is_number()) {
+      const auto v = number_value(node, key);
+      if (!v) return std::nullopt;
+      return Bound{*v * scale, *v * scale};
+    }
+    const toml::array* array = node.as_array();
+    if (array == nullptr || array->size() != 2) {
+      error(node.source(), std::string(key) + ": expected [lo, hi]" +
+                               (allow_fixed ? " or a fixed number" : "") + ", got " +
+                               (array ? "an array of " + std::to_string(array->size())
+                                      : std::string(type_name(node))));
+      return std::nullopt;
+    }
+    const auto lo = number_value((*array)[0], std::string(key) + "[0]");
+    const auto hi = number_value((*array)[1], std::string(key) + "[1]");
+    if (!lo || !hi) return std::nullopt;
+    if (*lo > *hi || (strictly && *lo == *hi)) {
+      error(node.source(), std::string(key) + ": lo > hi in [" + number_text(*lo) + ", " +
+                               number_text(*hi) + "]" +
+                               (strictly && *lo == *hi ? " (expected lo < hi)" : ""));
+      return std::nullopt;
+    }
+    return Bound{*lo * scale, *hi * scale};
+  }
+
+  void unknown_key(const toml::key& key, std::string_view where,
+                   std::span<const std::string> known) {
+    error(key.source(), "unknown key '" + std::string(key.str()) + "'" +
+                            (where.empty() ? "" : " in " + std::string(where)) +
+                            suggestion(key.str(), known) + "; expected " + quoted_list(known));
+  }
+
+  void read_document(const toml::table& document) {
+    static const std::vector<std::string> kKeys = {
+        "name", "description", "units", "representation", "joints", "ties", "betas"};
+    for (auto&& [key, node] : document)
+      if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
+        unknown_key(key, "", kKeys);
+
+    if (const toml::node* n = document.get("name"))
+      if (auto s = string_value(*n, "name")) table_.name = *s;
+    if (const toml::node* n = document.get("description"))
+      if (auto s = string_value(*n, "description")) table_.description = *s;
+
+    bool units_known = false;
+    if (const toml::node* n = document.get("units")) {
+      if (auto s = string_value(*n, "units")) {
+        static const std::vector<std::string> kUnits = {"degrees", "radians"};
+        if (*s == "degrees" || *s == "radians") {
+          table_.units = *s == "degrees" ? Units::kDegrees : Units::kRadians;
+          units_known = true;
+        } else {
+          error(n->source(), "units: unknown units '" + *s + "'" + suggestion(*s, kUnits) +
+                                 "; expected " + quoted_list(kUnits));
+        }
+      }
+    } else {
+      error({}, "missing key 'units' (\"degrees\" or \"radians\")");
+    }
+    if (const toml::node* n = document.get("representation")) {
+      if (auto s = string_value(*n, "representation")) {
+        static const std::vector<std::string> kRepresentations = {"axis-angle", "euler-xyz"};
+        if (*s == "axis-angle" || *s == "euler-xyz")
+          table_.representation =
+              *s == "axis-angle" ? Representation::kAxisAngle : Representation::kEulerXyz;
+        else
+          error(n->source(), "representation: unknown representation '" + *s + "'" +
+                                 suggestion(*s, kRepresentations) + "; expected " +
+                                 quoted_list(kRepresentations));
+      }
+    } else {
+      error({}, "missing key 'representation' (\"axis-angle\" or \"euler-xyz\")");
+    }
+
+    if (const toml::node* n = document.get("joints")) {
+      if (!units_known) {
+        // Without units the numbers mean nothing; the units error above says why.
+      } else if (const toml::table* joints = n->as_table()) {
+        read_joints(*joints);
+      } else {
+        error(n->source(),
+              "joints: expected a table ([joints.NAME]), got " + std::string(type_name(*n)));
+      }
+    }
+    if (const toml::node* n = document.get("ties")) {
+      if (const toml::array* ties = n->as_array())
+        read_ties(*ties);
+      else
+        error(n->source(),
+              "ties: expected an array of tables ([[ties]]), got " + std::string(type_name(*n)));
+    }
+    if (const toml::node* n = document.get("betas")) {
+      if (const toml::table* betas = n->as_table())
+        read_betas(*betas);
+      else
+        error(n->source(), "betas: expected a table ([betas]), got " + std::string(type_name(*n)));
+    }
+    if (units_known) check_limits();
+  }
+
+  void read_joints(const toml::table& joints) {
+    const std::span<const std::string> names = body::smpl_joint_names();
+    const double scale = table_.units == Units::kDegrees ? kDegree : 1.0;
+    static const std::vector<std::string> kAxes = {"x", "y", "z"};
+    for (auto&& [key, node] : joints) {
+      const auto it = std::find(names.begin(), names.end(), key.str());
+      if (it == names.end()) {
+        error(key.source(), "unknown joint '" + std::string(key.str()) + "'" +
+                                suggestion(key.str(), names) +
+                                "; SMPL's 24 joints are listed in docs/ranges.md");
+        continue;
+      }
+      const int j = int(it - names.begin());
+      const toml::table* axes = node.as_table();
+      if (axes == nullptr) {
+        error(node.source(), "joints." + *it + ": expected a table of x, y, z, got " +
+                                 std::string(type_name(node)));
+        continue;
+      }
+      table_.listed[j] = true;
+      for (auto&& [axis_key, value] : *axes) {
+        const auto a = std::find(kAxes.begin(), kAxes.end(), axis_key.str());
+        if (a == kAxes.end()) {
+          unknown_key(axis_key, "joints." + *it, kAxes);
+          continue;
+        }
+        const int axis = int(a - kAxes.begin());
+        const std::string name = *it + "." + *a;
+        if (auto b = bound_value(value, name, scale, /*allow_fixed=*/true)) {
+          table_.bounds[j][axis] = *b;
+          regions_[j][axis] = value.source();
+          given_[j][axis] = true;
+        }
+      }
+    }
+  }
+
+  // "joint.axis", or "joint" for its three axes.
+  std::vector<Component> parse_member(const toml::node& node, std::string_view tie) {
+    const auto text = string_value(node, std::string(tie) + ": members");
+    if (!text) return {};
+    const std::string_view member = *text;
+    const std::size_t dot = member.find('.');
+    const std::string joint(member.substr(0, dot));
+    const std::span<const std::string> names = body::smpl_joint_names();
+    const auto it = std::find(names.begin(), names.end(), joint);
+    if (it == names.end()) {
+      error(node.source(), std::string(tie) + ": unknown joint '" + joint + "' in member '" +
+                               *text + "'" + suggestion(joint, names));
+      return {};
+    }
+    const int j = int(it - names.begin());
+    if (dot == std::string_view::npos) return {{j, 0}, {j, 1}, {j, 2}};
+    const std::string_view axis = member.substr(dot + 1);
+    for (int a = 0; a < 3; ++a)
+      if (axis == kAxisNames[a]) return {{j, a}};
+    error(node.source(), std::string(tie) + ": unknown axis '" + std::string(axis) +
+                             "' in member '" + *text + "' (expected x, y or z)");
+    return {};
+  }
+
+  void read_ties(const toml::array& ties) {
+    static const std::vector<std::string> kKeys = {"name", "members"};
+    std::array<std::array<std::string, 3>, kJoints> owner;  // the tie each component is in
+    for (std::size_t t = 0; t < ties.size(); ++t) {
+      const toml::table* tie = ties[t].as_table();
+      const std::string label = "ties[" + std::to_string(t) + "]";
+      if (tie == nullptr) {
+        error(ties[t].source(),
+              label + ": expected a table ([[ties]]), got " + std::string(type_name(ties[t])));
+        continue;
+      }
+      for (auto&& [key, node] : *tie)
+        if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
+          unknown_key(key, label, kKeys);
+      Tie result;
+      if (const toml::node* n = tie->get("name")) {
+        if (auto s = string_value(*n, label + ".name")) result.name = *s;
+      } else {
+        error(tie->source(), label + ": missing key 'name'");
+      }
+      const std::string what = result.name.empty() ? label : "tie '" + result.name + "'";
+      for (const Tie& other : table_.ties)
+        if (!result.name.empty() && other.name == result.name)
+          error(tie->get("name")->source(), "duplicate tie name '" + result.name + "'");
+      const toml::node* members_node = tie->get("members");
+      if (members_node == nullptr) {
+        error(tie->source(), what + ": missing key 'members'");
+        continue;
+      }
+      const toml::array* members = members_node->as_array();
+      if (members == nullptr) {
+        error(members_node->source(), what +
+                                          ": members: expected an array of \"joint.axis\" "
+                                          "strings, got " +
+                                          std::string(type_name(*members_node)));
+        continue;
+      }
+      bool members_ok = true;
+      std::vector<toml::source_region> member_regions;
+      for (const toml::node& m : *members) {
+        const std::vector<Component> parsed = parse_member(m, what);
+        if (parsed.empty()) members_ok = false;
+        for (Component c : parsed) {
+          std::string& previous = owner[c.joint][c.axis];
+          if (std::find(result.members.begin(), result.members.end(), c) != result.members.end()) {
+            error(m.source(), what + ": " + component_name(c) + " is listed twice");
+            members_ok = false;
+          } else if (!previous.empty()) {
+            error(m.source(), what + ": " + component_name(c) + " is already in " + previous +
+                                  " (a component can share only one draw)");
+            members_ok = false;
+          } else {
+            previous = what;
+            result.members.push_back(c);
+            member_regions.push_back(m.source());
+          }
+        }
+      }
+      if (members_ok && result.members.size() < 2) {
+        error(members_node->source(), what + ": a tie needs at least 2 members, got " +
+                                          std::to_string(result.members.size()));
+        members_ok = false;
+      }
+      if (members_ok) check_tie_bounds(result, what, member_regions);
+      table_.ties.push_back(std::move(result));
+    }
+  }
+
+  void check_tie_bounds(const Tie& tie, const std::string& what,
+                        const std::vector<toml::source_region>& regions) {
+    const double scale = table_.units == Units::kDegrees ? kDegree : 1.0;
+    const std::string units = table_.units == Units::kDegrees ? "°" : " rad";
+    const auto describe = [&](Component c) {
+      const Bound b = table_.bounds[c.joint][c.axis];
+      return component_name(c) + " " + bound_text(b, scale) + units +
+             (given_[c.joint][c.axis] ? "" : " (not given: fixed at 0)");
+    };
+    const Component first = tie.members[0];
+    const Bound b0 = table_.bounds[first.joint][first.axis];
+    bool all_fixed = b0.fixed();
+    for (std::size_t i = 1; i < tie.members.size(); ++i) {
+      const Component c = tie.members[i];
+      const Bound b = table_.bounds[c.joint][c.axis];
+      all_fixed = all_fixed && b.fixed();
+      if (b.fixed() != b0.fixed()) {
+        error(regions[i],
+              what + ": mixes fixed and ranged members: " + describe(first) + " vs " + describe(c));
+        return;
+      }
+      if (std::abs(b.lo - b0.lo) > kSlack || std::abs(b.hi - b0.hi) > kSlack) {
+        error(regions[i], what + ": members have different bounds: " + describe(first) + " vs " +
+                              describe(c) + " (tied members share one draw from one bound)");
+        return;
+      }
+    }
+    if (all_fixed)
+      warning(regions[0], what + ": every member is fixed at " + bound_text(b0, scale) + units +
+                              ": the tie draws nothing");
+  }
+
+  void read_betas(const toml::table& betas) {
+    static const std::vector<std::string> kKeys = {"count", "distribution", "range",
+                                                   "mean",  "std",          "clamp"};
+    static const std::vector<std::string> kKinds = {"uniform", "normal"};
+    for (auto&& [key, node] : betas)
+      if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
+        unknown_key(key, "betas", kKeys);
+    BetaDistribution& d = table_.betas;
+    if (const toml::node* n = betas.get("count")) {
+      const auto* count = n->as_integer();
+      if (count == nullptr || count->get() < 1 || count->get() > kMostBetas)
+        error(n->source(), "betas.count: expected an integer in [1, " + std::to_string(kMostBetas) +
+                               "], got " +
+                               (count ? std::to_string(count->get()) : std::string(type_name(*n))));
+      else
+        d.count = int(count->get());
+    }
+    if (const toml::node* n = betas.get("distribution")) {
+      if (auto s = string_value(*n, "betas.distribution")) {
+        if (*s == "uniform" || *s == "normal")
+          d.kind =
+              *s == "uniform" ? BetaDistribution::Kind::kUniform : BetaDistribution::Kind::kNormal;
+        else {
+          error(n->source(), "betas.distribution: unknown distribution '" + *s + "'" +
+                                 suggestion(*s, kKinds) + "; expected " + quoted_list(kKinds));
+          return;  // the other keys depend on the distribution
+        }
+      } else {
+        return;
+      }
+    }
+    const bool uniform = d.kind == BetaDistribution::Kind::kUniform;
+    const auto misplaced = [&](std::string_view key, std::string_view belongs) {
+      if (const toml::node* n = betas.get(key))
+        error(n->source(), "betas." + std::string(key) + ": applies to distribution = \"" +
+                               std::string(belongs) + "\", not this one");
+    };
+    if (uniform) {
+      misplaced("mean", "normal");
+      misplaced("std", "normal");
+      if (const toml::node* n = betas.get("range")) {
+        if (auto b = bound_value(*n, "betas.range", 1.0, false, /*strictly=*/true)) {
+          d.lo = b->lo;
+          d.hi = b->hi;
+        }
+      } else if (betas.get("distribution") != nullptr) {
+        error(betas.source(), "betas: distribution \"uniform\" needs range = [lo, hi]");
+      }
+    } else {
+      misplaced("range", "uniform");
+      if (const toml::node* n = betas.get("mean"))
+        if (auto v = number_value(*n, "betas.mean")) d.mean = *v;
+      if (const toml::node* n = betas.get("std")) {
+        if (auto v = number_value(*n, "betas.std")) {
+          if (*v > 0)
+            d.stddev = *v;
+          else
+            error(n->source(), "betas.std: expected a positive number, got " + number_text(*v));
+        }
+      } else {
+        error(betas.source(), "betas: distribution \"normal\" needs std (and optionally mean)");
+      }
+    }
+    if (const toml::node* n = betas.get("clamp"))
+      if (auto b = bound_value(*n, "betas.clamp", 1.0, false, /*strictly=*/true)) d.clamp = *b;
+  }
+
+  // Warnings: the hard ±180° limit and the anatomical limits (anatomy.hpp).
+  void check_limits() {
+    for (int j = 0; j < kJoints; ++j)
+      for (int a = 0; a < 3; ++a) {
+        const Bound b = table_.bounds[j][a];
+        if (std::max(std::abs(b.lo), std::abs(b.hi)) > std::numbers::pi + kSlack)
+          warning(regions_[j][a], component_name({j, a}) + ": " + bound_text(b, kDegree) +
+                                      "° exceeds the hard limit |angle| <= 180°");
+      }
+    for (const AnatomyViolation& v : check_anatomy(table_))
+      warning(regions_[v.component.joint][v.component.axis], v.message);
+  }
+
+  std::string source_;
+  RangeTable table_;
+  std::vector<Positioned> findings_;
+  std::array<std::array<toml::source_region, 3>, kJoints> regions_{};
+  std::array<std::array<bool, 3>, kJoints> given_{};
+};
+
+}  // namespace
+
+// Declared in table.hpp; defined here, with the parser that reads these same words.
+std::string_view to_string(Units units) {
+  return units == Units::kDegrees ? "degrees" : "radians";
+}
+
+std::string_view to_string(Representation representation) {
+  return representation == Representation::kAxisAngle ? "axis-angle" : "euler-xyz";
+}
+
+std::string_view to_string(Finding::Severity severity) {
+  return severity == Finding::Severity::kError ? "error" : "warning";
+}
+
+std::string to_string(const Finding& finding) {
+  return finding.where + ": " + std::string(to_string(finding.severity)) + ": " + finding.message;
+}
+
+bool Validation::ok(bool strict) const {
+  return count(Finding::Severity::kError) == 0 &&
+         (!strict || count(Finding::Severity::kWarning) == 0);
+}
+
+int Validation::count(Finding::Severity severity) const {
+  return int(std::count_if(findings.begin(), findings.end(),
+                           [&](const Finding& f) { return f.severity == severity; }));
+}
+
+Validation validate_table_text(std::string_view toml_text, std::string_view source_name) {
+  return Validator(source_name).run(toml_text);
+}
+
+Validation validate_table_file(const std::filesystem::path& path) {
+  const auto unreadable = [&](std::string why) {
+    Validation v;
+    v.findings.push_back({Finding::Severity::kError, path.string(), std::move(why)});
+    return v;
+  };
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return unreadable("no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) return unreadable("not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return unreadable("cannot open the file");
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) return unreadable("cannot read the file");
+  Validation v = validate_table_text(text, path.string());
+  if (v.table) v.table->source = path;
+  return v;
+}
+
+namespace {
+RangeTable table_or_throw(Validation v) {
+  if (v.table) return std::move(*v.table);
+  for (const Finding& f : v.findings)
+    if (f.severity == Finding::Severity::kError) fail(f.where, f.message);
+  SMPLSYNTH_CHECK(false);  // no table means at least one error
+  std::abort();
+}
+}  // namespace
+
+RangeTable load_table(const std::filesystem::path& path) {
+  return table_or_throw(validate_table_file(path));
+}
+
+RangeTable parse_table(std::string_view toml_text, std::string_view source_name) {
+  return table_or_throw(validate_table_text(toml_text, source_name));
+}
+
+}  // namespace smplsynth::ranges

@@ -1,0 +1,99 @@
+// `smplsynth ranges validate` and `smplsynth ranges diff`, run in-process.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "cli/run_smplsynth.hpp"
+#include "support/test_data.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+using smplsynth::testing::data_path;
+
+std::string shipped(std::string_view name) {
+  return (data_path("../../ranges") / name).string();
+}
+std::string bad(std::string_view name) {
+  return (data_path("ranges") / name).string();
+}
+
+bool contains(const std::string& text, std::string_view part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(RangesCli, ValidateAcceptsTheShippedTablesAndPrintsThePerJointTable) {
+  const Result r = smplsynth({"ranges", "validate", "--strict", shipped("npt-paper.toml"),
+                              shipped("npt-code.toml"), shipped("npt-code-straight.toml")});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "npt-paper.toml: valid (0 errors, 0 warnings)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "npt-code-straight.toml: valid (0 errors, 0 warnings)"));
+  EXPECT_TRUE(contains(r.out, "   1  left_hip        [-90, 0]                  0")) << r.out;
+  EXPECT_TRUE(contains(r.out, "[-1, 1] (spine)"));
+  EXPECT_TRUE(contains(r.out, "  betas: 10, uniform [-4, 4)"));
+}
+
+TEST(RangesCli, ValidateSaysWhichJointsAreNotListed) {
+  const Result r = smplsynth({"ranges", "validate", bad("valid_radians.toml")});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "not listed (fixed at 0): pelvis left_hip")) << r.out;
+  EXPECT_TRUE(contains(r.out, "   4  left_knee       [0, 85.9437]")) << r.out;
+}
+
+TEST(RangesCli, ValidateFailsWithEveryFindingOfAnInvalidFile) {
+  const Result r = smplsynth({"ranges", "validate", bad("many_findings.toml")});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.out,
+                       "many_findings.toml:4:9: error: unknown joint 'left_elbw' (did you "
+                       "mean left_elbow?)"))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "many_findings.toml:8:5: error: right_knee.x: lo > hi"));
+  EXPECT_TRUE(contains(r.out, "many_findings.toml:11:5: warning: left_knee.x"));
+  EXPECT_TRUE(contains(r.out, "invalid (2 errors, 1 warning)"));
+  EXPECT_TRUE(contains(r.err, "smplsynth: error: ranges validate: 1 of 1 file is invalid"));
+}
+
+TEST(RangesCli, WarningsFailOnlyWithStrict) {
+  EXPECT_EQ(smplsynth({"ranges", "validate", bad("anatomy_knee.toml")}).status, 0);
+  const Result strict = smplsynth({"ranges", "validate", "--strict", bad("anatomy_knee.toml")});
+  EXPECT_EQ(strict.status, 1);
+  EXPECT_TRUE(contains(strict.out, "warnings are errors with --strict")) << strict.out;
+}
+
+TEST(RangesCli, ValidateRunsThePlausibilityCheckOnAModel) {
+  const Result r =
+      smplsynth({"ranges", "validate", shipped("npt-paper.toml"), "--model",
+                 data_path("tiny_model.npz").string(), "--samples", "8", "--seed", "3"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "plausibility on ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "(8 samples, seed 3)"));
+}
+
+TEST(RangesCli, DiffPaperVersusCode) {
+  const Result r =
+      smplsynth({"ranges", "diff", shipped("npt-paper.toml"), shipped("npt-code.toml")});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "  left_foot.x         [-1, 1] -> 0\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  neck.x              [-3, 3] -> [-1, 1]\n"));
+  EXPECT_TRUE(contains(r.out, "  right_wrist.z       [-10, 10] -> [-20, 20]\n"));
+  EXPECT_TRUE(contains(r.out, "  + spine: spine1.x spine1.y spine1.z spine2.x"));
+  EXPECT_TRUE(contains(r.out, "  + left-arm-y: left_collar.y left_shoulder.y"));
+  EXPECT_TRUE(contains(r.out, "24 differences\n"));
+  EXPECT_EQ(smplsynth({"ranges", "diff", "--exit-code", shipped("npt-paper.toml"),
+                       shipped("npt-code.toml")})
+                .status,
+            1);
+  const Result same = smplsynth(
+      {"ranges", "diff", "--exit-code", shipped("npt-code.toml"), shipped("npt-code.toml")});
+  EXPECT_EQ(same.status, 0);
+  EXPECT_TRUE(contains(same.out, "no differences"));
+}
+
+TEST(RangesCli, DiffOfAnInvalidFileFailsWithItsPosition) {
+  const Result r = smplsynth({"ranges", "diff", shipped("npt-paper.toml"), bad("syntax.toml")});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "syntax.toml:5:13: Error while parsing array")) << r.err;
+}
+
+}  // namespace
+}  // namespace smplsynth::cli

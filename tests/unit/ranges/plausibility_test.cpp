@@ -1,0 +1,140 @@
+// Tests for smplsynth/ranges/plausibility.hpp on the default body.
+#include "smplsynth/ranges/plausibility.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <numbers>
+
+#include "smplsynth/body/default_body.hpp"
+#include "smplsynth/core/threading.hpp"
+#include "support/test_data.hpp"
+
+namespace smplsynth::ranges {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const body::Model& default_model() {
+  static const body::Model model = body::load_default_model();
+  return model;
+}
+
+Bound deg(double lo, double hi) {
+  return {lo * kDeg, hi * kDeg};
+}
+
+// Table 5 of the NPT supplementary (DESIGN.md §5), in code.
+RangeTable table5() {
+  RangeTable t;
+  t.name = "table5";
+  const auto set = [&t](int joint, Bound x, Bound y, Bound z) {
+    t.listed[joint] = true;
+    t.bounds[joint] = {x, y, z};
+  };
+  const Bound zero = deg(0, 0);
+  set(0, deg(-2, 2), deg(-2, 2), deg(-2, 2));
+  set(1, deg(-90, 0), zero, deg(0, 40));
+  set(2, deg(-90, 0), zero, deg(-40, 0));
+  for (const int j : {3, 6, 9, 10, 11})
+    set(j, deg(-1, 1), deg(-1, 1), deg(-1, 1));
+  set(4, deg(0, 100), zero, zero);
+  set(5, deg(0, 100), zero, zero);
+  set(7, deg(-10, 10), deg(-10, 10), deg(-1, 1));
+  set(8, deg(-10, 10), deg(-10, 10), deg(-1, 1));
+  for (const int j : {12, 15})
+    set(j, deg(-3, 3), deg(-3, 3), deg(-3, 3));
+  for (const int j : {13, 14, 16, 17})
+    set(j, zero, deg(-30, 30), deg(-30, 30));
+  set(18, zero, deg(-60, 0), zero);
+  set(19, zero, deg(0, 60), zero);
+  set(20, deg(-10, 10), deg(-10, 10), deg(-10, 10));
+  set(21, deg(-10, 10), deg(-10, 10), deg(-10, 10));
+  set(22, deg(-5, 5), deg(0, 10), deg(-10, 0));
+  set(23, deg(-5, 5), deg(-10, 0), deg(0, 10));
+  return t;
+}
+
+TEST(Plausibility, Table5OnTheDefaultBodyGivesSaneNumbers) {
+  const RangeTable table = table5();
+  default_model();  // loaded before the clock starts
+  const auto start = std::chrono::steady_clock::now();
+  const PlausibilityReport report = check_plausibility(table, default_model(), 20, 7);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("check_plausibility: %.1f ms per pose (%d threads)\n", 1e3 * seconds / 20,
+              thread_count());
+  EXPECT_EQ(report.samples, 20);
+  EXPECT_GE(report.self_intersecting, 0);
+  EXPECT_LE(report.self_intersecting, 20);
+  for (int j = 0; j < 24; ++j)
+    for (int a = 0; a < 3; ++a) {
+      const Bound b = table.bounds[j][a];
+      EXPECT_GE(report.low[j][a], b.lo - 1e-7) << j << " " << a;
+      EXPECT_LE(report.high[j][a], b.hi + 1e-7) << j << " " << a;
+      EXPECT_LE(report.low[j][a], report.high[j][a]);
+      if (!b.fixed()) {
+        EXPECT_LT(report.low[j][a], report.high[j][a]) << j << " " << a;
+      }
+    }
+  // The feet stay about 0.95 m below the pelvis; bent knees and hips lift the lowest point.
+  EXPECT_LE(report.lowest_min, report.lowest_mean);
+  EXPECT_LE(report.lowest_mean, report.lowest_max);
+  EXPECT_GT(report.lowest_min, -1.1);
+  EXPECT_LT(report.lowest_max, -0.3);
+  const std::string text = format_report(report);
+  EXPECT_NE(text.find("self-intersecting:"), std::string::npos) << text;
+  EXPECT_NE(text.find("lowest vertex y:"), std::string::npos) << text;
+  EXPECT_NE(text.find("left_knee"), std::string::npos) << text;
+  std::printf("%s", text.c_str());
+}
+
+TEST(Plausibility, TheRestPoseStandsAndDoesNotIntersect) {
+  RangeTable rest;  // nothing listed: every component fixed at 0
+  const PlausibilityReport report = check_plausibility(rest, default_model(), 3, 1);
+  EXPECT_EQ(report.self_intersecting, 0);
+  EXPECT_NEAR(report.lowest_mean, -0.95, 0.1);
+  EXPECT_EQ(report.lowest_min, report.lowest_max);
+  EXPECT_TRUE(report.intersecting_examples.empty());
+  EXPECT_EQ(format_report(report).find("left_knee"), std::string::npos);  // only joints that move
+}
+
+TEST(Plausibility, CrossedLegsIntersect) {
+  RangeTable crossed;
+  crossed.listed[1] = crossed.listed[2] = true;
+  crossed.bounds[1][2] = deg(-30, -25);  // left leg swings towards the right
+  crossed.bounds[2][2] = deg(25, 30);    // and the right leg towards the left
+  const PlausibilityReport report = check_plausibility(crossed, default_model(), 4, 1);
+  EXPECT_EQ(report.self_intersecting, 4);
+  EXPECT_EQ(report.intersecting_examples, (std::vector<int>{0, 1, 2, 3}));
+}
+
+TEST(Plausibility, AParentAndItsChildMayTouch) {
+  // Knees bent to 150° press calf into thigh on the default body (left_knee against its parent
+  // left_hip; counted without the parent/child filter): not a self-intersection. At 160° the
+  // ankles reach the thighs, which counts.
+  RangeTable bent;
+  bent.listed[4] = bent.listed[5] = true;
+  bent.bounds[4][0] = bent.bounds[5][0] = deg(149, 151);
+  const PlausibilityReport report = check_plausibility(bent, default_model(), 2, 1);
+  EXPECT_EQ(report.self_intersecting, 0);
+  EXPECT_GT(report.lowest_mean, -0.9);  // the feet are lifted
+}
+
+TEST(Plausibility, DoesNotDependOnTheThreadCount) {
+  set_thread_count(1);
+  const PlausibilityReport one = check_plausibility(table5(), default_model(), 6, 3);
+  set_thread_count(2);
+  const PlausibilityReport two = check_plausibility(table5(), default_model(), 6, 3);
+  set_thread_count(0);
+  EXPECT_EQ(format_report(one), format_report(two));
+  EXPECT_EQ(one.lowest_mean, two.lowest_mean);
+}
+
+TEST(Plausibility, RejectsBadArguments) {
+  EXPECT_TRUE(smplsynth::testing::throws_error_with(
+      [] { check_plausibility(table5(), default_model(), 0, 1); }, {"samples", "got 0"}));
+}
+
+}  // namespace
+}  // namespace smplsynth::ranges
