@@ -8,6 +8,7 @@
 
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/threading.hpp"
+#include "smplsynth/ranges/table_file.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::ranges {
@@ -24,35 +25,9 @@ Bound deg(double lo, double hi) {
   return {lo * kDeg, hi * kDeg};
 }
 
-// Table 5 of the NPT supplementary (DESIGN.md §5), in code.
+// Table 5 of the NPT supplementary, as shipped (table_file_test checks it against the seed).
 RangeTable table5() {
-  RangeTable t;
-  t.name = "table5";
-  const auto set = [&t](int joint, Bound x, Bound y, Bound z) {
-    t.listed[joint] = true;
-    t.bounds[joint] = {x, y, z};
-  };
-  const Bound zero = deg(0, 0);
-  set(0, deg(-2, 2), deg(-2, 2), deg(-2, 2));
-  set(1, deg(-90, 0), zero, deg(0, 40));
-  set(2, deg(-90, 0), zero, deg(-40, 0));
-  for (const int j : {3, 6, 9, 10, 11})
-    set(j, deg(-1, 1), deg(-1, 1), deg(-1, 1));
-  set(4, deg(0, 100), zero, zero);
-  set(5, deg(0, 100), zero, zero);
-  set(7, deg(-10, 10), deg(-10, 10), deg(-1, 1));
-  set(8, deg(-10, 10), deg(-10, 10), deg(-1, 1));
-  for (const int j : {12, 15})
-    set(j, deg(-3, 3), deg(-3, 3), deg(-3, 3));
-  for (const int j : {13, 14, 16, 17})
-    set(j, zero, deg(-30, 30), deg(-30, 30));
-  set(18, zero, deg(-60, 0), zero);
-  set(19, zero, deg(0, 60), zero);
-  set(20, deg(-10, 10), deg(-10, 10), deg(-10, 10));
-  set(21, deg(-10, 10), deg(-10, 10), deg(-10, 10));
-  set(22, deg(-5, 5), deg(0, 10), deg(-10, 0));
-  set(23, deg(-5, 5), deg(-10, 0), deg(0, 10));
-  return t;
+  return load_table(smplsynth::testing::data_path("../../ranges") / "npt-paper.toml");
 }
 
 TEST(Plausibility, Table5OnTheDefaultBodyGivesSaneNumbers) {
