@@ -31,6 +31,8 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Debian's libzip CMake config also wants the zip tools binaries; pkg-config needs only the library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# FindHDF5 wants the C language enabled; Debian's hdf5.pc (the serial library) does not.
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5>=1.10)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
@@ -46,6 +48,7 @@ add_library(smplsynth STATIC
   src/core/threading.cpp
   src/core/utf8.cpp
   src/io/file.cpp
+  src/io/hdf5.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
   src/io/npz.cpp
@@ -83,7 +86,7 @@ set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wn
 # The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus)
+target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC

@@ -18,6 +18,7 @@ add_executable(smplsynth_tests
   unit/core/sha256_test.cpp
   unit/core/utf8_test.cpp
   unit/io/npy_test.cpp
+  unit/io/hdf5_test.cpp
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp
   unit/io/numpy_pickle_test.cpp
