@@ -38,19 +38,25 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 
 # --- the library ------------------------------------------------------------------------------
 add_library(smplsynth STATIC
+  src/core/data_files.cpp
   src/core/error.cpp
+  src/core/progress.cpp
   src/core/random.cpp
+  src/core/serial_worker.cpp
   src/core/sha256.cpp
   src/core/suggest.cpp
   src/core/threading.cpp
   src/core/utf8.cpp
+  src/core/version.cpp
   src/io/file.cpp
   src/io/hdf5.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
+  src/io/obj_text.cpp
   src/io/npz.cpp
   src/io/numpy_pickle.cpp
   src/io/pickle.cpp
@@ -74,7 +80,18 @@ add_library(smplsynth STATIC
   src/ranges/diff.cpp
   src/ranges/plausibility.cpp
   src/ranges/sampler.cpp
+  src/ranges/shipped.cpp
   src/ranges/table_file.cpp
+  src/dataset/generate.cpp
+  src/dataset/index_file.cpp
+  src/dataset/manifest.cpp
+  src/dataset/obj_tree.cpp
+  src/dataset/plan.cpp
+  src/dataset/samples.cpp
+  src/dataset/schema.cpp
+  src/dataset/shard_reader.cpp
+  src/dataset/shard_writer.cpp
+  src/dataset/verify.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
@@ -84,15 +101,20 @@ add_library(smplsynth STATIC
 # vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 # The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
+set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  SMPLSYNTH_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5)
+target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5
+  nlohmann_json::nlohmann_json)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC
   src/cli/app.cpp
   src/cli/bench_lbs.cpp
   src/cli/forward.cpp
+  src/cli/generate.cpp
+  src/cli/verify.cpp
   src/cli/model_convert.cpp
   src/cli/model_info.cpp
   src/cli/model_synth.cpp
@@ -120,6 +142,17 @@ add_custom_command(
           ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
   COMMENT "Synthesising the default body"
   VERBATIM)
+# The shipped range tables, beside the executable as they are once installed.
+file(GLOB SMPLSYNTH_RANGE_TABLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ranges/*.toml)
+set(SMPLSYNTH_BUILT_TABLES)
+foreach(table ${SMPLSYNTH_RANGE_TABLES})
+  get_filename_component(name ${table} NAME)
+  set(built ${PROJECT_BINARY_DIR}/share/smplsynth/ranges/${name})
+  add_custom_command(OUTPUT ${built} COMMAND ${CMAKE_COMMAND} -E copy ${table} ${built}
+                     DEPENDS ${table} VERBATIM)
+  list(APPEND SMPLSYNTH_BUILT_TABLES ${built})
+endforeach()
+add_custom_target(range_tables ALL DEPENDS ${SMPLSYNTH_BUILT_TABLES})
 if(SMPLSYNTH_FUZZ)
   add_custom_target(default_body DEPENDS ${SMPLSYNTH_DEFAULT_BODY})  # fuzzers do not need it
 else()

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "smplsynth/body/model_file.hpp"
+#include "smplsynth/core/data_files.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "synth/body_plan.hpp"
@@ -70,19 +71,10 @@ std::array<Eigen::Vector3d, kSmplJointCount> default_body_skeleton(std::uint64_t
 }
 
 std::filesystem::path default_model_path() {
-  if (const char* chosen = std::getenv("SMPLSYNTH_DEFAULT_MODEL"); chosen && *chosen) return chosen;
-  std::error_code ignored;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ignored);
-  const std::filesystem::path relative = "share/smplsynth/default_body.npz";
-  std::string looked;
-  for (const std::filesystem::path& folder : {exe.parent_path(), exe.parent_path().parent_path()}) {
-    const std::filesystem::path candidate = folder / relative;
-    if (std::filesystem::is_regular_file(candidate, ignored)) return candidate;
-    looked += (looked.empty() ? "" : ", ") + candidate.string();
-  }
-  fail("default body", "model file not found (looked in " + looked +
-                           "; build it with `smplsynth model synth --out FILE` and set "
-                           "SMPLSYNTH_DEFAULT_MODEL=FILE, or pass --model)");
+  return find_data_path("share/smplsynth/default_body.npz", "SMPLSYNTH_DEFAULT_MODEL",
+                        "default body model file",
+                        "build it with `smplsynth model synth --out FILE` and set "
+                        "SMPLSYNTH_DEFAULT_MODEL=FILE, or pass --model");
 }
 
 Model load_default_model() {

@@ -5,6 +5,7 @@
 #include "cli/commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
+#include "smplsynth/core/version.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -35,7 +36,7 @@ std::string suggestion(const CLI::App& app, const std::vector<std::string>& args
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{"smplsynth: synthetic SMPL bodies for 3D pose transfer", "smplsynth"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "smplsynth 0.1.0");
+  app.set_version_flag("--version", std::string(generator_name()));
   Output output{out, err};
 
   CLI::App* model = app.add_subcommand("model", "Inspect and convert SMPL model files");
@@ -44,6 +45,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_model_convert(*model, output);
   setup_model_synth(*model, output);
   setup_forward(app, output);
+  setup_generate(app, output);
+  setup_verify(app, output);
   CLI::App* bench = app.add_subcommand("bench", "Measure throughput");
   bench->require_subcommand(1);
   setup_bench_lbs(*bench, output);

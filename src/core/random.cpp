@@ -31,6 +31,11 @@ std::uint64_t RandomStream::next_u64() {
   return mix64(key_ + (++counter_) * kGolden);
 }
 
+std::uint64_t RandomStream::below(std::uint64_t n) {
+  __extension__ using Wide = unsigned __int128;
+  return static_cast<std::uint64_t>((static_cast<Wide>(next_u64()) * n) >> 64);
+}
+
 double RandomStream::uniform() {
   return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
 }

@@ -1,5 +1,8 @@
 #include "smplsynth/io/file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -43,6 +46,56 @@ std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count) {
   std::ifstream in = open_regular_file(path);
   return read_prefix(in, path, count);
+}
+
+namespace {
+
+// fsync of an open descriptor of `path` (a file or a folder); Error naming it on failure.
+void sync_path(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags | O_CLOEXEC);
+  if (fd < 0)
+    fail(path.string(), std::string("cannot open to sync (") + std::strerror(errno) + ")");
+  const int status = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (status != 0)
+    fail(path.string(), std::string("cannot sync to disk (") + std::strerror(error) + ")");
+}
+
+}  // namespace
+
+void sync_file(const std::filesystem::path& path) {
+  sync_path(path, O_RDONLY);
+}
+
+void publish_file(const std::filesystem::path& from, const std::filesystem::path& to) {
+  sync_file(from);
+  std::error_code error;
+  std::filesystem::rename(from, to, error);
+  if (error)
+    fail(to.string(), "cannot rename " + from.string() + " into place (" + error.message() + ")");
+  const std::filesystem::path folder = to.has_parent_path() ? to.parent_path() : ".";
+  sync_path(folder, O_RDONLY | O_DIRECTORY);
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+  std::filesystem::path partial = path;
+  partial += ".partial";
+  try {
+    {
+      std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+      if (!out) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
+      out.write(reinterpret_cast<const char*>(bytes.data()),
+                static_cast<std::streamsize>(bytes.size()));
+      out.flush();
+      if (!out) fail(partial.string(), std::string("cannot write (") + std::strerror(errno) + ")");
+    }
+    publish_file(partial, path);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    throw;
+  }
 }
 
 }  // namespace smplsynth::io

@@ -17,6 +17,9 @@ class RandomStream {
   RandomStream(std::uint64_t seed, std::string_view purpose, std::uint64_t index);
 
   std::uint64_t next_u64();
+  // Uniform integer in [0, n), n > 0, from one draw (the high word of draw × n: exact integer
+  // arithmetic, the same on every platform; bias < n / 2⁶⁴).
+  std::uint64_t below(std::uint64_t n);
   // Uniform in [0, 1), 53 random bits.
   double uniform();
   // Uniform in [lo, hi).

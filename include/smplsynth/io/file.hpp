@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <span>
 #include <vector>
 
 namespace smplsynth::io {
@@ -11,5 +12,16 @@ std::vector<std::byte> read_file_bytes(const std::filesystem::path& path);
 
 // At most the first `count` bytes (fewer when the file is shorter).
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count);
+
+// Flushes the file's data to the disk (fsync). Error naming the file and the reason.
+void sync_file(const std::filesystem::path& path);
+
+// Makes a completed `from` appear as `to` durably: fsync `from`, rename it over `to`, fsync the
+// folder. Error naming both on failure (`from` is then left for the caller to remove).
+void publish_file(const std::filesystem::path& from, const std::filesystem::path& to);
+
+// Writes `bytes` to `path` atomically: to `path`.partial, then publish_file. A failure (a full
+// disk, an unwritable folder) leaves neither a partial file nor a changed `path`.
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes);
 
 }  // namespace smplsynth::io

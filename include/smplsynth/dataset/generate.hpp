@@ -1,0 +1,41 @@
+// Generating a planned dataset into a folder, crash-safely and resumably (docs/format.md).
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+
+#include "smplsynth/body/model.hpp"
+#include "smplsynth/dataset/plan.hpp"
+
+namespace smplsynth::dataset {
+
+struct GenerateOptions {
+  std::filesystem::path out;
+  // Keep the complete shards of an interrupted run of the same plan whose SHA-256 still
+  // matches the manifest, and make the rest.
+  bool resume = false;
+  // Replace a dataset of another plan (its known files only; other files are left alone).
+  bool force = false;
+  // When set (by SIGINT), stop after the shard being written and return.
+  const std::atomic<bool>* stop = nullptr;
+  // Called with the number of samples (h5: triplets, npt-obj: meshes) just finished.
+  std::function<void(std::int64_t)> progress;
+};
+
+struct GenerateResult {
+  std::int64_t total = 0;    // samples the plan asks for (h5: triplets; npt-obj: meshes)
+  std::int64_t written = 0;  // made by this run
+  std::int64_t kept = 0;     // kept from an earlier run (--resume)
+  std::int64_t bytes = 0;    // bytes written by this run
+  bool interrupted = false;  // stopped early; the manifest says complete = false
+};
+
+// Makes the dataset of `plan` (whose model fields describe `model`) in options.out.
+// An existing folder must be empty, or hold a manifest of the same plan with --resume, or
+// --force must be given; otherwise Error naming the folder and what differs.
+// Errors (an unwritable folder, a full disk) leave no file with a final name that is incomplete.
+GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
+                                const GenerateOptions& options);
+
+}  // namespace smplsynth::dataset

@@ -1,0 +1,119 @@
+// The plan of a dataset: which identities and poses exist, how the splits draw their triplets,
+// and how the samples are stored. Everything a dataset holds is a pure function of its plan and
+// the model (DESIGN.md §3), so the plan is what the manifest records and what --resume and
+// `verify` compare.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "smplsynth/ranges/table.hpp"
+
+namespace smplsynth::dataset {
+
+// A set of ids (identities or poses) as sorted, disjoint half-open ranges [first, last).
+struct IdSet {
+  struct Range {
+    std::int64_t first = 0, last = 0;
+    bool operator==(const Range&) const = default;
+  };
+  std::vector<Range> ranges;
+
+  static IdSet interval(std::int64_t first, std::int64_t last);
+  std::int64_t size() const;
+  // The k-th smallest id, 0 ≤ k < size().
+  std::int64_t at(std::int64_t k) const;
+  bool contains(std::int64_t id) const;
+  // "0-15", "0-199,600-799" (inclusive bounds, as the NPT protocol is written).
+  std::string to_string() const;
+  bool operator==(const IdSet&) const = default;
+};
+
+// One range table and the poses it supplies: global pose ids [first_pose, first_pose + count).
+struct PoseSource {
+  std::string name;  // the table as given ("ranges/npt-code.toml", or a shipped name)
+  std::string text;  // the table file's TOML text, byte for byte
+  ranges::RangeTable table;
+  std::int64_t first_pose = 0;
+  std::int64_t count = 0;
+};
+
+// A named split: its triplets draw identities and poses from these sets.
+struct SplitPlan {
+  std::string name;
+  IdSet identities;
+  IdSet poses;
+  std::int64_t triplets = 0;
+};
+
+enum class Layout { kH5, kNptObj };
+enum class Compression { kNone, kGzip };
+
+struct Plan {
+  std::uint64_t seed = 0;
+  std::string preset;        // "" or "npt"
+  std::string model_name;    // the --model argument; empty for the built-in default body
+  std::string model_sha256;  // of the model file's bytes
+  std::int64_t identities = 0;
+  std::int64_t poses = 0;  // = Σ pose_sources[s].count
+  // Betas come from pose_sources[0]'s betas section.
+  std::vector<PoseSource> pose_sources;
+  std::vector<SplitPlan> splits;
+  Layout layout = Layout::kH5;
+  std::int64_t shard_size = 1000;
+  bool shuffle_vertices = false;
+  double pose_noise = 0.0;  // metres: the standard deviation of the pose mesh's vertex noise
+  Compression compression = Compression::kNone;
+
+  const SplitPlan& split(std::string_view name) const;  // Error naming the known splits
+  const PoseSource& source_of_pose(std::int64_t pose) const;
+};
+
+// A triplet: the identity mesh is identity `identity` in pose `identity_pose`, the pose mesh is
+// identity `pose_identity` in pose `pose`, and the target is `identity` in `pose`.
+struct Triplet {
+  std::int64_t identity = 0, identity_pose = 0;
+  std::int64_t pose_identity = 0, pose = 0;
+};
+
+// Sample n of a split. The four draws come from RandomStream(seed, "dataset.triplet.<split>", n):
+// the identity and the identity mesh's pose uniformly from the split's sets, the pose mesh's
+// identity uniformly from the split's other identities and its pose from the other poses (when
+// the sets have more than one member), so that a triplet never transfers a body onto itself.
+Triplet draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n);
+
+// What the user asks for; make_plan checks it and fills in a Plan (without the model's fields).
+struct PlanRequest {
+  std::string preset;               // "" or "npt"
+  std::vector<std::string> ranges;  // "TABLE[:COUNT]", resolved with resolve_table_path
+  std::int64_t identities = -1;     // -1: the preset's (npt: 30) or 16
+  std::int64_t poses = -1;          // -1: the sum of the COUNTs (npt: 800), or 400
+  std::int64_t triplets = -1;       // train triplets; -1: 4000 (npt) or 1000
+  std::int64_t shard_size = 1000;
+  std::uint64_t seed = 0;
+  Layout layout = Layout::kH5;
+  bool shuffle_vertices = false;
+  double pose_noise = 0.0;
+  Compression compression = Compression::kNone;
+};
+// Error naming the option for every inconsistency (unknown preset, zero shard size, a COUNT
+// that is not a positive integer, poses not adding up, ...).
+Plan make_plan(const PlanRequest& request);
+
+// The NPT protocol's split sizes (DESIGN.md §5): 4000 train triplets by default, and 72 + 72 test
+// triplets like the published lists.
+inline constexpr std::int64_t kNptTrainTriplets = 4000;
+inline constexpr std::int64_t kNptTestTriplets = 72;
+
+// The plan as canonical JSON (fixed key order, 2-space indentation): the manifest's "plan".
+// Two plans are the same dataset exactly when these strings are equal.
+std::string plan_json(const Plan& plan);
+// The inverse; Error naming `where` and the key on a malformed plan.
+Plan plan_from_json(std::string_view json, std::string_view where);
+
+// The canonical command line that makes this plan's dataset: "smplsynth generate --seed 0 ...".
+// Stored in every shard, it leaves out what does not change the data (--threads, --resume, ...).
+std::string plan_command(const Plan& plan);
+
+}  // namespace smplsynth::dataset

@@ -1,0 +1,62 @@
+// Making the samples of a plan: the three meshes of each triplet, with the parameters that made
+// them, their vertex permutations and the pose mesh's noise.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "smplsynth/body/model.hpp"
+#include "smplsynth/dataset/plan.hpp"
+#include "smplsynth/dataset/schema.hpp"
+
+namespace smplsynth::dataset {
+
+// Samples [first, first + count) of one split, as they are stored. V vertices, J joints, B betas.
+struct SampleBlock {
+  struct Meshes {
+    std::vector<float> vertices;            // count×V×3, metres; permuted and noisy as planned
+    std::vector<float> joints;              // count×J×3, metres; never permuted or noisy
+    std::vector<std::int32_t> index;        // count×2: (identity id, pose id) in the plan
+    std::vector<float> betas;               // count×B (identity and pose meshes only)
+    std::vector<float> pose;                // count×3J, axis-angle radians (identity and pose)
+    std::vector<std::int32_t> permutation;  // count×V: stored vertex k is model vertex
+                                            // permutation[k] (identity and pose, when shuffling)
+  };
+  std::int64_t first = 0;
+  std::int64_t count = 0;
+  std::array<Meshes, 3> meshes;  // by Role
+  Meshes& operator[](Role role) { return meshes[static_cast<int>(role)]; }
+  const Meshes& operator[](Role role) const { return meshes[static_cast<int>(role)]; }
+};
+
+// Makes samples of a plan with one model. Sample n of a split depends only on (plan, model, split,
+// n): its triplet (plan.hpp), betas of identity i drawn by ranges::Sampler (stream 0, index i) from
+// the first table, pose p drawn from the table that owns p (stream 0, index p); the vertex
+// permutations are Fisher–Yates shuffles from RandomStream(seed, "dataset.permutation.<role>.
+// <split>", n) (the target shares the identity's), and the noise is σ·N(0,1) per coordinate of
+// each model vertex from RandomStream(seed, "dataset.pose-noise.<split>", n), added before
+// permuting. Not thread-safe; each call is itself parallel.
+class SampleMaker {
+ public:
+  SampleMaker(const Plan& plan, const body::Model& model);
+  ~SampleMaker();
+  SampleMaker(const SampleMaker&) = delete;
+  SampleMaker& operator=(const SampleMaker&) = delete;
+
+  void make(const SplitPlan& split, std::int64_t first, std::int64_t count, SampleBlock& block);
+
+  int vertex_count() const;
+  int joint_count() const;
+  int beta_count() const;
+  // betas: B values of identity i; pose: 3J values of pose p (as stored).
+  std::span<const float> identity_betas(std::int64_t identity) const;
+  std::span<const float> pose_parameters(std::int64_t pose) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace smplsynth::dataset

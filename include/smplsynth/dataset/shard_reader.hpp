@@ -1,0 +1,48 @@
+// Reading a shard file (docs/format.md): the C++ side of what examples/torch_dataset.py does.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "smplsynth/dataset/schema.hpp"
+#include "smplsynth/io/hdf5.hpp"
+#include "smplsynth/io/ndarray.hpp"
+
+namespace smplsynth::dataset {
+
+class ShardReader {
+ public:
+  // Opens a shard; Error naming the file unless it is a "smplsynth-shard" of format version 1
+  // (or a dataset.h5 index, whose groups are one level down: pass the split).
+  explicit ShardReader(const std::filesystem::path& path, std::string_view split = "");
+
+  const std::filesystem::path& path() const { return path_; }
+  std::string split() const;
+  std::int64_t shard_index() const;
+  std::int64_t first_sample() const;  // of the split
+  std::int64_t num_samples() const;   // N, the rows of every per-sample dataset
+  std::int64_t vertex_count() const;  // V
+  std::string plan_json() const;
+  std::string model_sha256() const;
+  const io::hdf5::Group& root() const { return root_; }
+
+  // faces: F×3, 0-based, model vertex order.
+  std::vector<std::int32_t> faces() const;
+  bool has(Role role, std::string_view name) const;
+  // Rows [first_row, first_row + rows) of <role>/<name> ("vertices", "joints", "index", "betas",
+  // "pose", "permutation"), as stored.
+  io::NdArray read(Role role, std::string_view name, std::int64_t first_row,
+                   std::int64_t rows) const;
+  // vertices: V×3 metres of sample `row` of the group, in stored order.
+  std::vector<float> vertices(Role role, std::int64_t row) const;
+
+ private:
+  std::filesystem::path path_;
+  io::hdf5::File file_;
+  io::hdf5::Group root_;  // the file's root, or the split's group in dataset.h5
+  io::hdf5::Group top_;   // the file's root (attributes)
+};
+
+}  // namespace smplsynth::dataset

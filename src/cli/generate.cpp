@@ -1,0 +1,177 @@
+// smplsynth generate — the main job: paired identity / pose / target meshes as HDF5 shards or an
+// NPT-style OBJ tree (docs/format.md).
+#include "smplsynth/dataset/generate.hpp"
+
+#include <csignal>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "smplsynth/body/default_body.hpp"
+#include "smplsynth/body/model_file.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/progress.hpp"
+#include "smplsynth/core/sha256.hpp"
+#include "smplsynth/core/threading.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct GenerateCliOptions {
+  std::string out;
+  std::string model;
+  std::vector<std::string> ranges;
+  std::string preset;
+  std::int64_t identities = -1, poses = -1, triplets = -1, shard_size = 1000;
+  std::uint64_t seed = 0;
+  int threads = 0;
+  std::string layout = "h5";
+  bool shuffle_vertices = false;
+  double pose_noise = 0.0;
+  std::string compression = "none";
+  bool resume = false, force = false, quiet = false, json = false;
+};
+
+// SIGINT asks the generator to stop after the shard it is writing; a second one kills.
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) {
+  g_interrupted.store(true);
+}
+
+class InterruptScope {
+ public:
+  InterruptScope() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_);
+  }
+  ~InterruptScope() { sigaction(SIGINT, &previous_, nullptr); }
+
+ private:
+  struct sigaction previous_ {};
+};
+
+dataset::Plan plan_from(const GenerateCliOptions& options) {
+  dataset::PlanRequest request;
+  request.preset = options.preset;
+  request.ranges = options.ranges;
+  request.identities = options.identities;
+  request.poses = options.poses;
+  request.triplets = options.triplets;
+  request.shard_size = options.shard_size;
+  request.seed = options.seed;
+  request.layout = options.layout == "h5" ? dataset::Layout::kH5 : dataset::Layout::kNptObj;
+  request.shuffle_vertices = options.shuffle_vertices;
+  request.pose_noise = options.pose_noise;
+  request.compression =
+      options.compression == "gzip" ? dataset::Compression::kGzip : dataset::Compression::kNone;
+  dataset::Plan plan = dataset::make_plan(request);
+  plan.model_name = options.model;
+  return plan;
+}
+
+void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
+                   const dataset::GenerateResult& result, double seconds, Output& output) {
+  const bool h5 = plan.layout == dataset::Layout::kH5;
+  const char* unit = h5 ? "triplets" : "meshes";
+  const double rate = seconds > 0 ? static_cast<double>(result.written) / seconds : 0.0;
+  const double mb = static_cast<double>(result.bytes) / 1e6;
+  if (options.json) {
+    output.out << std::setprecision(6) << "{\"out\": \"" << options.out << "\", \"layout\": \""
+               << options.layout << "\", \"unit\": \"" << unit << "\", \"total\": " << result.total
+               << ", \"written\": " << result.written << ", \"kept\": " << result.kept
+               << ", \"bytes\": " << result.bytes << ", \"seconds\": " << seconds
+               << ", \"per_second\": " << rate
+               << ", \"mb_per_second\": " << (seconds > 0 ? mb / seconds : 0.0)
+               << ", \"complete\": " << (result.interrupted ? "false" : "true") << "}\n";
+  } else if (!options.quiet) {
+    output.out << std::fixed << std::setprecision(1) << options.out << ": " << result.written << " "
+               << unit << " written";
+    if (result.kept > 0) output.out << ", " << result.kept << " kept";
+    output.out << " (" << mb << " MB) in " << std::setprecision(2) << seconds
+               << " s: " << std::setprecision(0) << rate << " " << unit << "/s, "
+               << std::setprecision(1) << (seconds > 0 ? mb / seconds : 0.0) << " MB/s\n";
+  }
+}
+
+void run_generate(const GenerateCliOptions& options, Output& output) {
+  set_thread_count(options.threads);
+  dataset::Plan plan = plan_from(options);
+  const std::filesystem::path model_path =
+      options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
+  const body::Model model = body::load_model(model_path);
+  plan.model_sha256 = sha256_file(model_path);
+
+  std::int64_t total = 0;
+  for (const dataset::SplitPlan& split : plan.splits)
+    total += split.triplets;
+  if (plan.layout == dataset::Layout::kNptObj) total = plan.identities * plan.poses;
+  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(),
+                    plan.layout == dataset::Layout::kH5 ? "triplets" : "meshes", total);
+
+  dataset::GenerateOptions generate;
+  generate.out = options.out;
+  generate.resume = options.resume;
+  generate.force = options.force;
+  generate.stop = &g_interrupted;
+  generate.progress = [&](std::int64_t count) { progress.advance(count); };
+  const InterruptScope interrupt_scope;
+  const dataset::GenerateResult result = dataset::generate_dataset(plan, model, generate);
+  progress.finish();
+  print_summary(options, plan, result, progress.elapsed_seconds(), output);
+  if (result.interrupted)
+    fail(options.out, "interrupted with " + std::to_string(result.written + result.kept) + " of " +
+                          std::to_string(result.total) +
+                          " done; run the same command with --resume to finish");
+}
+
+}  // namespace
+
+void setup_generate(CLI::App& app, Output& output) {
+  auto options = std::make_shared<GenerateCliOptions>();
+  CLI::App* command = app.add_subcommand(
+      "generate", "Make a dataset of identity / pose / target triplets (docs/format.md)");
+  command->add_option("--out", options->out, "output folder")->required();
+  command->add_option("--model", options->model, "SMPL model file (default: the built-in body)");
+  command->add_option("--ranges", options->ranges,
+                      "pose-range table TABLE[:COUNT] (a file or a shipped name); repeat to take "
+                      "consecutive poses from several tables (default: npt-code)");
+  command->add_option("--preset", options->preset,
+                      "npt: the NPT protocol (30 identities × 800 poses; train, test-seen and "
+                      "test-unseen splits)");
+  command->add_option("--identities", options->identities, "identities (default 16; npt: 30)");
+  command->add_option("--poses", options->poses, "poses (default: the sum of the COUNTs, or 400)");
+  command->add_option("--triplets", options->triplets, "train triplets (default 1000; npt: 4000)");
+  command->add_option("--shard-size", options->shard_size, "triplets per shard")
+      ->capture_default_str();
+  command->add_option("--seed", options->seed, "seed of every random draw")
+      ->capture_default_str()
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
+  command->add_option("--threads", options->threads, "threads (0 = all cores)")
+      ->capture_default_str();
+  command->add_option("--layout", options->layout, "h5 (shards) or npt-obj (id{i}_{p}.obj files)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"h5", "npt-obj"}));
+  command->add_flag("--shuffle-vertices", options->shuffle_vertices,
+                    "store each mesh in a random vertex order, with its permutation");
+  command
+      ->add_option("--pose-noise", options->pose_noise,
+                   "standard deviation (metres) of Gaussian noise on the pose mesh")
+      ->capture_default_str();
+  command->add_option("--compression", options->compression, "none or gzip (shuffle + deflate)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "gzip"}));
+  command->add_flag("--resume", options->resume,
+                    "continue an interrupted run: keep its complete shards, make the rest");
+  command->add_flag("--force", options->force, "replace a dataset of another plan in --out");
+  command->add_flag("--quiet", options->quiet, "no progress bar and no summary");
+  command->add_flag("--json", options->json, "print the summary as JSON");
+  command->callback([options, &output] { run_generate(*options, output); });
+}
+
+}  // namespace smplsynth::cli

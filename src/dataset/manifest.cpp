@@ -1,0 +1,96 @@
+#include "smplsynth/dataset/manifest.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/dataset/schema.hpp"
+#include "smplsynth/io/file.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+using Json = nlohmann::ordered_json;
+}  // namespace
+
+std::string manifest_json(const Manifest& manifest) {
+  Json json;
+  json["format"] = kManifestFormat;
+  json["format_version"] = kManifestFormatVersion;
+  json["generator"] = manifest.generator;
+  json["complete"] = manifest.complete;
+  json["layout"] = manifest.layout;
+  json["command"] = manifest.command;
+  // Splits in plan order, with the samples and shards present.
+  const Json plan = Json::parse(manifest.plan_json);
+  json["splits"] = Json::array();
+  for (const Json& split : plan.at("splits")) {
+    std::int64_t samples = 0, shards = 0;
+    for (const ShardRecord& shard : manifest.shards) {
+      if (shard.split != split.at("name").get<std::string>()) continue;
+      samples += shard.num_samples;
+      ++shards;
+    }
+    json["splits"].push_back({{"name", split.at("name")},
+                              {"num_samples", samples},
+                              {"planned_samples", split.at("triplets")},
+                              {"num_shards", shards}});
+  }
+  json["shards"] = Json::array();
+  for (const ShardRecord& shard : manifest.shards) {
+    json["shards"].push_back({{"file", shard.file},
+                              {"split", shard.split},
+                              {"index", shard.index},
+                              {"first_sample", shard.first_sample},
+                              {"num_samples", shard.num_samples},
+                              {"bytes", shard.bytes},
+                              {"sha256", shard.sha256}});
+  }
+  if (manifest.layout == "npt-obj") json["files"] = manifest.files;
+  if (manifest.layout == "h5") json["index"] = kIndexName;
+  json["plan"] = plan;
+  return json.dump(2) + "\n";
+}
+
+Manifest read_manifest(const std::filesystem::path& path) {
+  const std::vector<std::byte> bytes = io::read_file_bytes(path);
+  const Json json =
+      Json::parse(reinterpret_cast<const char*>(bytes.data()),
+                  reinterpret_cast<const char*>(bytes.data()) + bytes.size(), nullptr, false);
+  const std::string where = path.string();
+  if (json.is_discarded() || !json.is_object()) fail(where, "not JSON (expected a manifest)");
+  std::string key;
+  try {
+    const auto field = [&](const char* name) -> const Json& {
+      key = name;
+      return json.at(name);
+    };
+    if (field("format").get<std::string>() != kManifestFormat)
+      fail(where, "format: expected \"" + std::string(kManifestFormat) + "\"");
+    if (field("format_version").get<std::int64_t>() != kManifestFormatVersion)
+      fail(where, "format_version: expected " + std::to_string(kManifestFormatVersion) +
+                      " (made by a newer smplsynth?)");
+    Manifest manifest;
+    manifest.generator = field("generator").get<std::string>();
+    manifest.complete = field("complete").get<bool>();
+    manifest.layout = field("layout").get<std::string>();
+    manifest.command = field("command").get<std::string>();
+    manifest.plan_json = field("plan").dump(2);
+    for (const Json& shard : field("shards")) {
+      manifest.shards.push_back(
+          {shard.at("file").get<std::string>(), shard.at("split").get<std::string>(),
+           shard.at("index").get<std::int64_t>(), shard.at("first_sample").get<std::int64_t>(),
+           shard.at("num_samples").get<std::int64_t>(), shard.at("bytes").get<std::int64_t>(),
+           shard.at("sha256").get<std::string>()});
+    }
+    if (json.contains("files")) manifest.files = json.at("files").get<std::int64_t>();
+    return manifest;
+  } catch (const nlohmann::json::exception& error) {
+    fail(where, key + ": " + error.what());
+  }
+}
+
+void write_manifest(const std::filesystem::path& path, const Manifest& manifest) {
+  const std::string text = manifest_json(manifest);
+  io::write_file_atomically(path, std::as_bytes(std::span(text)));
+}
+
+}  // namespace smplsynth::dataset

@@ -1,0 +1,155 @@
+#include "smplsynth/dataset/obj_tree.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+#include "smplsynth/body/forward.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/dataset/samples.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/io/obj_text.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::int64_t kBatch = 64;  // meshes per forward pass
+
+// Writes `text` to `path` as path.partial, then renames it. Error naming the file.
+void write_whole_file(const fs::path& path, const std::string& text) {
+  fs::path partial = path;
+  partial += ".partial";
+  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = errno;
+      ::close(fd);
+      ::unlink(partial.c_str());
+      fail(partial.string(), std::string("cannot write (") + std::strerror(error) + ")");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 || ::rename(partial.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(partial.c_str());
+    fail(path.string(), std::string("cannot write (") + std::strerror(error) + ")");
+  }
+}
+
+std::string list_text(const Plan& plan, const SplitPlan& split) {
+  std::string text;
+  for (std::int64_t n = 0; n < split.triplets; ++n) {
+    const Triplet t = draw_triplet(plan, split, n);
+    text += obj_mesh_name(t.identity, t.identity_pose) + " " +
+            obj_mesh_name(t.pose_identity, t.pose) + " " + obj_mesh_name(t.identity, t.pose) + "\n";
+  }
+  return text;
+}
+
+void sync_file_system(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 || ::syncfs(fd) != 0) {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    fail(dir.string(), std::string("cannot sync to disk (") + std::strerror(error) + ")");
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+std::string obj_mesh_name(std::int64_t identity, std::int64_t pose) {
+  return "id" + std::to_string(identity) + "_" + std::to_string(pose) + ".obj";
+}
+
+std::string obj_list_name(std::string_view split) {
+  if (split == "test-seen") return "supervised_list_obj.txt";
+  if (split == "test-unseen") return "unsupervised_list_obj.txt";
+  return std::string(split) + "_list_obj.txt";
+}
+
+ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const fs::path& dir,
+                             bool resume, const std::atomic<bool>* stop,
+                             const std::function<void(std::int64_t)>& progress) {
+  ObjTreeResult result;
+  result.total = plan.identities * plan.poses;
+  const SampleMaker parameters(plan, model);
+  const int B = parameters.beta_count();
+  const std::int64_t V = model.vertex_count();
+
+  // 1. The meshes still to make, identity-major.
+  std::vector<std::pair<std::int64_t, std::int64_t>> todo;
+  for (std::int64_t i = 0; i < plan.identities; ++i) {
+    for (std::int64_t p = 0; p < plan.poses; ++p) {
+      std::error_code ignored;
+      if (resume && fs::is_regular_file(dir / obj_mesh_name(i, p), ignored)) {
+        ++result.kept;
+        continue;
+      }
+      todo.emplace_back(i, p);
+    }
+  }
+  if (progress && result.kept > 0) progress(result.kept);
+
+  // 2. Batches: one forward pass, then every mesh formatted and written in parallel.
+  const std::vector<std::int32_t> faces(model.arrays().faces.data(),
+                                        model.arrays().faces.data() + model.arrays().faces.size());
+  const std::string face_lines = io::obj_face_lines(faces);
+  body::ForwardPass pass(model);
+  body::BodyBatch bodies;
+  body::RowMatrixXf betas, poses;
+  for (std::size_t first = 0; first < todo.size(); first += kBatch) {
+    if (stop && stop->load()) {
+      result.interrupted = true;
+      return result;
+    }
+    const std::int64_t count = std::min<std::int64_t>(kBatch, todo.size() - first);
+    betas.resize(count, B);
+    poses.resize(count, 72);
+    for (std::int64_t b = 0; b < count; ++b) {
+      const auto [i, p] = todo[first + static_cast<std::size_t>(b)];
+      betas.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.identity_betas(i).data(), B);
+      poses.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.pose_parameters(p).data(), 72);
+    }
+    pass.run(betas, poses, body::RowMatrixXf(0, 3), bodies);
+    std::int64_t bytes = 0;
+    std::string failure;
+#pragma omp parallel for schedule(dynamic) reduction(+ : bytes)
+    for (std::int64_t b = 0; b < count; ++b) {
+      const auto [i, p] = todo[first + static_cast<std::size_t>(b)];
+      std::string text;
+      io::append_obj(text, std::span<const float>(bodies.vertices.row(b).data(), V * 3),
+                     face_lines);
+      try {
+        write_whole_file(dir / obj_mesh_name(i, p), text);
+        bytes += static_cast<std::int64_t>(text.size());
+      } catch (const Error& error) {
+#pragma omp critical
+        failure = error.what();
+      }
+    }
+    if (!failure.empty()) throw Error(failure);
+    result.written += count;
+    result.bytes += bytes;
+    if (progress) progress(count);
+  }
+
+  // 3. The lists, then everything to disk.
+  for (const SplitPlan& split : plan.splits) {
+    const std::string text = list_text(plan, split);
+    io::write_file_atomically(dir / obj_list_name(split.name), std::as_bytes(std::span(text)));
+  }
+  sync_file_system(dir);
+  return result;
+}
+
+}  // namespace smplsynth::dataset

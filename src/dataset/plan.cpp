@@ -1,0 +1,351 @@
+#include "smplsynth/dataset/plan.hpp"
+
+#include <charconv>
+#include <nlohmann/json.hpp>
+
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/random.hpp"
+#include "smplsynth/core/sha256.hpp"
+#include "smplsynth/core/suggest.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/ranges/shipped.hpp"
+#include "smplsynth/ranges/table_file.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Member k' of `set` drawn uniformly among those other than member k (any member when the set
+// has one element).
+std::int64_t draw_other(RandomStream& stream, const IdSet& set, std::int64_t k) {
+  const std::int64_t n = set.size();
+  if (n < 2) return set.at(static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(n))));
+  return set.at(
+      (k + 1 + static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(n - 1)))) % n);
+}
+
+std::int64_t parse_count(std::string_view text, std::string_view argument) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value <= 0)
+    fail("--ranges " + std::string(argument),
+         "COUNT must be a positive integer, got '" + std::string(text) + "'");
+  return value;
+}
+
+PoseSource load_source(std::string_view argument, std::int64_t first_pose) {
+  std::string_view name = argument;
+  std::int64_t count = -1;
+  if (const auto colon = argument.rfind(':'); colon != std::string_view::npos) {
+    name = argument.substr(0, colon);
+    count = parse_count(argument.substr(colon + 1), argument);
+  }
+  const std::filesystem::path path = ranges::resolve_table_path(name);
+  const std::vector<std::byte> bytes = io::read_file_bytes(path);
+  PoseSource source;
+  source.name = std::string(name);
+  source.text.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  source.table = ranges::parse_table(source.text, path.string());
+  source.first_pose = first_pose;
+  source.count = count;
+  return source;
+}
+
+void require_positive(std::int64_t value, std::string_view option) {
+  if (value <= 0) fail(option, "must be a positive integer, got " + std::to_string(value));
+}
+
+std::vector<SplitPlan> npt_splits(std::int64_t train_triplets) {
+  // DESIGN.md §5: train on identities 0–15 and poses 200–599; test on identities 16–29, seen
+  // poses from 200–599 and unseen poses outside it.
+  const IdSet seen = IdSet::interval(200, 600);
+  IdSet unseen;
+  unseen.ranges = {{0, 200}, {600, 800}};
+  return {{"train", IdSet::interval(0, 16), seen, train_triplets},
+          {"test-seen", IdSet::interval(16, 30), seen, kNptTestTriplets},
+          {"test-unseen", IdSet::interval(16, 30), unseen, kNptTestTriplets}};
+}
+
+Json id_set_json(const IdSet& set) {
+  Json ranges = Json::array();
+  for (const IdSet::Range& range : set.ranges)
+    ranges.push_back({range.first, range.last});
+  return ranges;
+}
+
+IdSet id_set_from(const Json& json) {
+  IdSet set;
+  for (const Json& range : json)
+    set.ranges.push_back({range.at(0).get<std::int64_t>(), range.at(1).get<std::int64_t>()});
+  return set;
+}
+
+const char* layout_name(Layout layout) {
+  return layout == Layout::kH5 ? "h5" : "npt-obj";
+}
+const char* compression_name(Compression compression) {
+  return compression == Compression::kNone ? "none" : "gzip";
+}
+
+}  // namespace
+
+// --- IdSet ----------------------------------------------------------------------------------
+
+IdSet IdSet::interval(std::int64_t first, std::int64_t last) {
+  return IdSet{{{first, last}}};
+}
+
+std::int64_t IdSet::size() const {
+  std::int64_t n = 0;
+  for (const Range& range : ranges)
+    n += range.last - range.first;
+  return n;
+}
+
+std::int64_t IdSet::at(std::int64_t k) const {
+  for (const Range& range : ranges) {
+    if (k < range.last - range.first) return range.first + k;
+    k -= range.last - range.first;
+  }
+  SMPLSYNTH_CHECK(false);
+}
+
+bool IdSet::contains(std::int64_t id) const {
+  for (const Range& range : ranges)
+    if (id >= range.first && id < range.last) return true;
+  return false;
+}
+
+std::string IdSet::to_string() const {
+  std::string text;
+  for (const Range& range : ranges) {
+    if (!text.empty()) text += ',';
+    text += std::to_string(range.first);
+    if (range.last - range.first > 1) text += '-' + std::to_string(range.last - 1);
+  }
+  return text;
+}
+
+// --- Plan -----------------------------------------------------------------------------------
+
+const SplitPlan& Plan::split(std::string_view name) const {
+  std::vector<std::string> names;
+  for (const SplitPlan& split : splits) {
+    if (split.name == name) return split;
+    names.push_back(split.name);
+  }
+  std::string message = "unknown split (the dataset has ";
+  for (std::size_t i = 0; i < names.size(); ++i)
+    message.append(i ? ", " : "").append(names[i]);
+  message += ")";
+  if (const auto close = closest_match(name, names))
+    message.append("; did you mean '").append(*close).append("'?");
+  fail(name, message);
+}
+
+const PoseSource& Plan::source_of_pose(std::int64_t pose) const {
+  for (const PoseSource& source : pose_sources)
+    if (pose >= source.first_pose && pose < source.first_pose + source.count) return source;
+  SMPLSYNTH_CHECK(false);
+}
+
+Triplet draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n) {
+  RandomStream stream(plan.seed, "dataset.triplet." + split.name, static_cast<std::uint64_t>(n));
+  // 1. The identity and the identity mesh's pose.
+  const std::int64_t identity_k =
+      static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(split.identities.size())));
+  const std::int64_t identity_pose_k =
+      static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(split.poses.size())));
+  // 2. The pose mesh: another identity in another pose.
+  Triplet triplet;
+  triplet.identity = split.identities.at(identity_k);
+  triplet.identity_pose = split.poses.at(identity_pose_k);
+  triplet.pose_identity = draw_other(stream, split.identities, identity_k);
+  triplet.pose = draw_other(stream, split.poses, identity_pose_k);
+  return triplet;
+}
+
+Plan make_plan(const PlanRequest& request) {
+  Plan plan;
+  plan.seed = request.seed;
+  plan.preset = request.preset;
+  plan.layout = request.layout;
+  plan.shuffle_vertices = request.shuffle_vertices;
+  plan.compression = request.compression;
+  plan.pose_noise = request.pose_noise;
+  require_positive(request.shard_size, "--shard-size");
+  plan.shard_size = request.shard_size;
+  if (!(request.pose_noise >= 0.0 && request.pose_noise < 1.0))
+    fail("--pose-noise", "must be a standard deviation in metres, 0 ≤ σ < 1, got " +
+                             std::to_string(request.pose_noise));
+
+  std::vector<std::string> ranges = request.ranges;
+  if (request.preset == "npt") {
+    // The protocol fixes the bodies; only the train triplet count may change.
+    if (!ranges.empty() || request.identities >= 0 || request.poses >= 0)
+      fail("--preset npt",
+           "fixes --ranges, --identities and --poses (30 identities, 800 poses "
+           "from npt-code:400 and npt-code-straight:400); leave them out");
+    ranges = {"npt-code:400", "npt-code-straight:400"};
+  } else if (!request.preset.empty()) {
+    const std::vector<std::string> presets{"npt"};
+    std::string message = "unknown preset (known: npt)";
+    if (const auto close = closest_match(request.preset, presets))
+      message.append("; did you mean '").append(*close).append("'?");
+    fail("--preset " + request.preset, message);
+  }
+  if (ranges.empty()) ranges = {"npt-code"};
+
+  // 1. The pose sources, in order; a source without COUNT takes the poses left over.
+  std::int64_t first_pose = 0;
+  int open_ended = -1;
+  for (const std::string& argument : ranges) {
+    plan.pose_sources.push_back(load_source(argument, first_pose));
+    PoseSource& source = plan.pose_sources.back();
+    if (source.count < 0) {
+      if (open_ended >= 0) fail("--ranges " + argument, "only one table may leave out its COUNT");
+      open_ended = static_cast<int>(plan.pose_sources.size()) - 1;
+      source.count = 0;
+    }
+    first_pose += source.count;
+  }
+  const std::int64_t counted = first_pose;
+  plan.poses = request.poses >= 0 ? request.poses : (open_ended >= 0 ? 400 : counted);
+  require_positive(plan.poses, "--poses");
+  if (open_ended >= 0) {
+    if (plan.poses <= counted)
+      fail("--poses", std::to_string(plan.poses) + " leaves no poses for --ranges " +
+                          ranges[static_cast<std::size_t>(open_ended)] + " (the others take " +
+                          std::to_string(counted) + ")");
+    plan.pose_sources[static_cast<std::size_t>(open_ended)].count = plan.poses - counted;
+    std::int64_t next = 0;
+    for (PoseSource& source : plan.pose_sources) {
+      source.first_pose = next;
+      next += source.count;
+    }
+  } else if (plan.poses != counted) {
+    fail("--poses", std::to_string(plan.poses) +
+                        " does not match the --ranges COUNTs, which add "
+                        "up to " +
+                        std::to_string(counted));
+  }
+
+  // 2. Identities and splits.
+  const bool npt = request.preset == "npt";
+  plan.identities = request.identities >= 0 ? request.identities : (npt ? 30 : 16);
+  require_positive(plan.identities, "--identities");
+  const std::int64_t train =
+      request.triplets >= 0 ? request.triplets : (npt ? kNptTrainTriplets : 1000);
+  require_positive(train, "--triplets");
+  if (npt) {
+    plan.splits = npt_splits(train);
+  } else {
+    plan.splits = {
+        {"train", IdSet::interval(0, plan.identities), IdSet::interval(0, plan.poses), train}};
+  }
+  return plan;
+}
+
+std::string plan_json(const Plan& plan) {
+  Json json;
+  json["seed"] = plan.seed;
+  json["preset"] = plan.preset;
+  json["model"] = {{"name", plan.model_name}, {"sha256", plan.model_sha256}};
+  json["identities"] = plan.identities;
+  json["poses"] = plan.poses;
+  json["ranges"] = Json::array();
+  for (const PoseSource& source : plan.pose_sources) {
+    json["ranges"].push_back({{"name", source.name},
+                              {"first_pose", source.first_pose},
+                              {"count", source.count},
+                              {"sha256", sha256_hex(std::as_bytes(std::span(source.text)))},
+                              {"toml", source.text}});
+  }
+  json["betas_from"] = plan.pose_sources.empty() ? "" : plan.pose_sources.front().name;
+  json["splits"] = Json::array();
+  for (const SplitPlan& split : plan.splits) {
+    json["splits"].push_back({{"name", split.name},
+                              {"identities", id_set_json(split.identities)},
+                              {"poses", id_set_json(split.poses)},
+                              {"triplets", split.triplets}});
+  }
+  json["layout"] = layout_name(plan.layout);
+  json["shard_size"] = plan.shard_size;
+  json["shuffle_vertices"] = plan.shuffle_vertices;
+  json["pose_noise"] = plan.pose_noise;
+  json["compression"] = compression_name(plan.compression);
+  return json.dump(2);
+}
+
+Plan plan_from_json(std::string_view text, std::string_view where) {
+  const Json json = Json::parse(text, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) fail(where, "plan: expected a JSON object");
+  std::string key;
+  try {
+    Plan plan;
+    const auto field = [&](const char* name) -> const Json& {
+      key = name;
+      return json.at(name);
+    };
+    plan.seed = field("seed").get<std::uint64_t>();
+    plan.preset = field("preset").get<std::string>();
+    plan.model_name = field("model").at("name").get<std::string>();
+    plan.model_sha256 = field("model").at("sha256").get<std::string>();
+    plan.identities = field("identities").get<std::int64_t>();
+    plan.poses = field("poses").get<std::int64_t>();
+    for (const Json& source : field("ranges")) {
+      PoseSource pose_source;
+      pose_source.name = source.at("name").get<std::string>();
+      pose_source.text = source.at("toml").get<std::string>();
+      pose_source.table = ranges::parse_table(pose_source.text, pose_source.name);
+      pose_source.first_pose = source.at("first_pose").get<std::int64_t>();
+      pose_source.count = source.at("count").get<std::int64_t>();
+      plan.pose_sources.push_back(std::move(pose_source));
+    }
+    for (const Json& split : field("splits")) {
+      plan.splits.push_back({split.at("name").get<std::string>(),
+                             id_set_from(split.at("identities")), id_set_from(split.at("poses")),
+                             split.at("triplets").get<std::int64_t>()});
+    }
+    plan.layout = field("layout").get<std::string>() == "h5" ? Layout::kH5 : Layout::kNptObj;
+    plan.shard_size = field("shard_size").get<std::int64_t>();
+    plan.shuffle_vertices = field("shuffle_vertices").get<bool>();
+    plan.pose_noise = field("pose_noise").get<double>();
+    plan.compression =
+        field("compression").get<std::string>() == "gzip" ? Compression::kGzip : Compression::kNone;
+    if (plan_json(plan) != json.dump(2)) fail(where, "plan: not in canonical form");
+    return plan;
+  } catch (const nlohmann::json::exception& error) {
+    fail(where, "plan: " + key + ": " + error.what());
+  }
+}
+
+std::string plan_command(const Plan& plan) {
+  std::string command = "smplsynth generate";
+  const auto add = [&](std::string_view option, const std::string& value) {
+    command.append(" ").append(option).append(" ").append(value);
+  };
+  if (!plan.preset.empty()) add("--preset", plan.preset);
+  if (!plan.model_name.empty()) add("--model", plan.model_name);
+  if (plan.preset.empty()) {
+    for (const PoseSource& source : plan.pose_sources)
+      add("--ranges", source.name + ":" + std::to_string(source.count));
+    add("--identities", std::to_string(plan.identities));
+    add("--poses", std::to_string(plan.poses));
+  }
+  add("--triplets", std::to_string(plan.splits.front().triplets));
+  add("--shard-size", std::to_string(plan.shard_size));
+  add("--seed", std::to_string(plan.seed));
+  add("--layout", layout_name(plan.layout));
+  if (plan.shuffle_vertices) command += " --shuffle-vertices";
+  if (plan.pose_noise > 0) {
+    char sigma[32];
+    std::snprintf(sigma, sizeof sigma, "%.17g", plan.pose_noise);
+    add("--pose-noise", sigma);
+  }
+  add("--compression", compression_name(plan.compression));
+  return command;
+}
+
+}  // namespace smplsynth::dataset

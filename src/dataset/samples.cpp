@@ -1,0 +1,171 @@
+#include "smplsynth/dataset/samples.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+
+#include "smplsynth/body/forward.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/random.hpp"
+#include "smplsynth/ranges/sampler.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+
+// permutation: V entries, a uniform random permutation of 0..V−1 (Fisher–Yates).
+void shuffle_order(RandomStream& stream, std::span<std::int32_t> permutation) {
+  std::iota(permutation.begin(), permutation.end(), 0);
+  for (std::size_t i = permutation.size(); i > 1; --i) {
+    std::swap(permutation[i - 1], permutation[stream.below(i)]);
+  }
+}
+
+}  // namespace
+
+struct SampleMaker::State {
+  const Plan& plan;
+  body::ForwardPass pass;
+  int V, J, B;
+  body::RowMatrixXf betas;  // I×B: every identity's betas
+  body::RowMatrixXf poses;  // P×3J: every pose
+  // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
+  body::RowMatrixXf batch_betas, batch_poses;
+  body::BodyBatch bodies;
+  std::vector<Triplet> triplets;
+};
+
+SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
+    : state_(std::make_unique<State>(
+          State{plan, body::ForwardPass(model), 0, 0, 0, {}, {}, {}, {}, {}, {}})) {
+  State& s = *state_;
+  s.V = model.vertex_count();
+  s.J = model.joint_count();
+  SMPLSYNTH_CHECK(!plan.pose_sources.empty());
+  const ranges::RangeTable& betas_table = plan.pose_sources.front().table;
+  s.B = betas_table.betas.count;
+  if (s.B > model.shape_count())
+    fail(plan.pose_sources.front().name, "betas: draws " + std::to_string(s.B) +
+                                             " components, the model " + model.source() +
+                                             " has only " + std::to_string(model.shape_count()));
+  if (s.J != 24) fail(model.source(), "dataset generation needs a 24-joint SMPL model");
+
+  // 1. Every identity's betas and every pose, once (they are small: I×B and P×72).
+  const ranges::Sampler betas_sampler(betas_table);
+  s.betas.resize(plan.identities, s.B);
+  for (std::int64_t i = 0; i < plan.identities; ++i)
+    betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
+                        std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.B)));
+  s.poses.resize(plan.poses, 72);
+  for (const PoseSource& source : plan.pose_sources) {
+    const ranges::Sampler sampler(source.table);
+    for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p)
+      sampler.pose(plan.seed, 0, static_cast<std::uint64_t>(p),
+                   std::span<float, 72>(s.poses.row(p).data(), 72));
+  }
+}
+
+SampleMaker::~SampleMaker() = default;
+
+int SampleMaker::vertex_count() const {
+  return state_->V;
+}
+int SampleMaker::joint_count() const {
+  return state_->J;
+}
+int SampleMaker::beta_count() const {
+  return state_->B;
+}
+std::span<const float> SampleMaker::identity_betas(std::int64_t identity) const {
+  return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->B)};
+}
+std::span<const float> SampleMaker::pose_parameters(std::int64_t pose) const {
+  return {state_->poses.row(pose).data(), 72};
+}
+
+void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t count,
+                       SampleBlock& block) {
+  State& s = *state_;
+  const Plan& plan = s.plan;
+  const std::int64_t V = s.V, J = s.J, B = s.B;
+  block.first = first;
+  block.count = count;
+
+  // 1. The triplets, and the 3·count bodies: rows [0,n) identity meshes, [n,2n) pose meshes,
+  //    [2n,3n) targets.
+  s.triplets.resize(static_cast<std::size_t>(count));
+  s.batch_betas.resize(3 * count, B);
+  s.batch_poses.resize(3 * count, 72);
+  for (std::int64_t n = 0; n < count; ++n) {
+    const Triplet t = draw_triplet(plan, split, first + n);
+    s.triplets[static_cast<std::size_t>(n)] = t;
+    const std::int64_t identity[3] = {t.identity, t.pose_identity, t.identity};
+    const std::int64_t pose[3] = {t.identity_pose, t.pose, t.pose};
+    for (int r = 0; r < 3; ++r) {
+      s.batch_betas.row(r * count + n) = s.betas.row(identity[r]);
+      s.batch_poses.row(r * count + n) = s.poses.row(pose[r]);
+    }
+  }
+  // 2. The forward pass of all of them at once.
+  s.pass.run(s.batch_betas, s.batch_poses, body::RowMatrixXf(0, 3), s.bodies);
+
+  // 3. Store each mesh: parameters, then vertices noised (pose mesh) and permuted.
+  for (const Role role : kRoles) {
+    SampleBlock::Meshes& meshes = block[role];
+    meshes.vertices.resize(static_cast<std::size_t>(count * V * 3));
+    meshes.joints.resize(static_cast<std::size_t>(count * J * 3));
+    meshes.index.resize(static_cast<std::size_t>(count * 2));
+    const bool parameters = has_parameters(role);
+    meshes.betas.resize(parameters ? static_cast<std::size_t>(count * B) : 0);
+    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * 72) : 0);
+    meshes.permutation.resize(
+        parameters && plan.shuffle_vertices ? static_cast<std::size_t>(count * V) : 0);
+  }
+  const std::string permutation_purpose[2] = {"dataset.permutation.identity." + split.name,
+                                              "dataset.permutation.pose." + split.name};
+  const std::string noise_purpose = "dataset.pose-noise." + split.name;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t n = 0; n < count; ++n) {
+    const Triplet& t = s.triplets[static_cast<std::size_t>(n)];
+    const std::int64_t sample = first + n;
+    std::vector<float> noisy;
+    for (const Role role : kRoles) {
+      const int r = static_cast<int>(role);
+      SampleBlock::Meshes& meshes = block[role];
+      const std::int64_t row = r * count + n;
+      meshes.index[2 * n] =
+          static_cast<std::int32_t>(role == Role::kPose ? t.pose_identity : t.identity);
+      meshes.index[2 * n + 1] =
+          static_cast<std::int32_t>(role == Role::kIdentity ? t.identity_pose : t.pose);
+      std::copy_n(s.bodies.joints.row(row).data(), J * 3, meshes.joints.data() + n * J * 3);
+      if (has_parameters(role)) {
+        std::copy_n(s.batch_betas.row(row).data(), B, meshes.betas.data() + n * B);
+        std::copy_n(s.batch_poses.row(row).data(), 72, meshes.pose.data() + n * 72);
+      }
+      const float* source = s.bodies.vertices.row(row).data();
+      if (role == Role::kPose && plan.pose_noise > 0) {
+        RandomStream noise(plan.seed, noise_purpose, static_cast<std::uint64_t>(sample));
+        noisy.assign(source, source + V * 3);
+        for (float& x : noisy)
+          x = static_cast<float>(x + plan.pose_noise * noise.normal());
+        source = noisy.data();
+      }
+      float* stored = meshes.vertices.data() + n * V * 3;
+      if (!plan.shuffle_vertices) {
+        std::copy_n(source, V * 3, stored);
+        continue;
+      }
+      // The target reuses the identity's permutation (stored once, with the identity).
+      const std::int32_t* order = block[Role::kIdentity].permutation.data() + n * V;
+      if (role != Role::kTarget) {
+        std::int32_t* permutation = meshes.permutation.data() + n * V;
+        RandomStream stream(plan.seed, permutation_purpose[r], static_cast<std::uint64_t>(sample));
+        shuffle_order(stream, std::span<std::int32_t>(permutation, static_cast<std::size_t>(V)));
+        order = permutation;
+      }
+      for (std::int64_t k = 0; k < V; ++k)
+        std::copy_n(source + 3 * static_cast<std::int64_t>(order[k]), 3, stored + 3 * k);
+    }
+  }
+}
+
+}  // namespace smplsynth::dataset

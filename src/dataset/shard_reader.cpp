@@ -1,0 +1,75 @@
+#include "smplsynth/dataset/shard_reader.hpp"
+
+#include "smplsynth/core/error.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+
+namespace h5 = io::hdf5;
+
+h5::File open_checked(const std::filesystem::path& path) {
+  h5::File file = h5::File::open(path);
+  const h5::Group root = file.root();
+  const std::string where = path.string();
+  if (!root.has_attribute("format"))
+    fail(where, "not a smplsynth dataset file (no 'format' attribute)");
+  const std::string format = root.string_attribute("format");
+  if (format != kShardFormat && format != kIndexFormat)
+    fail(where, "format: expected \"" + std::string(kShardFormat) + "\", got \"" + format + "\"");
+  if (const std::int64_t version = root.integer_attribute("format_version");
+      version != kShardFormatVersion)
+    fail(where, "format_version: expected " + std::to_string(kShardFormatVersion) + ", got " +
+                    std::to_string(version) + " (made by a newer smplsynth?)");
+  return file;
+}
+
+}  // namespace
+
+ShardReader::ShardReader(const std::filesystem::path& path, std::string_view split)
+    : path_(path),
+      file_(open_checked(path)),
+      root_(split.empty() ? file_.root() : file_.root().open_group(split)),
+      top_(file_.root()) {}
+
+std::string ShardReader::split() const {
+  return top_.string_attribute("split");
+}
+std::int64_t ShardReader::shard_index() const {
+  return top_.integer_attribute("shard_index");
+}
+std::int64_t ShardReader::first_sample() const {
+  return top_.integer_attribute("first_sample");
+}
+std::int64_t ShardReader::num_samples() const {
+  return root_.open_group("identity").open_dataset("vertices").shape().at(0);
+}
+std::int64_t ShardReader::vertex_count() const {
+  return root_.open_group("identity").open_dataset("vertices").shape().at(1);
+}
+std::string ShardReader::plan_json() const {
+  return top_.string_attribute("plan");
+}
+std::string ShardReader::model_sha256() const {
+  return top_.string_attribute("model_sha256");
+}
+
+std::vector<std::int32_t> ShardReader::faces() const {
+  return io::to_c_order<std::int32_t>(top_.open_dataset("faces").read(),
+                                      path_.string() + ": faces");
+}
+
+bool ShardReader::has(Role role, std::string_view name) const {
+  return root_.has(role_name(role)) && root_.open_group(role_name(role)).has(name);
+}
+
+io::NdArray ShardReader::read(Role role, std::string_view name, std::int64_t first_row,
+                              std::int64_t rows) const {
+  return root_.open_group(role_name(role)).open_dataset(name).read_rows(first_row, rows);
+}
+
+std::vector<float> ShardReader::vertices(Role role, std::int64_t row) const {
+  return io::to_c_order<float>(read(role, "vertices", row, 1),
+                               path_.string() + ": " + std::string(role_name(role)) + "/vertices");
+}
+
+}  // namespace smplsynth::dataset
