@@ -14,15 +14,18 @@ namespace {
 
 static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64-bit in HDF5 ≥ 1.10");
 
-// HDF5 prints its error stack to stderr by default; we report errors ourselves.
-struct QuietErrors {
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-};
+// HDF5 prints its error stack to stderr by default, per thread; we report errors ourselves.
+// And it closes every file at process exit, which crashes on a file whose close failed (a full
+// disk); the operating system closes files well enough.
 void ensure_quiet() {
-  static QuietErrors quiet;
+  static const bool no_atexit = [] { return H5dont_atexit() >= 0; }();
+  (void)no_atexit;
+  thread_local const bool quiet = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  (void)quiet;
 }
 
-// The innermost (most specific) description on HDF5's error stack.
+// The innermost (most specific) description on HDF5's error stack, without the low-level
+// driver's details but with the system's reason ("file write failed: File too large").
 std::string last_hdf5_message() {
   std::string message;
   H5Ewalk2(
@@ -33,10 +36,21 @@ std::string last_hdf5_message() {
       },
       &message);
   H5Eclear2(H5E_DEFAULT);
-  return message.empty() ? std::string("unknown HDF5 error") : message;
+  if (message.empty()) return "unknown HDF5 error";
+  const std::string reason_key = "error message = '";
+  std::string reason;
+  if (const auto at = message.find(reason_key); at != std::string::npos) {
+    const auto start = at + reason_key.size();
+    reason = message.substr(start, message.find('\'', start) - start);
+  }
+  if (const auto details = message.find(": time ="); details != std::string::npos)
+    message.resize(details);
+  if (!reason.empty()) message.append(": ").append(reason);
+  return message;
 }
 
 [[noreturn]] void fail_hdf5(std::string_view where, std::string_view doing) {
+  ensure_quiet();
   std::string message(doing);
   message.append(" (HDF5: ").append(last_hdf5_message()).append(")");
   fail(where, message);
@@ -254,13 +268,27 @@ std::int64_t product(std::span<const std::int64_t> shape) {
   return count;
 }
 
+// Opens child `name` (a "group" or "dataset", opened by Open) of the object `parent` at `where`;
+// Error naming it when it is missing (`present` false) or cannot be opened.
+template <hid_t (*Open)(hid_t, const char*, hid_t)>
+hid_t open_child(hid_t parent, bool present, const std::string& where, std::string_view name,
+                 std::string_view kind) {
+  if (!present) fail(where, "missing " + std::string(kind) + " '" + std::string(name) + "'");
+  const hid_t id = Open(parent, std::string(name).c_str(), H5P_DEFAULT);
+  if (id < 0) fail_hdf5(child_where(where, name), "cannot open " + std::string(kind));
+  return id;
+}
+
 }  // namespace
 
 namespace detail {
 OwnedId::OwnedId(OwnedId&& other) noexcept
     : id_(std::exchange(other.id_, -1)), close_(other.close_) {}
+// Closing may flush cached chunks and fail (a full disk) on a thread that never opened a file:
+// ensure_quiet() keeps HDF5 from printing there, the error having been reported already.
 OwnedId& OwnedId::operator=(OwnedId&& other) noexcept {
   if (this != &other) {
+    ensure_quiet();
     if (id_ >= 0) close_(id_);
     id_ = std::exchange(other.id_, -1);
     close_ = other.close_;
@@ -268,6 +296,7 @@ OwnedId& OwnedId::operator=(OwnedId&& other) noexcept {
   return *this;
 }
 OwnedId::~OwnedId() {
+  ensure_quiet();
   if (id_ >= 0) close_(id_);
 }
 std::int64_t OwnedId::release() {
@@ -293,10 +322,7 @@ Group Group::create_group(std::string_view name) {
 
 Group Group::open_group(std::string_view name) const {
   const std::string where = child_where(where_, name);
-  if (!has(name)) fail(where_, "missing group '" + std::string(name) + "'");
-  const hid_t id = H5Gopen2(id_.get(), std::string(name).c_str(), H5P_DEFAULT);
-  if (id < 0) fail_hdf5(where, "cannot open group");
-  return Group(id, where);
+  return Group(open_child<H5Gopen2>(id_.get(), has(name), where_, name, "group"), where);
 }
 
 bool Group::has(std::string_view name) const {
@@ -396,10 +422,7 @@ Dataset Group::create_virtual_dataset(std::string_view name, DType dtype,
 
 Dataset Group::open_dataset(std::string_view name) const {
   const std::string where = child_where(where_, name);
-  if (!has(name)) fail(where_, "missing dataset '" + std::string(name) + "'");
-  const hid_t id = H5Dopen2(id_.get(), std::string(name).c_str(), H5P_DEFAULT);
-  if (id < 0) fail_hdf5(where, "cannot open dataset");
-  return Dataset(id, where);
+  return Dataset(open_child<H5Dopen2>(id_.get(), has(name), where_, name, "dataset"), where);
 }
 
 void Group::set_attribute(std::string_view name, std::string_view value) {
@@ -582,6 +605,9 @@ File File::create(const std::filesystem::path& path) {
   ensure_quiet();
   const std::string where = path.string();
   const Plist create(create_plist(H5P_FILE_CREATE), where, "cannot create a property list");
+  untimed(create.get(), where);  // the root group, too
+  check(H5Pset_attr_creation_order(create.get(), H5P_CRT_ORDER_TRACKED), where,
+        "cannot track attribute order");
   const Plist access(create_plist(H5P_FILE_ACCESS), where, "cannot create a property list");
   // Fixed format bounds: the bytes do not depend on the library's default choices.
   check(H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_V110), where,

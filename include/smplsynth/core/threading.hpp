@@ -13,4 +13,16 @@ void set_thread_count(int requested);
 // The team size the next parallel loop will use.
 int thread_count();
 
+// Sets the calling thread's team size for the scope and restores the earlier one after.
+class ScopedThreadCount {
+ public:
+  explicit ScopedThreadCount(int count) : earlier_(thread_count()) { set_thread_count(count); }
+  ~ScopedThreadCount() { set_thread_count(earlier_); }
+  ScopedThreadCount(const ScopedThreadCount&) = delete;
+  ScopedThreadCount& operator=(const ScopedThreadCount&) = delete;
+
+ private:
+  int earlier_;
+};
+
 }  // namespace smplsynth

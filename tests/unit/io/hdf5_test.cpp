@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 #include <vector>
 
 #include "smplsynth/io/file.hpp"
@@ -67,6 +69,7 @@ TEST(Hdf5, SameCallsGiveTheSameBytes) {
   // No timestamps are recorded, so two files written a second apart are identical.
   ScratchDir dir;
   write_example(dir / "a.h5", 4);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   write_example(dir / "b.h5", 4);
   EXPECT_EQ(read_file_bytes(dir / "a.h5"), read_file_bytes(dir / "b.h5"));
   const File file = File::open(dir / "a.h5");
