@@ -7,7 +7,8 @@
 #                              target crashes, leaks, times out or runs out of memory.
 #   tools/fuzz.sh --regress    run each target once over every committed seed (-runs=0) and
 #                              over tests/fuzz/crashes/<target>/ if present: a quick regression check.
-#   tools/fuzz.sh TARGET...    only these targets (npy_fuzz, npz_fuzz, pickle_fuzz, ranges_fuzz).
+#   tools/fuzz.sh TARGET...    only these targets (npy_fuzz, npz_fuzz, pickle_fuzz, ranges_fuzz,
+#                              manifest_fuzz).
 #
 # Environment: FUZZ_SECONDS (default 60), FUZZ_JOBS (parallel fuzzing processes per target,
 # default 1), FUZZ_RSS_MB (default 2048), FUZZ_BUILD_DIR (default build/fuzz), FUZZ_NO_BUILD=1
@@ -22,12 +23,12 @@ targets=()
 for arg in "$@"; do
   case "$arg" in
     --regress) mode=regress ;;
-    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $arg" >&2; exit 2 ;;
     *) targets+=("$arg") ;;
   esac
 done
-if [[ ${#targets[@]} -eq 0 ]]; then targets=(npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz); fi
+if [[ ${#targets[@]} -eq 0 ]]; then targets=(npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz); fi
 
 seconds="${FUZZ_SECONDS:-60}"
 jobs="${FUZZ_JOBS:-1}"

@@ -1,5 +1,7 @@
 #include "smplsynth/dataset/manifest.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <nlohmann/json.hpp>
 
 #include "smplsynth/core/error.hpp"
@@ -50,12 +52,33 @@ std::string manifest_json(const Manifest& manifest) {
   return json.dump(2) + "\n";
 }
 
+namespace {
+
+// A shard record names only a file smplsynth writes (--force deletes the files a manifest lists),
+// and holds sizes that can be true.
+void check_record(const ShardRecord& record, const std::string& where) {
+  const std::string at = where + ": shards: " + record.file;
+  if (!is_safe_split_name(record.split) || record.index < 0 ||
+      record.file != shard_file_name(record.split, record.index))
+    fail(at, "expected a shard name of the form SPLIT/shard-NNNNN.h5 matching its split and index");
+  if (record.first_sample < 0 || record.num_samples < 1 || record.bytes < 0)
+    fail(at, "first_sample, num_samples and bytes must be counts (num_samples at least 1)");
+  if (record.sha256.size() != 64 ||
+      !std::all_of(record.sha256.begin(), record.sha256.end(),
+                   [](char c) { return std::isdigit(c) || (c >= 'a' && c <= 'f'); }))
+    fail(at, "sha256: expected 64 lowercase hexadecimal digits");
+}
+
+}  // namespace
+
 Manifest read_manifest(const std::filesystem::path& path) {
   const std::vector<std::byte> bytes = io::read_file_bytes(path);
-  const Json json =
-      Json::parse(reinterpret_cast<const char*>(bytes.data()),
-                  reinterpret_cast<const char*>(bytes.data()) + bytes.size(), nullptr, false);
-  const std::string where = path.string();
+  return parse_manifest(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                        path.string());
+}
+
+Manifest parse_manifest(std::string_view text, const std::string& where) {
+  const Json json = Json::parse(text, nullptr, false);
   if (json.is_discarded() || !json.is_object()) fail(where, "not JSON (expected a manifest)");
   std::string key;
   try {
@@ -80,6 +103,7 @@ Manifest read_manifest(const std::filesystem::path& path) {
            shard.at("index").get<std::int64_t>(), shard.at("first_sample").get<std::int64_t>(),
            shard.at("num_samples").get<std::int64_t>(), shard.at("bytes").get<std::int64_t>(),
            shard.at("sha256").get<std::string>()});
+      check_record(manifest.shards.back(), where);
     }
     if (json.contains("files")) manifest.files = json.at("files").get<std::int64_t>();
     return manifest;

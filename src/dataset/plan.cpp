@@ -7,6 +7,7 @@
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/suggest.hpp"
+#include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "smplsynth/ranges/table_file.hpp"
@@ -79,6 +80,82 @@ IdSet id_set_from(const Json& json) {
   for (const Json& range : json)
     set.ranges.push_back({range.at(0).get<std::int64_t>(), range.at(1).get<std::int64_t>()});
   return set;
+}
+
+// Ids and counts a plan may hold. Every identity's betas and every pose are drawn up front
+// (2^24 poses take 4.8 GB); triplet and sample numbers are stored as int32.
+constexpr std::int64_t kMaxIds = std::int64_t{1} << 24;
+constexpr std::int64_t kMaxTriplets = std::int64_t{1} << 31;
+// Shards a plan may cut its splits into (each is a file and a manifest entry).
+constexpr std::int64_t kMaxShards = std::int64_t{1} << 20;
+
+// A split name becomes a folder name: letters, digits, '-' and '_' only.
+bool is_safe_name(std::string_view name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
+}
+
+// An id set of at least two ids in [0, limit), its intervals ascending and apart, so that every
+// triplet can draw two different ids (i ≠ j, p1 ≠ p2).
+void check_id_set(const IdSet& set, std::int64_t limit, const std::string& where) {
+  std::int64_t end = 0;
+  for (const IdSet::Range& range : set.ranges) {
+    if (range.first < end || range.last <= range.first || range.last > limit)
+      fail(where, "expected ascending, disjoint intervals [first, last) inside [0, " +
+                      std::to_string(limit) + "), got [" + std::to_string(range.first) + ", " +
+                      std::to_string(range.last) + ")");
+    end = range.last;
+  }
+  if (set.size() < 2)
+    fail(where, "needs at least 2 ids (a triplet pairs two different ones), got " +
+                    std::to_string(set.size()));
+}
+
+// What every plan must satisfy before anything is drawn or written from it; `where` names its
+// origin (a manifest, or the command line). Error naming the first field that does not.
+void check_plan(const Plan& plan, std::string_view where) {
+  const std::string at = std::string(where) + ": plan: ";
+  if (plan.identities < 2 || plan.identities > kMaxIds)
+    fail(at + "identities", "expected 2 to 2^24 (a triplet pairs two identities), got " +
+                                std::to_string(plan.identities));
+  if (plan.poses < 2 || plan.poses > kMaxIds)
+    fail(at + "poses",
+         "expected 2 to 2^24 (a triplet pairs two poses), got " + std::to_string(plan.poses));
+  std::int64_t next_pose = 0;
+  for (const PoseSource& source : plan.pose_sources) {
+    if (source.first_pose != next_pose || source.count < 1 || source.count > plan.poses)
+      fail(at + "ranges", "the tables must supply consecutive poses from 0 (" + source.name +
+                              " starts at " + std::to_string(source.first_pose) + ", expected " +
+                              std::to_string(next_pose) + ")");
+    next_pose += source.count;
+  }
+  if (next_pose != plan.poses)
+    fail(at + "ranges", "the tables supply " + std::to_string(next_pose) + " poses, the plan has " +
+                            std::to_string(plan.poses));
+  if (plan.shard_size < 1 || plan.shard_size > kMaxTriplets)
+    fail(at + "shard_size", "expected 1 to 2^31, got " + std::to_string(plan.shard_size));
+  if (!(plan.pose_noise >= 0.0 && plan.pose_noise < 1.0))
+    fail(at + "pose_noise", "expected a standard deviation 0 ≤ σ < 1 metres");
+  if (plan.splits.empty()) fail(at + "splits", "expected at least one split");
+  std::int64_t shards = 0;
+  for (std::size_t k = 0; k < plan.splits.size(); ++k) {
+    const SplitPlan& split = plan.splits[k];
+    const std::string here = at + "splits[" + std::to_string(k) + "]";
+    if (!is_safe_split_name(split.name))
+      fail(here + ".name",
+           "expected 1 to 64 letters, digits, '-' or '_', got \"" + split.name + "\"");
+    for (std::size_t other = 0; other < k; ++other)
+      if (plan.splits[other].name == split.name) fail(here + ".name", "repeats " + split.name);
+    check_id_set(split.identities, plan.identities, here + ".identities");
+    check_id_set(split.poses, plan.poses, here + ".poses");
+    if (split.triplets < 1 || split.triplets > kMaxTriplets)
+      fail(here + ".triplets", "expected 1 to 2^31, got " + std::to_string(split.triplets));
+    shards += (split.triplets + plan.shard_size - 1) / plan.shard_size;
+  }
+  if (shards > kMaxShards)
+    fail(at + "shard_size", std::to_string(plan.shard_size) + " cuts the splits into " +
+                                std::to_string(shards) + " shards; at most 2^20 are allowed");
 }
 
 const char* layout_name(Layout layout) {
@@ -179,6 +256,10 @@ Plan make_plan(const PlanRequest& request) {
   if (!(request.pose_noise >= 0.0 && request.pose_noise < 1.0))
     fail("--pose-noise", "must be a standard deviation in metres, 0 ≤ σ < 1, got " +
                              std::to_string(request.pose_noise));
+  // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
+  // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.
+  if (request.layout == Layout::kNptObj && (request.shuffle_vertices || request.pose_noise > 0))
+    fail("--layout npt-obj", "--shuffle-vertices and --pose-noise apply to --layout h5 only");
 
   std::vector<std::string> ranges = request.ranges;
   if (request.preset == "npt") {
@@ -244,6 +325,7 @@ Plan make_plan(const PlanRequest& request) {
     plan.splits = {
         {"train", IdSet::interval(0, plan.identities), IdSet::interval(0, plan.poses), train}};
   }
+  check_plan(plan, "the command line");
   return plan;
 }
 
@@ -315,6 +397,7 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
     plan.compression =
         field("compression").get<std::string>() == "gzip" ? Compression::kGzip : Compression::kNone;
     if (plan_json(plan) != json.dump(2)) fail(where, "plan: not in canonical form");
+    check_plan(plan, where);
     return plan;
   } catch (const nlohmann::json::exception& error) {
     fail(where, "plan: " + key + ": " + error.what());

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace smplsynth::dataset {
@@ -33,6 +34,9 @@ struct Manifest {
 std::string manifest_json(const Manifest& manifest);
 // Error naming the file and the key when it is not a smplsynth manifest of a known version.
 Manifest read_manifest(const std::filesystem::path& path);
+// The same for a manifest's text; `where` names it in errors. The plan is kept as text: check it
+// with plan_from_json.
+Manifest parse_manifest(std::string_view text, const std::string& where);
 // Atomic: the old manifest stays whole until the new one has replaced it.
 void write_manifest(const std::filesystem::path& path, const Manifest& manifest);
 

@@ -27,6 +27,8 @@ inline constexpr bool has_parameters(Role role) {
   return role != Role::kTarget;
 }
 
+// Whether a split name may become a folder name: 1 to 64 letters, digits, '-' or '_'.
+bool is_safe_split_name(std::string_view split);
 // "train/shard-00000.h5": shard `index` of a split, relative to the dataset folder.
 std::string shard_file_name(std::string_view split, std::int64_t index);
 
