@@ -111,6 +111,7 @@ target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC
   src/cli/app.cpp
+  src/cli/bench_generate.cpp
   src/cli/bench_lbs.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
@@ -162,6 +163,10 @@ endif()
 install(TARGETS smplsynth-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${SMPLSYNTH_DEFAULT_BODY} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
 install(DIRECTORY ranges/ DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth/ranges)
+
+if(NOT SMPLSYNTH_FUZZ)
+  add_subdirectory(examples)
+endif()
 
 # --- tests ------------------------------------------------------------------------------------
 if(SMPLSYNTH_TESTS)

@@ -35,14 +35,42 @@ add_executable(smplsynth_tests
   unit/ranges/plausibility_test.cpp
   unit/ranges/sampler_test.cpp
   unit/ranges/table_file_test.cpp
+  unit/dataset/manifest_test.cpp
+  unit/dataset/plan_test.cpp
   unit/render/camera_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
   unit/render/shade_test.cpp
   cli/cli_test.cpp
+  cli/generate_crash_test.cpp
+  cli/generate_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
-add_dependencies(smplsynth_tests default_body)  # default_body_test reads the built model
+target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")
+target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore)
+# The tests read the built default body and range tables and run the built binary.
+add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# generate's output read by h5py and checked against an independent numpy forward pass, plus the
+# PyTorch Dataset of examples/torch_dataset.py (Debian python3-h5py, python3-numpy, python3-torch).
+add_test(NAME generated_dataset_h5py
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_generated_dataset.py
+                 $<TARGET_FILE:smplsynth-cli> ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
+set_tests_properties(generated_dataset_h5py PROPERTIES TIMEOUT 300)
+
+# examples/read_shard on a small shuffled dataset, through dataset.h5 and through one shard.
+set(SMPLSYNTH_EXAMPLE_DATA ${CMAKE_CURRENT_BINARY_DIR}/example_dataset)
+add_test(NAME example_dataset_generate
+         COMMAND smplsynth-cli generate --out ${SMPLSYNTH_EXAMPLE_DATA} --force --quiet
+                 --identities 4 --poses 6 --triplets 5 --shard-size 3 --shuffle-vertices)
+set_tests_properties(example_dataset_generate PROPERTIES FIXTURES_SETUP example_dataset)
+add_test(NAME example_read_shard_index
+         COMMAND read_shard ${SMPLSYNTH_EXAMPLE_DATA}/dataset.h5 train 4)
+add_test(NAME example_read_shard_file
+         COMMAND read_shard ${SMPLSYNTH_EXAMPLE_DATA}/train/shard-00001.h5 1)
+set_tests_properties(example_read_shard_index example_read_shard_file PROPERTIES
+                     FIXTURES_REQUIRED example_dataset
+                     PASS_REGULAR_EXPRESSION "faces rebuilt for the identity/target order")

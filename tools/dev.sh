@@ -4,7 +4,7 @@
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
 #   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
-#   tools/dev.sh bench    smplsynth bench lbs next to the PyTorch peer (tools/bench/)
+#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate or all
 #   tools/dev.sh build    just configure and build the release preset
 #
 # Debian 12, as root (or with sudo). Packages come only from Debian's archive; nothing else is
@@ -17,6 +17,7 @@ JOBS=$(nproc)
 # What each command needs from Debian.
 BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
   libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev)
+TEST_PACKAGES=(python3-h5py python3-numpy python3-torch)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
 
@@ -53,12 +54,21 @@ run_demo() {
   local bin=build/release/smplsynth out=build/demo
   mkdir -p "$out"
   log "smplsynth model info   (no file: the built-in default body, made by the build)"
-  "$bin" model info
+  "$bin" model info | head -11
+  log "smplsynth generate --preset npt   (the NPT protocol on the default body: 30 identities x 800 poses, 4144 triplets, ~1 GB)"
+  "$bin" generate --preset npt --out "$out/npt" --force
+  log "smplsynth verify   (schema, checksums, and 8 samples regenerated bit for bit)"
+  "$bin" verify "$out/npt"
+  log "what is in it: $out/npt/manifest.json, dataset.h5, <split>/shard-*.h5 (docs/format.md)"
+  ls -l "$out/npt" "$out/npt/train"
+  log "examples/read_shard: one test-unseen triplet through dataset.h5 (the C++ reader API)"
+  build/release/examples/read_shard "$out/npt/dataset.h5" test-unseen 0
+  log "the npt-obj layout NPT-family code reads: id{i}_{p}.obj and the triplet lists"
+  "$bin" generate --layout npt-obj --identities 3 --poses 4 --triplets 5 --out "$out/npt-obj" --force
+  ls "$out/npt-obj"
+  head -3 "$out/npt-obj/train_list_obj.txt"
   log "smplsynth ranges validate ranges/npt-code.toml --samples 200   (on the default body)"
   "$bin" ranges validate ranges/npt-code.toml --samples 200 | tail -12
-  log "smplsynth ranges sample (NPT released table) | smplsynth forward (default body)"
-  "$bin" ranges sample --ranges ranges/npt-code.toml --count 400 --seed 1 --out "$out/poses.npz"
-  "$bin" forward --params "$out/poses.npz" --out "$out/bodies.npz"
   log "the official .pkl layout, read in C++: smplsynth model info tests/data/tiny_model_py2.pkl"
   "$bin" model info tests/data/tiny_model_py2.pkl | head -9
   log "smplsynth bench lbs (random model of SMPL size, batch 64)"
@@ -68,7 +78,7 @@ run_demo() {
 }
 
 run_tests() {
-  install_packages "${BUILD_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+  install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
   build_preset release
   log "tests (release)"
   ctest --preset release -j "$JOBS"
@@ -80,9 +90,15 @@ run_tests() {
 }
 
 run_bench() {
-  install_packages "${BUILD_PACKAGES[@]}" "${BENCH_PACKAGES[@]}"
+  local which=${1:-all}
+  install_packages "${BUILD_PACKAGES[@]}" "${BENCH_PACKAGES[@]}" python3-numpy
   build_preset release
-  tools/bench/lbs_vs_torch.sh "$@"
+  case "$which" in
+    lbs | all) tools/bench/lbs_vs_torch.sh ;;&
+    generate | all) tools/bench/generate_vs_numpy.sh ;;&
+    lbs | generate | all) ;;
+    *) echo "tools/dev.sh bench [lbs|generate|all]" >&2; exit 2 ;;
+  esac
 }
 
 command=${1:-}

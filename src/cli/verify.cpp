@@ -17,6 +17,7 @@ struct VerifyCliOptions {
   std::string model;
   std::int64_t sample = 8;
   std::uint64_t seed = 0;
+  std::vector<std::string> splits;
   int threads = 0;
 };
 
@@ -25,7 +26,7 @@ void run_verify(const VerifyCliOptions& options, Output& output) {
   const std::filesystem::path model =
       options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
   const dataset::VerifyReport report =
-      dataset::verify_dataset(options.dir, model, {options.sample, options.seed});
+      dataset::verify_dataset(options.dir, model, {options.sample, options.seed, options.splits});
   for (const std::string& problem : report.problems)
     output.out << problem << "\n";
   if (!report.ok())
@@ -51,6 +52,7 @@ void setup_verify(CLI::App& app, Output& output) {
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
   command->add_option("--seed", options->seed, "which samples to regenerate")
       ->capture_default_str();
+  command->add_option("--split", options->splits, "check only this split (repeatable)");
   command->add_option("--threads", options->threads, "threads (0 = all cores)")
       ->capture_default_str();
   command->callback([options, &output] { run_verify(*options, output); });

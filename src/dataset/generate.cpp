@@ -10,6 +10,7 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/serial_worker.hpp"
 #include "smplsynth/core/sha256.hpp"
+#include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/version.hpp"
 #include "smplsynth/dataset/index_file.hpp"
 #include "smplsynth/dataset/manifest.hpp"
@@ -131,6 +132,10 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
   for (const SplitPlan& split : plan.splits)
     result.total += split.triplets;
   SampleMaker maker(plan, model);
+  // The writer and publisher threads (HDF5's copies, SHA-256) need about one core: the forward
+  // pass is done sooner on the others than with every thread contending for every core
+  // (docs/performance.md: ~1,900 against ~1,680 triplets/s on 2 cores).
+  const ScopedThreadCount compute_threads(std::max(1, thread_count() - 1));
   // The samples are made here while a worker thread writes the blocks before them: a ring of
   // three blocks, at most two of them waiting to be written.
   std::array<SampleBlock, 3> blocks;

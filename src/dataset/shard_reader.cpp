@@ -29,16 +29,17 @@ ShardReader::ShardReader(const std::filesystem::path& path, std::string_view spl
     : path_(path),
       file_(open_checked(path)),
       root_(split.empty() ? file_.root() : file_.root().open_group(split)),
-      top_(file_.root()) {}
+      top_(file_.root()),
+      index_split_(split) {}
 
 std::string ShardReader::split() const {
-  return top_.string_attribute("split");
+  return index_split_.empty() ? top_.string_attribute("split") : index_split_;
 }
 std::int64_t ShardReader::shard_index() const {
-  return top_.integer_attribute("shard_index");
+  return index_split_.empty() ? top_.integer_attribute("shard_index") : -1;
 }
 std::int64_t ShardReader::first_sample() const {
-  return top_.integer_attribute("first_sample");
+  return index_split_.empty() ? top_.integer_attribute("first_sample") : 0;
 }
 std::int64_t ShardReader::num_samples() const {
   return root_.open_group("identity").open_dataset("vertices").shape().at(0);

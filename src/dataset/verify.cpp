@@ -1,8 +1,11 @@
 #include "smplsynth/dataset/verify.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <set>
+#include <sstream>
 
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -163,11 +166,37 @@ class Checker {
   VerifyReport& report_;
 };
 
+// min(options.regenerate, total) distinct items of [0, total), drawn from
+// RandomStream(pick_seed, "verify", 0); all of them, in order, when that is every item.
+std::vector<std::int64_t> pick_distinct(const VerifyOptions& options, std::int64_t total) {
+  std::vector<std::int64_t> picked;
+  if (options.regenerate >= total) {
+    for (std::int64_t k = 0; k < total; ++k)
+      picked.push_back(k);
+    return picked;
+  }
+  RandomStream stream(options.pick_seed, "verify", 0);
+  std::set<std::int64_t> seen;
+  while (static_cast<std::int64_t>(picked.size()) < options.regenerate) {
+    const auto k = static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(total)));
+    if (seen.insert(k).second) picked.push_back(k);
+  }
+  return picked;
+}
+
 void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manifest,
                    const body::Model& model, const VerifyOptions& options, VerifyReport& report) {
   Checker checker(dir, plan, model, report);
   SampleMaker maker(plan, model);
-  const std::vector<ShardSpan> spans = plan_shards(plan);
+  std::vector<ShardSpan> spans = plan_shards(plan);
+  if (!options.splits.empty()) {
+    for (const std::string& name : options.splits)
+      plan.split(name);  // Error when unknown
+    std::erase_if(spans, [&](const ShardSpan& span) {
+      return std::find(options.splits.begin(), options.splits.end(), span.split->name) ==
+             options.splits.end();
+    });
+  }
   for (const ShardSpan& span : spans) {
     const ShardRecord* record = nullptr;
     for (const ShardRecord& r : manifest.shards)
@@ -178,10 +207,7 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
   std::int64_t total = 0;
   for (const ShardSpan& span : spans)
     total += span.count;
-  RandomStream stream(options.pick_seed, "verify", 0);
-  for (std::int64_t k = 0; k < std::min(options.regenerate, total); ++k) {
-    std::int64_t sample =
-        static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(total)));
+  for (std::int64_t sample : pick_distinct(options, total)) {
     for (const ShardSpan& span : spans) {
       if (sample < span.count) {
         checker.regenerate(maker, span, span.first_sample + sample);
@@ -193,6 +219,9 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
   // The index must open and span each split.
   try {
     for (const SplitPlan& split : plan.splits) {
+      if (!options.splits.empty() && std::find(options.splits.begin(), options.splits.end(),
+                                               split.name) == options.splits.end())
+        continue;
       const ShardReader index(dir / kIndexName, split.name);
       if (index.num_samples() != split.triplets)
         checker.problem(std::string(kIndexName),
@@ -225,10 +254,7 @@ void verify_obj_tree(const fs::path& dir, const Plan& plan, const body::Model& m
   const std::vector<std::int32_t> faces(model.arrays().faces.data(),
                                         model.arrays().faces.data() + model.arrays().faces.size());
   const std::string face_lines = io::obj_face_lines(faces);
-  RandomStream stream(options.pick_seed, "verify", 0);
-  for (std::int64_t k = 0; k < std::min(options.regenerate, plan.identities * plan.poses); ++k) {
-    const std::int64_t mesh = static_cast<std::int64_t>(
-        stream.below(static_cast<std::uint64_t>(plan.identities * plan.poses)));
+  for (const std::int64_t mesh : pick_distinct(options, plan.identities * plan.poses)) {
     const std::int64_t i = mesh / plan.poses, p = mesh % plan.poses;
     const std::span<const float> b = parameters.identity_betas(i),
                                  q = parameters.pose_parameters(p);

@@ -19,6 +19,7 @@ class ShardReader {
   explicit ShardReader(const std::filesystem::path& path, std::string_view split = "");
 
   const std::filesystem::path& path() const { return path_; }
+  // For dataset.h5: the split passed in, shard index -1, first sample 0.
   std::string split() const;
   std::int64_t shard_index() const;
   std::int64_t first_sample() const;  // of the split
@@ -41,8 +42,9 @@ class ShardReader {
  private:
   std::filesystem::path path_;
   io::hdf5::File file_;
-  io::hdf5::Group root_;  // the file's root, or the split's group in dataset.h5
-  io::hdf5::Group top_;   // the file's root (attributes)
+  io::hdf5::Group root_;     // the file's root, or the split's group in dataset.h5
+  io::hdf5::Group top_;      // the file's root (attributes)
+  std::string index_split_;  // the split of a dataset.h5; empty for a shard
 };
 
 }  // namespace smplsynth::dataset

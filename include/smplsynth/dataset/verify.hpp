@@ -11,8 +11,10 @@
 namespace smplsynth::dataset {
 
 struct VerifyOptions {
-  std::int64_t regenerate = 8;  // samples (h5) or meshes (npt-obj) to remake and compare
-  std::uint64_t pick_seed = 0;  // which ones: RandomStream(pick_seed, "verify", k)
+  std::int64_t regenerate = 8;        // samples (h5) or meshes (npt-obj) to remake and compare
+  std::uint64_t pick_seed = 0;        // which ones: RandomStream(pick_seed, "verify", k)
+  std::vector<std::string> splits{};  // only these (h5 layout); empty: all. Error naming an
+                                      // unknown one and the dataset's splits.
 };
 
 struct VerifyReport {

@@ -1,0 +1,143 @@
+#!/usr/bin/python3
+"""A PyTorch Dataset over a dataset made by `smplsynth generate` (h5 layout).
+
+It reads DIR/dataset.h5, the one file whose virtual datasets span all shards of every split
+(the shards must stay beside it), and yields NPT-style triplets (DESIGN.md §5):
+
+    identity_vertices  (V, 3) float32  identity i in pose p1
+    pose_vertices      (V, 3) float32  identity j in pose p2
+    target_vertices    (V, 3) float32  identity i in pose p2 (ground truth), identity's vertex order
+    faces              (F, 3) int64    0-based, indexing identity_vertices (and target_vertices)
+
+Every mesh is centred on its own bounding-box centre, (min + max) / 2 per axis, without scaling,
+as the NPT loader does. Units are metres.
+
+Vertex order. With `shuffle_points=True` each item is shuffled on the fly like the NPT loader:
+identity and target share one random permutation, the pose mesh gets another, and `faces` is
+re-indexed for the identity's new order. A dataset generated with `--shuffle-vertices` is already
+stored shuffled: stored vertex k is model vertex permutation[k] (`identity/permutation`, which the
+target shares; `pose/permutation`), so the model's faces no longer fit and must be rebuilt per
+sample, faces_shuffled = inverse_permutation[faces] with inverse_permutation[permutation[k]] = k.
+`faces_for_permutation` does that, and this Dataset applies it for you.
+
+Workers. h5py handles must not cross a fork or be pickled, so the file is opened lazily, once per
+process, on the first item; `DataLoader(..., num_workers=N)` works. Random shuffles use torch's
+generator, which DataLoader seeds differently in every worker.
+
+Demo:  /usr/bin/python3 examples/torch_dataset.py DIR [--split train] [--batch 4] [--workers 2]
+"""
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import torch
+from torch.utils.data import DataLoader, Dataset
+
+INDEX_FORMAT = "smplsynth-dataset-index"  # root attribute `format` of DIR/dataset.h5
+
+
+def faces_for_permutation(faces, permutation):
+    """Faces for a mesh stored in permuted vertex order.
+
+    faces        (F, 3) int, 0-based, model vertex order
+    permutation  (V,) int: stored vertex k is model vertex permutation[k]
+    returns      (F, 3) int64 indexing the stored vertices; the same triangles, in the same order
+    """
+    permutation = np.asarray(permutation)
+    inverse = np.empty_like(permutation, dtype=np.int64)
+    inverse[permutation] = np.arange(permutation.shape[0])
+    return inverse[np.asarray(faces)]
+
+
+def centre_on_bbox(vertices):
+    """(V, 3) -> (V, 3), moved so that the bounding-box centre (min + max) / 2 is the origin."""
+    return vertices - (vertices.min(axis=0) + vertices.max(axis=0)) / 2
+
+
+class SmplsynthTriplets(Dataset):
+    """Triplets of one split of DIR/dataset.h5; see the module docstring for what an item holds."""
+
+    def __init__(self, root, split="train", shuffle_points=False):
+        self.path = Path(root) / "dataset.h5"
+        self.split = split
+        self.shuffle_points = shuffle_points
+        with h5py.File(self.path, "r") as f:
+            if f.attrs.get("format") != INDEX_FORMAT:
+                raise ValueError(f"{self.path}: not a smplsynth dataset index "
+                                 f"(root attribute format must be {INDEX_FORMAT!r})")
+            if split not in f:
+                splits = sorted(k for k in f if k != "faces")
+                raise ValueError(f"{self.path}: no split {split!r}; it has {splits}")
+            self.faces = f["faces"][()].astype(np.int64)  # (F, 3), model vertex order
+            self.length = f[f"{split}/target/vertices"].shape[0]
+            self.stored_shuffled = f"{split}/identity/permutation" in f
+        self._file = None
+        self._pid = None
+
+    def __len__(self):
+        return self.length
+
+    def __getstate__(self):
+        # An open h5py handle cannot be pickled (spawned workers); each process reopens it.
+        state = self.__dict__.copy()
+        state["_file"] = None
+        return state
+
+    def _group(self, role):
+        if self._file is None or self._pid != os.getpid():  # first use in this process
+            self._file = h5py.File(self.path, "r")
+            self._pid = os.getpid()
+        return self._file[f"{self.split}/{role}"]
+
+    def __getitem__(self, n):
+        identity = self._group("identity")
+        identity_v = identity["vertices"][n]              # (V, 3) float32, stored order
+        pose_v = self._group("pose")["vertices"][n]
+        target_v = self._group("target")["vertices"][n]   # stored in the identity's order
+        # Model vertex of each identity/target row: stored permutation, or the model order.
+        identity_order = identity["permutation"][n] if self.stored_shuffled else np.arange(len(identity_v))
+
+        if self.shuffle_points:
+            shared = torch.randperm(len(identity_v)).numpy()
+            identity_v, target_v = identity_v[shared], target_v[shared]
+            identity_order = identity_order[shared]
+            pose_v = pose_v[torch.randperm(len(pose_v)).numpy()]
+
+        faces = self.faces
+        if self.shuffle_points or self.stored_shuffled:
+            faces = faces_for_permutation(self.faces, identity_order)
+        return {
+            "identity_vertices": torch.from_numpy(centre_on_bbox(identity_v)),
+            "pose_vertices": torch.from_numpy(centre_on_bbox(pose_v)),
+            "target_vertices": torch.from_numpy(centre_on_bbox(target_v)),
+            "faces": torch.from_numpy(faces),
+        }
+
+
+def main():
+    ap = argparse.ArgumentParser(description="Print the shapes of one batch of a smplsynth dataset.")
+    ap.add_argument("dir", help="folder made by `smplsynth generate` (holds dataset.h5)")
+    ap.add_argument("--split", default="train")
+    ap.add_argument("--batch", type=int, default=4)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--shuffle-points", action="store_true", help="shuffle vertices on the fly (NPT)")
+    args = ap.parse_args()
+
+    try:
+        dataset = SmplsynthTriplets(args.dir, args.split, shuffle_points=args.shuffle_points)
+    except (OSError, ValueError) as e:
+        sys.exit(f"{ap.prog}: error: {e}")
+    loader = DataLoader(dataset, batch_size=args.batch, shuffle=True, num_workers=args.workers)
+    batch = next(iter(loader))
+    print(f"{dataset.path}: split {args.split!r}, {len(dataset)} triplets"
+          f"{', stored shuffled' if dataset.stored_shuffled else ''}")
+    for name, tensor in batch.items():
+        print(f"  {name:18s} {tuple(tensor.shape)} {tensor.dtype}")
+
+
+if __name__ == "__main__":
+    main()
