@@ -298,5 +298,26 @@ TEST(Generate, BadArgumentsGiveClearErrors) {
             std::string::npos);
 }
 
+// Folders that cannot be written (root ignores permission bits, so a file stands in the way):
+// the error names the folder and the reason, and nothing looks complete.
+TEST(Generate, UnwritableFoldersGiveClearErrors) {
+  ScratchDir dir;
+  testing::write_bytes(dir / "file", "x");
+  const Result parent = smplsynth(small(dir / "file/d"));
+  EXPECT_EQ(parent.status, 1);
+  EXPECT_NE(parent.err.find("file/d: cannot create the folder (Not a directory)"),
+            std::string::npos)
+      << parent.err;
+
+  fs::create_directories(dir / "d");
+  testing::write_bytes(dir / "d/train", "in the way of the split's folder");
+  const Result split = smplsynth(small(dir / "d", {"--force"}));
+  EXPECT_EQ(split.status, 1);
+  EXPECT_NE(split.err.find("d/train: cannot create the folder"), std::string::npos) << split.err;
+  EXPECT_FALSE(dataset::read_manifest(dir / "d/manifest.json").complete);
+  EXPECT_FALSE(fs::exists(dir / "d/dataset.h5"));
+  EXPECT_EQ(testing::read_text(dir / "d/train"), "in the way of the split's folder");
+}
+
 }  // namespace
 }  // namespace smplsynth::cli
