@@ -46,11 +46,14 @@ add_library(smplsynth STATIC
   src/core/threading.cpp
   src/core/utf8.cpp
   src/io/file.cpp
+  src/io/mesh_file.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
   src/io/npz.cpp
   src/io/numpy_pickle.cpp
   src/io/pickle.cpp
+  src/io/state_dict.cpp
+  src/io/torch_checkpoint.cpp
   src/io/zip_archive.cpp
   src/body/blend_basis.cpp
   src/body/default_body.cpp

@@ -21,6 +21,8 @@ add_executable(smplsynth_tests
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp
   unit/io/numpy_pickle_test.cpp
+  unit/io/mesh_file_test.cpp
+  unit/io/torch_checkpoint_test.cpp
   unit/body/rotation_test.cpp
   unit/body/model_file_test.cpp
   unit/body/model_test.cpp

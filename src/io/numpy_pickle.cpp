@@ -12,28 +12,12 @@ constexpr std::string_view kScalar = "numpy.core.multiarray.scalar";
 constexpr std::string_view kDtype = "numpy.dtype";
 constexpr std::string_view kChumpyCh = "chumpy.ch.Ch";
 
-const PickleObject& expect_kind(const PickleGraph& graph, PickleRef ref, PickleKind kind,
-                                std::string_view where, std::string_view what) {
-  const PickleObject& object = graph.at(ref);
-  if (object.kind != kind)
-    fail(where, std::string(what) + ": expected " + std::string(to_string(kind)) + ", got " +
-                    std::string(to_string(object.kind)));
-  return object;
-}
-
-std::int64_t expect_int(const PickleGraph& graph, PickleRef ref, std::string_view where,
-                        std::string_view what) {
-  const PickleObject& object = graph.at(ref);
-  if (object.kind == PickleKind::kBool) return object.boolean ? 1 : 0;
-  return expect_kind(graph, ref, PickleKind::kInt, where, what).integer;
-}
-
 // numpy.dtype(typestr, align, copy) with BUILD state (version, byteorder, ...).
 DType decode_dtype(const PickleGraph& graph, PickleRef ref, std::string_view where) {
   if (graph.class_name(ref) != kDtype) fail(where, "expected a numpy.dtype");
   const PickleObject& dtype = graph.at(ref);
   const PickleObject& args =
-      expect_kind(graph, dtype.arguments, PickleKind::kTuple, where, "dtype arguments");
+      expect_pickle_kind(graph, dtype.arguments, PickleKind::kTuple, where, "dtype arguments");
   const auto code = args.items.empty() ? std::nullopt : graph.string_value(args.items[0]);
   if (!code || code->size() < 2) fail(where, "dtype: expected a type string such as 'f8'");
   char order = '<';
@@ -60,10 +44,11 @@ DType decode_dtype(const PickleGraph& graph, PickleRef ref, std::string_view whe
 
 std::vector<std::int64_t> decode_shape(const PickleGraph& graph, PickleRef ref,
                                        std::string_view where) {
-  const PickleObject& tuple = expect_kind(graph, ref, PickleKind::kTuple, where, "array shape");
+  const PickleObject& tuple =
+      expect_pickle_kind(graph, ref, PickleKind::kTuple, where, "array shape");
   std::vector<std::int64_t> shape;
   for (const PickleRef item : tuple.items) {
-    const std::int64_t extent = expect_int(graph, item, where, "array shape");
+    const std::int64_t extent = expect_pickle_int(graph, item, where, "array shape");
     if (extent < 0) fail(where, "array shape has a negative extent");
     shape.push_back(extent);
   }
@@ -91,14 +76,14 @@ NdArray decode_reconstructed(const PickleGraph& graph, PickleRef ref, std::strin
   const PickleObject& object = graph.at(ref);
   if (object.state == kNoPickleRef) fail(where, "numpy array without state");
   const PickleObject& state =
-      expect_kind(graph, object.state, PickleKind::kTuple, where, "numpy array state");
+      expect_pickle_kind(graph, object.state, PickleKind::kTuple, where, "numpy array state");
   const std::size_t skip = state.items.size() == 5 ? 1 : 0;
   if (state.items.size() != 4 + skip)
     fail(where,
          "numpy array state: expected 4 or 5 items, got " + std::to_string(state.items.size()));
   std::vector<std::int64_t> shape = decode_shape(graph, state.items[skip], where);
   const DType dtype = decode_dtype(graph, state.items[skip + 1], where);
-  const bool fortran = expect_int(graph, state.items[skip + 2], where, "is_fortran") != 0;
+  const bool fortran = expect_pickle_int(graph, state.items[skip + 2], where, "is_fortran") != 0;
   const auto raw = graph.string_value(state.items[skip + 3]);
   if (!raw) fail(where, "numpy array data: expected bytes (object arrays are not supported)");
   return make_array(dtype, std::move(shape), fortran, *raw, where);
@@ -107,7 +92,7 @@ NdArray decode_reconstructed(const PickleGraph& graph, PickleRef ref, std::strin
 // numpy.core.multiarray.scalar(dtype, bytes): a 0-d array.
 NdArray decode_scalar(const PickleGraph& graph, PickleRef ref, std::string_view where) {
   const PickleObject& args =
-      expect_kind(graph, graph.at(ref).arguments, PickleKind::kTuple, where, "numpy scalar");
+      expect_pickle_kind(graph, graph.at(ref).arguments, PickleKind::kTuple, where, "numpy scalar");
   if (args.items.size() != 2) fail(where, "numpy scalar: expected (dtype, bytes)");
   const DType dtype = decode_dtype(graph, args.items[0], where);
   const auto raw = graph.string_value(args.items[1]);

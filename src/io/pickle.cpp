@@ -62,6 +62,29 @@ std::optional<PickleRef> PickleGraph::find(PickleRef dict, std::string_view key)
   return std::nullopt;
 }
 
+std::string PickleGraph::describe(PickleRef ref) const {
+  const std::string_view name = class_name(ref);
+  std::string text(to_string(at(ref).kind));
+  if (!name.empty()) text.append(" (").append(name).append(")");
+  return text;
+}
+
+const PickleObject& expect_pickle_kind(const PickleGraph& graph, PickleRef ref, PickleKind kind,
+                                       std::string_view where, std::string_view what) {
+  const PickleObject& object = graph.at(ref);
+  if (object.kind != kind)
+    fail(where, std::string(what) + ": expected " + std::string(to_string(kind)) + ", got " +
+                    graph.describe(ref));
+  return object;
+}
+
+std::int64_t expect_pickle_int(const PickleGraph& graph, PickleRef ref, std::string_view where,
+                               std::string_view what) {
+  const PickleObject& object = graph.at(ref);
+  if (object.kind == PickleKind::kBool) return object.boolean ? 1 : 0;
+  return expect_pickle_kind(graph, ref, PickleKind::kInt, where, what).integer;
+}
+
 std::vector<std::string> PickleGraph::string_keys(PickleRef dict) const {
   std::vector<std::string> keys;
   const PickleObject& object = at(dict);
@@ -91,6 +114,8 @@ class Unpickler {
     graph_.root_ = stack_.back();
     return std::move(graph_);
   }
+  // Bytes read so far: after run(), the pickle's length through STOP.
+  std::size_t consumed() const { return pos_; }
 
  private:
   // -- errors and input ---------------------------------------------------------------------
@@ -690,6 +715,14 @@ class Unpickler {
 PickleGraph unpickle(std::span<const std::byte> bytes, const UnpicklePolicy& policy,
                      std::string_view where) {
   return Unpickler(bytes, policy, where).run();
+}
+
+PickleGraph unpickle_prefix(std::span<const std::byte> bytes, const UnpicklePolicy& policy,
+                            std::string_view where, std::size_t& consumed) {
+  Unpickler unpickler(bytes, policy, where);
+  PickleGraph graph = unpickler.run();
+  consumed = unpickler.consumed();
+  return graph;
 }
 
 }  // namespace smplsynth::io

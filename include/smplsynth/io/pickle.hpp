@@ -72,6 +72,9 @@ class PickleGraph {
   std::vector<std::string> string_keys(PickleRef dict) const;
   // Bytes or text as a string view; nullopt for anything else.
   std::optional<std::string_view> string_value(PickleRef ref) const;
+  // What the object is, for error messages: its kind, and the class of an object: "list",
+  // "object (collections.OrderedDict)".
+  std::string describe(PickleRef ref) const;
 
  private:
   friend class Unpickler;
@@ -93,9 +96,23 @@ struct UnpicklePolicy {
   // cannot multiply the input).
 };
 
+// For decoders of pickled objects (numpy_pickle.hpp, torch_checkpoint.hpp): the object at `ref`,
+// which must be of `kind`; otherwise Error "where: what: expected tuple, got list".
+const PickleObject& expect_pickle_kind(const PickleGraph& graph, PickleRef ref, PickleKind kind,
+                                       std::string_view where, std::string_view what);
+// The same for an integer; a bool counts as 0 or 1.
+std::int64_t expect_pickle_int(const PickleGraph& graph, PickleRef ref, std::string_view where,
+                               std::string_view what);
+
 // Unpickles `bytes`. Errors name `where`, the byte offset and the opcode:
 //   "model.pkl: offset 1234: global 'os.system' is not allowed"
 PickleGraph unpickle(std::span<const std::byte> bytes, const UnpicklePolicy& policy,
                      std::string_view where);
+
+// The pickle at the front of `bytes`, which may go on with other data (PyTorch's legacy
+// checkpoints are several pickles in a row, then raw storages). `consumed` receives the pickle's
+// length in bytes, through its STOP opcode. Offsets in errors count from the front of `bytes`.
+PickleGraph unpickle_prefix(std::span<const std::byte> bytes, const UnpicklePolicy& policy,
+                            std::string_view where, std::size_t& consumed);
 
 }  // namespace smplsynth::io

@@ -263,6 +263,20 @@ TEST(PickleProtocol2, BinaryIntegers) {
   EXPECT_EQ(repr_of(proto(2) + binint(123456789) + "."), "123456789");
 }
 
+TEST(PicklePrefix, StopsAtStopAndSaysWhere) {
+  // PyTorch's legacy checkpoints are pickles in a row: each one ends at its STOP.
+  const std::string first = proto(2) + binint2(1001) + ".";
+  const std::string bytes = first + proto(2) + binint1(7) + "." + "raw bytes";
+  std::size_t consumed = 0;
+  const PickleGraph one = unpickle_prefix(as_span(bytes), no_globals(), kWhere, consumed);
+  EXPECT_EQ(one.at(one.root()).integer, 1001);
+  ASSERT_EQ(consumed, first.size());
+  const PickleGraph two =
+      unpickle_prefix(as_span(bytes).subspan(consumed), no_globals(), kWhere, consumed);
+  EXPECT_EQ(two.at(two.root()).integer, 7);
+  EXPECT_EQ(consumed, 5u);
+}
+
 TEST(PickleProtocol2, Long1AndLong4) {
   const std::string long1 = byte(0x8a);
   EXPECT_EQ(repr_of(proto(2) + long1 + byte(1) + byte(0xff) + "."), "-1");

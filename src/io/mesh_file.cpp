@@ -1,0 +1,335 @@
+#include "smplsynth/io/mesh_file.hpp"
+
+#include <unistd.h>
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/exporter/BaseExporter.hh>
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/io/file.hpp"
+
+namespace smplsynth::io {
+namespace {
+
+using OpenMesh::FaceHandle;
+using OpenMesh::HalfedgeHandle;
+using OpenMesh::VertexHandle;
+using StatusInfo = OpenMesh::Attributes::StatusInfo;
+
+// Collects what an OpenMesh reader finds into flat arrays: positions in file order, and faces as
+// the file lists them (fans for polygons). Everything else a reader may report is ignored.
+class ArrayImporter : public OpenMesh::IO::BaseImporter {
+ public:
+  std::vector<float> points;            // 3 per vertex
+  std::vector<std::int32_t> triangles;  // 3 per triangle
+  std::size_t short_faces = 0;          // faces with fewer than three corners
+
+  VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
+    points.insert(points.end(), {p[0], p[1], p[2]});
+    return VertexHandle(static_cast<int>(points.size() / 3 - 1));
+  }
+  VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
+    return add_vertex(OpenMesh::Vec3f(float(p[0]), float(p[1]), float(p[2])));
+  }
+  VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3f(0, 0, 0)); }
+  FaceHandle add_face(const VHandles& corners) override {
+    if (corners.size() < 3) {
+      ++short_faces;
+      return FaceHandle();
+    }
+    for (std::size_t i = 1; i + 1 < corners.size(); ++i)
+      triangles.insert(triangles.end(), {corners[0].idx(), corners[i].idx(), corners[i + 1].idx()});
+    return FaceHandle(static_cast<int>(triangles.size() / 3 - 1));
+  }
+  void set_point(VertexHandle vh, const OpenMesh::Vec3f& p) override {
+    if (vh.idx() >= 0 && static_cast<std::size_t>(vh.idx()) < points.size() / 3)
+      std::copy(p.data(), p.data() + 3, points.begin() + 3 * vh.idx());
+  }
+  void reserve(unsigned int vertices, unsigned int, unsigned int faces) override {
+    // Counts come from file headers: trust them only as far as a sane bound.
+    points.reserve(3 * std::min(vertices, 1u << 24));
+    triangles.reserve(3 * std::min(faces, 1u << 24));
+  }
+  std::size_t n_vertices() const override { return points.size() / 3; }
+  std::size_t n_faces() const override { return triangles.size() / 3; }
+  std::size_t n_edges() const override { return 0; }
+
+  // Connectivity, attributes and textures: not needed.
+  HalfedgeHandle add_edge(VertexHandle, VertexHandle) override { return HalfedgeHandle(); }
+  FaceHandle add_face(HalfedgeHandle) override { return FaceHandle(); }
+  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f>&) override {}
+  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
+  void set_face_texindex(FaceHandle, int) override {}
+  void set_halfedge(VertexHandle, HalfedgeHandle) override {}
+  void set_normal(VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_normal(VertexHandle, const OpenMesh::Vec3d&) override {}
+  void set_color(VertexHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(VertexHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(VertexHandle, const OpenMesh::Vec4f&) override {}
+  void set_texcoord(VertexHandle, const OpenMesh::Vec2f&) override {}
+  void set_status(VertexHandle, const StatusInfo&) override {}
+  void set_next(HalfedgeHandle, HalfedgeHandle) override {}
+  void set_face(HalfedgeHandle, FaceHandle) override {}
+  void request_face_texcoords2D() override {}
+  void set_texcoord(HalfedgeHandle, const OpenMesh::Vec2f&) override {}
+  void set_texcoord(VertexHandle, const OpenMesh::Vec3f&) override {}
+  void set_texcoord(HalfedgeHandle, const OpenMesh::Vec3f&) override {}
+  void set_status(HalfedgeHandle, const StatusInfo&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
+  void set_status(OpenMesh::EdgeHandle, const StatusInfo&) override {}
+  void set_normal(FaceHandle, const OpenMesh::Vec3f&) override {}
+  void set_normal(FaceHandle, const OpenMesh::Vec3d&) override {}
+  void set_color(FaceHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(FaceHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(FaceHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(FaceHandle, const OpenMesh::Vec4f&) override {}
+  void set_status(FaceHandle, const StatusInfo&) override {}
+  void add_texture_information(int, std::string) override {}
+};
+
+// Shows a TriangleMesh to OpenMesh's writers: positions and triangles, nothing else.
+class ArrayExporter : public OpenMesh::IO::BaseExporter {
+ public:
+  explicit ArrayExporter(const TriangleMesh& mesh) : mesh_(mesh) {}
+
+  OpenMesh::Vec3f point(VertexHandle vh) const override {
+    return OpenMesh::Vec3f(mesh_.vertices(vh.idx(), 0), mesh_.vertices(vh.idx(), 1),
+                           mesh_.vertices(vh.idx(), 2));
+  }
+  OpenMesh::Vec3d pointd(VertexHandle vh) const override { return OpenMesh::Vec3d(point(vh)); }
+  bool is_point_double() const override { return false; }
+  unsigned int get_vhandles(FaceHandle fh, std::vector<VertexHandle>& corners) const override {
+    corners.clear();
+    for (int c = 0; c < 3; ++c)
+      corners.emplace_back(mesh_.faces(fh.idx(), c));
+    return 3;
+  }
+  std::size_t n_vertices() const override {
+    return static_cast<std::size_t>(mesh_.vertices.rows());
+  }
+  std::size_t n_faces() const override { return static_cast<std::size_t>(mesh_.faces.rows()); }
+  std::size_t n_edges() const override { return 0; }
+  bool is_triangle_mesh() const override { return true; }
+  // The PLY writer looks for custom properties through the kernel: offer an empty one.
+  const OpenMesh::BaseKernel* kernel() override { return &no_properties_; }
+
+  // No normals, colours, textures or status.
+  OpenMesh::Vec3f normal(VertexHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec3d normald(VertexHandle) const override { return {0, 0, 0}; }
+  bool is_normal_double() const override { return false; }
+  OpenMesh::Vec3uc color(VertexHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4uc colorA(VertexHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3ui colori(VertexHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4ui colorAi(VertexHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3f colorf(VertexHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4f colorAf(VertexHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec2f texcoord(VertexHandle) const override { return {0, 0}; }
+  OpenMesh::Vec2f texcoord(HalfedgeHandle) const override { return {0, 0}; }
+  StatusInfo status(VertexHandle) const override { return {}; }
+  HalfedgeHandle getHeh(FaceHandle, VertexHandle) const override { return HalfedgeHandle(); }
+  unsigned int get_face_texcoords(std::vector<OpenMesh::Vec2f>&) const override { return 0; }
+  OpenMesh::Vec3f normal(FaceHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec3d normald(FaceHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec3uc color(FaceHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4uc colorA(FaceHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3ui colori(FaceHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4ui colorAi(FaceHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3f colorf(FaceHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4f colorAf(FaceHandle) const override { return {0, 0, 0, 0}; }
+  StatusInfo status(FaceHandle) const override { return {}; }
+  OpenMesh::Vec3uc color(OpenMesh::EdgeHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4uc colorA(OpenMesh::EdgeHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3ui colori(OpenMesh::EdgeHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4ui colorAi(OpenMesh::EdgeHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3f colorf(OpenMesh::EdgeHandle) const override { return {0, 0, 0}; }
+  OpenMesh::Vec4f colorAf(OpenMesh::EdgeHandle) const override { return {0, 0, 0, 0}; }
+  StatusInfo status(OpenMesh::EdgeHandle) const override { return {}; }
+  int get_halfedge_id(VertexHandle) override { return -1; }
+  int get_halfedge_id(FaceHandle) override { return -1; }
+  int get_next_halfedge_id(HalfedgeHandle) override { return -1; }
+  int get_to_vertex_id(HalfedgeHandle) override { return -1; }
+  int get_face_id(HalfedgeHandle) override { return -1; }
+  StatusInfo status(HalfedgeHandle) const override { return {}; }
+
+ private:
+  const TriangleMesh& mesh_;
+  OpenMesh::BaseKernel no_properties_;
+};
+
+void check_faces(const TriangleMesh& mesh, std::string_view where) {
+  const auto V = mesh.vertices.rows();
+  for (Eigen::Index f = 0; f < mesh.faces.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (mesh.faces(f, c) < 0 || mesh.faces(f, c) >= V)
+        fail(where, "face " + std::to_string(f) + " names vertex " +
+                        std::to_string(mesh.faces(f, c)) + ", expected [0, " + std::to_string(V) +
+                        ")");
+}
+
+// OpenMesh's text readers parse numbers with iostreams, which do not read "nan" or "inf": such a
+// vertex is dropped or derails the rest of the file. Text files are therefore scanned first for
+// those words (as whole tokens, either sign, any case), so that the error says what is wrong.
+// Also counts OBJ's vertex lines, to check that OpenMesh read them all.
+struct TextScan {
+  std::size_t obj_vertex_lines = 0;
+};
+
+bool is_non_finite_word(std::string_view token) {
+  if (!token.empty() && (token.front() == '+' || token.front() == '-')) token.remove_prefix(1);
+  std::string lower(token);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return lower == "nan" || lower == "inf" || lower == "infinity";
+}
+
+bool is_text_mesh(MeshFormat format, const std::string& bytes) {
+  if (format == MeshFormat::kObj) return true;
+  const std::size_t header_end = std::min<std::size_t>(bytes.size(), 512);
+  const std::string_view header(bytes.data(), header_end);
+  if (format == MeshFormat::kPly) return header.find("format ascii") != std::string_view::npos;
+  return header.substr(0, header.find('\n')).find("BINARY") == std::string_view::npos;
+}
+
+TextScan scan_text(const std::filesystem::path& path, MeshFormat format) {
+  TextScan scan;
+  const std::vector<std::byte> raw = read_file_bytes(path);
+  const std::string bytes(reinterpret_cast<const char*>(raw.data()), raw.size());
+  if (!is_text_mesh(format, bytes)) return scan;
+  std::size_t line = 1;
+  for (std::size_t pos = 0; pos < bytes.size();) {
+    const std::size_t end = std::min(bytes.find('\n', pos), bytes.size());
+    const std::string_view text(bytes.data() + pos, end - pos);
+    if (text.starts_with("v ") || text.starts_with("v\t")) ++scan.obj_vertex_lines;
+    const bool comment = text.starts_with("#") || text.starts_with("comment");
+    for (std::size_t t = 0; !comment && t < text.size();) {
+      while (t < text.size() && std::isspace(static_cast<unsigned char>(text[t])))
+        ++t;
+      std::size_t u = t;
+      while (u < text.size() && !std::isspace(static_cast<unsigned char>(text[u])))
+        ++u;
+      if (u > t && is_non_finite_word(text.substr(t, u - t)))
+        fail(path.string() + ":" + std::to_string(line),
+             "non-finite number '" + std::string(text.substr(t, u - t)) + "'");
+      t = u;
+    }
+    ++line;
+    pos = end + 1;
+  }
+  return scan;
+}
+
+MeshFormat format_or_fail(const std::filesystem::path& path, bool writing) {
+  const auto format = mesh_format_of(path);
+  if (!format || (writing && *format == MeshFormat::kOff))
+    fail(path.string(), writing ? "unknown mesh extension; expected .obj or .ply"
+                                : "unknown mesh extension; expected .obj, .ply or .off");
+  return *format;
+}
+
+}  // namespace
+
+std::string_view to_string(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::kObj:
+      return "obj";
+    case MeshFormat::kPly:
+      return "ply";
+    case MeshFormat::kOff:
+      return "off";
+  }
+  return "?";
+}
+
+std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension == ".obj") return MeshFormat::kObj;
+  if (extension == ".ply") return MeshFormat::kPly;
+  if (extension == ".off") return MeshFormat::kOff;
+  return std::nullopt;
+}
+
+TriangleMesh read_mesh(const std::filesystem::path& path) {
+  const std::string where = path.string();
+  const MeshFormat format = format_or_fail(path, false);
+  std::error_code status;
+  if (!std::filesystem::is_regular_file(path, status))
+    fail(where, std::filesystem::exists(path, status) ? "not a regular file" : "no such file");
+
+  // 1. Words OpenMesh would misread, then OpenMesh's reader for the extension.
+  const TextScan scan = scan_text(path, format);
+  ArrayImporter importer;
+  OpenMesh::IO::Options options;
+  if (!OpenMesh::IO::IOManager().read(where, importer, options))
+    fail(where, "OpenMesh cannot read this file as " + std::string(to_string(format)));
+  if (format == MeshFormat::kObj && importer.points.size() / 3 != scan.obj_vertex_lines)
+    fail(where, "OpenMesh read " + std::to_string(importer.points.size() / 3) + " of its " +
+                    std::to_string(scan.obj_vertex_lines) + " vertex lines");
+
+  // 2. Check what came out: faces exist, coordinates are finite, indices are in range.
+  TriangleMesh mesh;
+  const auto V = static_cast<Eigen::Index>(importer.points.size() / 3);
+  const auto F = static_cast<Eigen::Index>(importer.triangles.size() / 3);
+  if (F == 0)
+    fail(where, "no faces (" + std::to_string(V) + " vertices" +
+                    (importer.short_faces ? ", only faces with fewer than 3 corners" : "") +
+                    "); expected a triangle mesh");
+  mesh.vertices = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      importer.points.data(), V, 3);
+  mesh.faces = Eigen::Map<const Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      importer.triangles.data(), F, 3);
+  for (Eigen::Index v = 0; v < V; ++v)
+    if (!mesh.vertices.row(v).allFinite())
+      fail(where, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+  check_faces(mesh, where);
+  return mesh;
+}
+
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  const std::string where = path.string();
+  const MeshFormat format = format_or_fail(path, true);
+  if (mesh.vertices.cols() != 3)
+    fail(where, "vertices: expected V×3, got " + std::to_string(mesh.vertices.cols()) + " columns");
+  check_faces(mesh, where);
+
+  // Written beside the target under a temporary name with the same extension (OpenMesh picks
+  // the writer by extension), then renamed into place.
+  std::string name = ".";  // (appended piecewise: GCC 12 warns falsely about "." + string)
+  name.append(path.stem().string())
+      .append(".partial-")
+      .append(std::to_string(getpid()))
+      .append(path.extension().string());
+  const std::filesystem::path partial = path.parent_path() / name;
+  ArrayExporter exporter(mesh);
+  omlog().disable();  // OpenMesh's writers announce themselves on the log stream (stderr)
+  OpenMesh::IO::Options options;
+  if (format == MeshFormat::kPly)
+    options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::LSB;
+  const bool written = OpenMesh::IO::IOManager().write(partial.string(), exporter, options, 9);
+  std::error_code ignored;
+  if (!written) {
+    std::filesystem::remove(partial, ignored);
+    fail(where, "cannot write the mesh (OpenMesh's " + std::string(to_string(format)) +
+                    " writer failed; is the folder writable?)");
+  }
+  std::error_code renamed;
+  std::filesystem::rename(partial, path, renamed);
+  if (renamed) {
+    std::filesystem::remove(partial, ignored);
+    fail(where, "cannot move the written mesh into place (" + renamed.message() + ")");
+  }
+}
+
+}  // namespace smplsynth::io
