@@ -75,6 +75,10 @@ add_library(smplsynth STATIC
   src/ranges/plausibility.cpp
   src/ranges/sampler.cpp
   src/ranges/table_file.cpp
+  src/transfer/norm_passes.cpp
+  src/transfer/npt_network.cpp
+  src/transfer/npt_weights.cpp
+  src/transfer/packed_gemm.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
@@ -82,7 +86,8 @@ add_library(smplsynth STATIC
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
-set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+set_source_files_properties(src/body/skinning.cpp src/transfer/norm_passes.cpp
+                            src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 # The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)

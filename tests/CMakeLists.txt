@@ -36,6 +36,10 @@ add_executable(smplsynth_tests
   unit/ranges/plausibility_test.cpp
   unit/ranges/sampler_test.cpp
   unit/ranges/table_file_test.cpp
+  unit/transfer/norm_passes_test.cpp
+  unit/transfer/npt_network_test.cpp
+  unit/transfer/npt_weights_test.cpp
+  unit/transfer/packed_gemm_test.cpp
   unit/render/camera_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
