@@ -78,24 +78,29 @@ void publish_file(const std::filesystem::path& from, const std::filesystem::path
   sync_path(folder, O_RDONLY | O_DIRECTORY);
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+void write_then_publish(const std::filesystem::path& path,
+                        const std::function<void(const std::filesystem::path& partial)>& write) {
   std::filesystem::path partial = path;
   partial += ".partial";
   try {
-    {
-      std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-      if (!out) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
-      out.write(reinterpret_cast<const char*>(bytes.data()),
-                static_cast<std::streamsize>(bytes.size()));
-      out.flush();
-      if (!out) fail(partial.string(), std::string("cannot write (") + std::strerror(errno) + ")");
-    }
+    write(partial);
     publish_file(partial, path);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
     throw;
   }
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+  write_then_publish(path, [&](const std::filesystem::path& partial) {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) fail(partial.string(), std::string("cannot write (") + std::strerror(errno) + ")");
+  });
 }
 
 }  // namespace smplsynth::io

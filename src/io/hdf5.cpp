@@ -19,7 +19,8 @@ struct QuietErrors {
   QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 };
 void ensure_quiet() {
-  static QuietErrors quiet;
+  // HDF5 keeps an error stack per thread (thread-safe builds), so each thread silences its own.
+  thread_local QuietErrors quiet;
 }
 
 // The innermost (most specific) description on HDF5's error stack.

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -19,6 +20,12 @@ void sync_file(const std::filesystem::path& path);
 // Makes a completed `from` appear as `to` durably: fsync `from`, rename it over `to`, fsync the
 // folder. Error naming both on failure (`from` is then left for the caller to remove).
 void publish_file(const std::filesystem::path& from, const std::filesystem::path& to);
+
+// Makes `path` atomically with a writer of its own: write(`path`.partial), then publish_file. If
+// either throws, the partial file is removed and the exception goes on, so `path` is never left
+// incomplete (a file format library that writes by name, such as HDF5, fits here).
+void write_then_publish(const std::filesystem::path& path,
+                        const std::function<void(const std::filesystem::path& partial)>& write);
 
 // Writes `bytes` to `path` atomically: to `path`.partial, then publish_file. A failure (a full
 // disk, an unwritable folder) leaves neither a partial file nor a changed `path`.
