@@ -99,6 +99,7 @@ add_library(smplsynth STATIC
   src/transfer/npt_network.cpp
   src/transfer/npt_weights.cpp
   src/transfer/packed_gemm.cpp
+  src/transfer/weights_file.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
@@ -130,6 +131,8 @@ add_library(smplsynth_cli STATIC
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp
+  src/cli/weights_convert.cpp
+  src/cli/weights_info.cpp
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)

@@ -6,7 +6,8 @@ add_library(smplsynth_npt_table5 STATIC support/npt_table5.cpp)
 target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
-add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp)
+add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp
+  support/weights_files.cpp)
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(smplsynth_test_support PUBLIC
   SMPLSYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -41,6 +42,7 @@ add_executable(smplsynth_tests
   unit/transfer/npt_network_test.cpp
   unit/transfer/npt_weights_test.cpp
   unit/transfer/packed_gemm_test.cpp
+  unit/transfer/weights_file_test.cpp
   unit/render/camera_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
@@ -48,6 +50,7 @@ add_executable(smplsynth_tests
   cli/cli_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
+  cli/weights_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 add_dependencies(smplsynth_tests default_body)  # default_body_test reads the built model

@@ -57,6 +57,11 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_ranges_diff(*ranges, output);
   setup_ranges_sample(*ranges, output);
   setup_ranges_clamp(*ranges, output);
+  CLI::App* weights =
+      app.add_subcommand("weights", "NPT weights files: inspect, convert to smplsynth HDF5");
+  weights->require_subcommand(1);
+  setup_weights_info(*weights, output);
+  setup_weights_convert(*weights, output);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {

@@ -13,16 +13,18 @@ struct Output {
   std::ostream& err;
 };
 
-void setup_model_info(CLI::App& model, Output& output);        // smplsynth model info
-void setup_model_convert(CLI::App& model, Output& output);     // smplsynth model convert
-void setup_model_synth(CLI::App& model, Output& output);       // smplsynth model synth
-void setup_forward(CLI::App& app, Output& output);             // smplsynth forward
-void setup_bench_lbs(CLI::App& bench, Output& output);         // smplsynth bench lbs
-void setup_generate(CLI::App& app, Output& output);            // smplsynth generate
-void setup_verify(CLI::App& app, Output& output);              // smplsynth verify
-void setup_ranges_validate(CLI::App& ranges, Output& output);  // smplsynth ranges validate
-void setup_ranges_diff(CLI::App& ranges, Output& output);      // smplsynth ranges diff
-void setup_ranges_sample(CLI::App& ranges, Output& output);    // smplsynth ranges sample
-void setup_ranges_clamp(CLI::App& ranges, Output& output);     // smplsynth ranges clamp
+void setup_model_info(CLI::App& model, Output& output);         // smplsynth model info
+void setup_model_convert(CLI::App& model, Output& output);      // smplsynth model convert
+void setup_model_synth(CLI::App& model, Output& output);        // smplsynth model synth
+void setup_forward(CLI::App& app, Output& output);              // smplsynth forward
+void setup_bench_lbs(CLI::App& bench, Output& output);          // smplsynth bench lbs
+void setup_generate(CLI::App& app, Output& output);             // smplsynth generate
+void setup_verify(CLI::App& app, Output& output);               // smplsynth verify
+void setup_ranges_validate(CLI::App& ranges, Output& output);   // smplsynth ranges validate
+void setup_ranges_diff(CLI::App& ranges, Output& output);       // smplsynth ranges diff
+void setup_ranges_sample(CLI::App& ranges, Output& output);     // smplsynth ranges sample
+void setup_ranges_clamp(CLI::App& ranges, Output& output);      // smplsynth ranges clamp
+void setup_weights_info(CLI::App& weights, Output& output);     // smplsynth weights info
+void setup_weights_convert(CLI::App& weights, Output& output);  // smplsynth weights convert
 
 }  // namespace smplsynth::cli
