@@ -95,6 +95,8 @@ add_library(smplsynth STATIC
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
   src/dataset/verify.cpp
+  src/transfer/dataset_transfer.cpp
+  src/transfer/metrics.cpp
   src/transfer/norm_passes.cpp
   src/transfer/npt_network.cpp
   src/transfer/npt_weights.cpp
@@ -131,6 +133,7 @@ add_library(smplsynth_cli STATIC
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp
+  src/cli/transfer.cpp
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp
 )

@@ -38,6 +38,8 @@ add_executable(smplsynth_tests
   unit/ranges/plausibility_test.cpp
   unit/ranges/sampler_test.cpp
   unit/ranges/table_file_test.cpp
+  unit/transfer/dataset_transfer_test.cpp
+  unit/transfer/metrics_test.cpp
   unit/transfer/norm_passes_test.cpp
   unit/transfer/npt_network_test.cpp
   unit/transfer/npt_weights_test.cpp
@@ -50,6 +52,7 @@ add_executable(smplsynth_tests
   cli/cli_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
+  cli/transfer_cli_test.cpp
   cli/weights_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)

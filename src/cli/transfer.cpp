@@ -1,0 +1,166 @@
+// smplsynth transfer — NPT pose transfer (smplsynth/transfer/npt_network.hpp): one pair of meshes
+// (--identity, --pose → --out mesh), or every triplet of a generated dataset's split (--from DIR
+// --split S → --out DIR2/S.h5 with the predictions and their PMD; docs/transfer.md).
+#include <chrono>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/progress.hpp"
+#include "smplsynth/core/sha256.hpp"
+#include "smplsynth/core/threading.hpp"
+#include "smplsynth/io/mesh_file.hpp"
+#include "smplsynth/transfer/dataset_transfer.hpp"
+#include "smplsynth/transfer/npt_network.hpp"
+#include "smplsynth/transfer/weights_file.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct TransferOptions {
+  std::string variant = "original";
+  std::string weights;
+  std::string identity;
+  std::string pose;
+  std::string from;
+  std::string split;
+  std::string out;
+  int batch = 8;
+  int threads = 0;
+  bool quiet = false;
+  bool json = false;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network, Output& output) {
+  const auto start = std::chrono::steady_clock::now();
+  const io::TriangleMesh identity = io::read_mesh(options.identity);
+  const io::TriangleMesh pose = io::read_mesh(options.pose);
+  if (network.variant() == transfer::NptVariant::kOriginal &&
+      identity.vertices.rows() != pose.vertices.rows())
+    fail("transfer", "the original variant needs meshes with the same vertex count, but " +
+                         options.identity + " has " + std::to_string(identity.vertices.rows()) +
+                         " and " + options.pose + " has " + std::to_string(pose.vertices.rows()) +
+                         "; --variant maxpool accepts different counts");
+  io::TriangleMesh result;
+  result.vertices = network.transfer(identity.vertices, pose.vertices);
+  result.faces = identity.faces;  // the identity's topology, in its vertex order
+  io::write_mesh(options.out, result);
+
+  const double seconds = seconds_since(start);
+  if (options.json) {
+    output.out << "{\"out\": \"" << options.out << "\", \"vertices\": " << identity.vertices.rows()
+               << ", \"faces\": " << identity.faces.rows() << ", \"variant\": \"" << options.variant
+               << "\", \"seconds\": " << seconds << "}\n";
+  } else if (!options.quiet) {
+    output.out << "transferred " << options.pose << " (" << pose.vertices.rows()
+               << " vertices) onto " << options.identity << " (" << identity.vertices.rows()
+               << " vertices, " << identity.faces.rows() << " faces) with NPT " << options.variant
+               << " (" << network.widths().to_string() << "); wrote " << options.out << " in "
+               << std::fixed << std::setprecision(2) << seconds << " s\n";
+  }
+}
+
+void transfer_dataset(const TransferOptions& options, transfer::NptNetwork& network,
+                      Output& output) {
+  const transfer::DatasetSplit split = transfer::open_dataset_split(options.from, options.split);
+  std::filesystem::create_directories(options.out);
+  const std::filesystem::path file = std::filesystem::path(options.out) / (split.name + ".h5");
+  const std::int64_t total = split.reader.num_samples();
+  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(), "triplets",
+                    total);
+  transfer::SplitTransferRequest request;
+  request.out = file;
+  request.batch = options.batch;
+  request.weights_name = options.weights;
+  request.weights_sha256 = sha256_file(options.weights);
+  request.progress = [&](std::int64_t count) { progress.advance(count); };
+  const transfer::SplitTransferResult result = transfer::transfer_split(network, split, request);
+  progress.finish();
+
+  const double seconds = progress.elapsed_seconds();
+  if (options.json) {
+    output.out << std::setprecision(9) << "{\"out\": \"" << file.string() << "\", \"split\": \""
+               << split.name << "\", \"triplets\": " << result.triplets
+               << ", \"pmd_mean\": " << result.pmd_mean << ", \"seconds\": " << seconds << "}\n";
+  } else if (!options.quiet) {
+    output.out << split.name << ": " << result.triplets << " triplets, mean PMD "
+               << std::setprecision(4) << result.pmd_mean * 1e4 << " ×10⁻⁴ m²; wrote "
+               << file.string() << " in " << std::fixed << std::setprecision(2) << seconds << " s ("
+               << std::setprecision(1)
+               << (seconds > 0 ? static_cast<double>(result.triplets) / seconds : 0.0)
+               << " triplets/s)\n";
+  }
+}
+
+void run_transfer(const TransferOptions& options, Output& output) {
+  set_thread_count(options.threads);
+  const transfer::NptVariant variant = *transfer::parse_npt_variant(options.variant);
+  const bool dataset_mode = !options.from.empty();
+  // Names are checked before any work is done.
+  if (!dataset_mode) {
+    const auto out_format = io::mesh_format_of(options.out);
+    if (!out_format || *out_format == io::MeshFormat::kOff)
+      fail(options.out, "unknown output mesh extension; expected .obj or .ply");
+  }
+  transfer::NptNetwork network(transfer::load_npt_weights(options.weights), variant);
+  if (dataset_mode)
+    transfer_dataset(options, network, output);
+  else
+    transfer_pair(options, network, output);
+}
+
+}  // namespace
+
+void setup_transfer(CLI::App& app, Output& output) {
+  auto options = std::make_shared<TransferOptions>();
+  CLI::App* command = app.add_subcommand(
+      "transfer",
+      "Pose transfer with the NPT network: the identity mesh in the pose mesh's pose, for one "
+      "pair or a generated dataset's split (docs/transfer.md)");
+  command->add_option("--variant", options->variant, "network variant: original or maxpool")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"original", "maxpool"}));
+  command
+      ->add_option("--weights", options->weights,
+                   "NPT weights: a PyTorch checkpoint (torch.save(state_dict), legacy or zip) or "
+                   "smplsynth HDF5 weights")
+      ->required();
+  CLI::Option* identity =
+      command->add_option("--identity", options->identity, "identity mesh (.obj, .ply or .off)");
+  CLI::Option* pose =
+      command->add_option("--pose", options->pose, "pose mesh (.obj, .ply or .off)");
+  CLI::Option* from = command->add_option(
+      "--from", options->from, "a dataset folder made by `smplsynth generate` (layout h5)");
+  CLI::Option* split = command->add_option("--split", options->split,
+                                           "the dataset's split to run (train, test-seen, ...)");
+  command
+      ->add_option("--out", options->out,
+                   "output mesh (.obj or .ply: the identity's faces and vertex order); with "
+                   "--from, a folder that receives SPLIT.h5")
+      ->required();
+  command->add_option("--batch", options->batch, "with --from: triplets per network call")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  command->add_option("--threads", options->threads, "threads (0 = all cores)")
+      ->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "print nothing on success");
+  command->add_flag("--json", options->json, "print the summary as JSON");
+  // Two modes: a pair of meshes, or a dataset's split; each needs its own options and no other's.
+  identity->needs(pose)->excludes(from)->excludes(split);
+  pose->needs(identity)->excludes(from)->excludes(split);
+  from->needs(split);
+  split->needs(from);
+  command->callback([options, &output] {
+    if (options->identity.empty() && options->from.empty())
+      throw CLI::RequiredError("--identity and --pose, or --from and --split");
+    run_transfer(*options, output);
+  });
+}
+
+}  // namespace smplsynth::cli
