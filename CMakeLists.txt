@@ -123,6 +123,7 @@ target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE 
 add_library(smplsynth_cli STATIC
   src/cli/app.cpp
   src/cli/bench_lbs.cpp
+  src/cli/bench_transfer.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
   src/cli/verify.cpp

@@ -50,6 +50,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   CLI::App* bench = app.add_subcommand("bench", "Measure throughput");
   bench->require_subcommand(1);
   setup_bench_lbs(*bench, output);
+  setup_bench_transfer(*bench, output);
   CLI::App* ranges =
       app.add_subcommand("ranges", "Pose-range tables: validate, compare, sample, clamp");
   ranges->require_subcommand(1);

@@ -18,6 +18,7 @@ void setup_model_convert(CLI::App& model, Output& output);      // smplsynth mod
 void setup_model_synth(CLI::App& model, Output& output);        // smplsynth model synth
 void setup_forward(CLI::App& app, Output& output);              // smplsynth forward
 void setup_bench_lbs(CLI::App& bench, Output& output);          // smplsynth bench lbs
+void setup_bench_transfer(CLI::App& bench, Output& output);     // smplsynth bench transfer
 void setup_generate(CLI::App& app, Output& output);             // smplsynth generate
 void setup_verify(CLI::App& app, Output& output);               // smplsynth verify
 void setup_ranges_validate(CLI::App& ranges, Output& output);   // smplsynth ranges validate

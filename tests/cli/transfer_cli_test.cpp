@@ -1,4 +1,4 @@
-// `smplsynth transfer`, run in-process. The independent reference
+// `smplsynth transfer` and `smplsynth bench transfer`, run in-process. The independent reference
 // is PyTorch (the committed fixtures: small random networks and their outputs), reached here
 // through mesh files; on the default body's meshes the checks are the network's own bounds and
 // bookkeeping (faces, vertex order, the identity's place) and PMD recomputed from the files.
@@ -265,6 +265,20 @@ TEST(TransferCli, UsageErrorsExitTwo) {
                        "--pose", "b.obj", "--out", "o.obj"})
                 .status,
             2);
+}
+
+TEST(TransferCli, BenchEndsWithTheFigures) {
+  const Result r = smplsynth({"bench", "transfer", "--weights", fixture("small_maxpool.zip.pt"),
+                              "--variant", "maxpool", "--vertices", "500", "--pose-vertices", "400",
+                              "--batch", "1,3", "--threads", "1", "--seconds", "0"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("pairs_per_s_batch3="), std::string::npos) << r.out;
+  const std::size_t at = r.out.rfind("seconds_per_pair=");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stod(r.out.substr(at + 17)), 0.0);
+  const std::size_t rss = r.out.rfind("peak_rss_mb=");
+  ASSERT_NE(rss, std::string::npos);
+  EXPECT_GT(std::stod(r.out.substr(rss + 12)), 0.0);
 }
 
 }  // namespace
