@@ -54,12 +54,15 @@ add_library(smplsynth STATIC
   src/core/version.cpp
   src/io/file.cpp
   src/io/hdf5.cpp
+  src/io/mesh_file.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
   src/io/obj_text.cpp
   src/io/npz.cpp
   src/io/numpy_pickle.cpp
   src/io/pickle.cpp
+  src/io/state_dict.cpp
+  src/io/torch_checkpoint.cpp
   src/io/zip_archive.cpp
   src/body/blend_basis.cpp
   src/body/default_body.cpp
@@ -92,6 +95,13 @@ add_library(smplsynth STATIC
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
   src/dataset/verify.cpp
+  src/transfer/dataset_transfer.cpp
+  src/transfer/metrics.cpp
+  src/transfer/norm_passes.cpp
+  src/transfer/npt_network.cpp
+  src/transfer/npt_weights.cpp
+  src/transfer/packed_gemm.cpp
+  src/transfer/weights_file.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
@@ -99,7 +109,8 @@ add_library(smplsynth STATIC
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
-set_source_files_properties(src/body/skinning.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+set_source_files_properties(src/body/skinning.cpp src/transfer/norm_passes.cpp
+                            src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 # The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   SMPLSYNTH_VERSION="${PROJECT_VERSION}")
@@ -113,6 +124,7 @@ add_library(smplsynth_cli STATIC
   src/cli/app.cpp
   src/cli/bench_generate.cpp
   src/cli/bench_lbs.cpp
+  src/cli/bench_transfer.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
   src/cli/verify.cpp
@@ -123,6 +135,9 @@ add_library(smplsynth_cli STATIC
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp
+  src/cli/transfer.cpp
+  src/cli/weights_convert.cpp
+  src/cli/weights_info.cpp
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)

@@ -6,7 +6,8 @@ add_library(smplsynth_npt_table5 STATIC support/npt_table5.cpp)
 target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
-add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp)
+add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp
+  support/weights_files.cpp)
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(smplsynth_test_support PUBLIC
   SMPLSYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -22,6 +23,8 @@ add_executable(smplsynth_tests
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp
   unit/io/numpy_pickle_test.cpp
+  unit/io/mesh_file_test.cpp
+  unit/io/torch_checkpoint_test.cpp
   unit/body/rotation_test.cpp
   unit/body/model_file_test.cpp
   unit/body/model_test.cpp
@@ -37,6 +40,13 @@ add_executable(smplsynth_tests
   unit/ranges/table_file_test.cpp
   unit/dataset/manifest_test.cpp
   unit/dataset/plan_test.cpp
+  unit/transfer/dataset_transfer_test.cpp
+  unit/transfer/metrics_test.cpp
+  unit/transfer/norm_passes_test.cpp
+  unit/transfer/npt_network_test.cpp
+  unit/transfer/npt_weights_test.cpp
+  unit/transfer/packed_gemm_test.cpp
+  unit/transfer/weights_file_test.cpp
   unit/render/camera_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
@@ -46,6 +56,8 @@ add_executable(smplsynth_tests
   cli/generate_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
+  cli/transfer_cli_test.cpp
+  cli/weights_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")

@@ -4,7 +4,7 @@
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
 #   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
-#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate or all
+#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer, all
 #   tools/dev.sh build    just configure and build the release preset
 #
 # Debian 12, as root (or with sudo). Packages come only from Debian's archive; nothing else is
@@ -96,8 +96,9 @@ run_bench() {
   case "$which" in
     lbs | all) tools/bench/lbs_vs_torch.sh ;;&
     generate | all) tools/bench/generate_vs_numpy.sh ;;&
-    lbs | generate | all) ;;
-    *) echo "tools/dev.sh bench [lbs|generate|all]" >&2; exit 2 ;;
+    transfer | all) tools/bench/transfer_vs_torch.sh ;;&
+    lbs | generate | transfer | all) ;;
+    *) echo "tools/dev.sh bench [lbs|generate|transfer|all]" >&2; exit 2 ;;
   esac
 }
 

@@ -51,6 +51,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   bench->require_subcommand(1);
   setup_bench_lbs(*bench, output);
   setup_bench_generate(*bench, output);
+  setup_bench_transfer(*bench, output);
   CLI::App* ranges =
       app.add_subcommand("ranges", "Pose-range tables: validate, compare, sample, clamp");
   ranges->require_subcommand(1);
@@ -58,6 +59,12 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_ranges_diff(*ranges, output);
   setup_ranges_sample(*ranges, output);
   setup_ranges_clamp(*ranges, output);
+  setup_transfer(app, output);
+  CLI::App* weights =
+      app.add_subcommand("weights", "NPT weights files: inspect, convert to smplsynth HDF5");
+  weights->require_subcommand(1);
+  setup_weights_info(*weights, output);
+  setup_weights_convert(*weights, output);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {
