@@ -14,11 +14,12 @@ double pmd(const Eigen::Ref<const body::RowMatrixXf>& prediction,
                     std::to_string(prediction.rows()) + "×" + std::to_string(prediction.cols()) +
                     " and " + std::to_string(target.rows()) + "×" + std::to_string(target.cols()));
   // 1. Each mesh's bounding-box centre (both are centred on their own, as NPT evaluates).
-  const Eigen::RowVector3d shift =
-      ((prediction.colwise().minCoeff() + prediction.colwise().maxCoeff()) -
-       (target.colwise().minCoeff() + target.colwise().maxCoeff()))
-          .cast<double>() /
-      2.0;
+  // (In double: the float sum of two coordinates near 1 m would already round by ~1e-7 m.)
+  const auto centre = [](const Eigen::Ref<const body::RowMatrixXf>& mesh) -> Eigen::RowVector3d {
+    return (mesh.colwise().minCoeff().cast<double>() + mesh.colwise().maxCoeff().cast<double>()) /
+           2.0;
+  };
+  const Eigen::RowVector3d shift = centre(prediction) - centre(target);
   // 2. Σ over vertices and coordinates of the centred difference squared, in double.
   double sum = 0.0;
   for (Eigen::Index v = 0; v < prediction.rows(); ++v)
