@@ -69,7 +69,12 @@ void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network
 void transfer_dataset(const TransferOptions& options, transfer::NptNetwork& network,
                       Output& output) {
   const transfer::DatasetSplit split = transfer::open_dataset_split(options.from, options.split);
-  std::filesystem::create_directories(options.out);
+  // The dataset folder holds only what generate and verify know; predictions go elsewhere.
+  std::error_code error;
+  if (std::filesystem::equivalent(options.from, options.out, error))
+    fail(options.out, "is the dataset folder; choose another folder for the predictions");
+  std::filesystem::create_directories(options.out, error);
+  if (error) fail(options.out, "cannot create the output folder (" + error.message() + ")");
   const std::filesystem::path file = std::filesystem::path(options.out) / (split.name + ".h5");
   const std::int64_t total = split.reader.num_samples();
   Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(), "triplets",

@@ -163,6 +163,15 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
       smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "test", "--out", (dir / "pred").string()});
   EXPECT_TRUE(fails_with(split, 1, {"test: unknown split (the dataset has train)"}));
+  const Result into_dataset =
+      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+                 (dir / "data").string(), "--split", "train", "--out", (dir / "data").string()});
+  EXPECT_TRUE(fails_with(into_dataset, 1, {"is the dataset folder"}));
+  smplsynth::testing::write_bytes(dir / "file", "x");
+  const Result onto_file =
+      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+                 (dir / "data").string(), "--split", "train", "--out", (dir / "file").string()});
+  EXPECT_TRUE(fails_with(onto_file, 1, {"file: cannot create the output folder"}));
 }
 
 // Bad input: each case fails with status 1, a message naming the file or key, and no output.
