@@ -27,19 +27,7 @@ done
 [[ "$batch" =~ ^[1-9][0-9]*$ ]] || { echo "$0: --batch must be a positive integer, got '$batch'" >&2; exit 2; }
 [[ "$threads" =~ ^[1-9][0-9]*$ ]] || { echo "$0: --threads must be a positive integer, got '$threads'" >&2; exit 2; }
 
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-smplsynth="${SMPLSYNTH:-build/release/smplsynth}"
-python="${PYTHON:-/usr/bin/python3}"
-
-if [[ ! -x "$smplsynth" ]]; then
-    echo "$0: error: smplsynth binary not found or not executable: $smplsynth" >&2
-    echo "  build it first (release build), or point SMPLSYNTH at it" >&2
-    exit 1
-fi
-if ! "$python" -c 'import torch' 2>/dev/null; then
-    echo "$0: error: $python cannot import torch (apt-get install python3-torch)" >&2
-    exit 1
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/peer_setup.sh"
 
 # Last 'bodies_per_s=N' line of a command's output.
 extract() { sed -n 's/^bodies_per_s=\([0-9][0-9]*\)[[:space:]]*$/\1/p' | tail -n 1; }
@@ -50,10 +38,6 @@ printf '%s\n' "$cpp_out"
 cpp="$(printf '%s\n' "$cpp_out" | extract)"
 [[ -n "$cpp" ]] || { echo "$0: error: no 'bodies_per_s=N' line in smplsynth's output" >&2; exit 1; }
 
-# OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE may be set on this machine so that old OpenBLAS
-# builds stay correct; they slow a current OpenBLAS down, so the torch side runs with both
-# unset, to measure the peer at its best. (They are left alone everywhere else.)
-torch_env=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE)
 echo "== torch: $python $here/torch_lbs.py --batch $batch --threads $threads"
 torch_out="$("${torch_env[@]}" "$python" "$here/torch_lbs.py" --batch "$batch" --threads "$threads")"
 printf '%s\n' "$torch_out"

@@ -34,19 +34,7 @@ done
 [[ "$seconds" =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "$0: --seconds must be a number, got '$seconds'" >&2; exit 2; }
 [[ "$variant" == original || "$variant" == maxpool ]] || { echo "$0: --variant must be original or maxpool" >&2; exit 2; }
 
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-smplsynth="${SMPLSYNTH:-build/release/smplsynth}"
-python="${PYTHON:-/usr/bin/python3}"
-
-if [[ ! -x "$smplsynth" ]]; then
-    echo "$0: error: smplsynth binary not found or not executable: $smplsynth" >&2
-    echo "  build it first (release build), or point SMPLSYNTH at it" >&2
-    exit 1
-fi
-if ! "$python" -c 'import torch' 2>/dev/null; then
-    echo "$0: error: $python cannot import torch (apt-get install python3-torch)" >&2
-    exit 1
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/peer_setup.sh"
 
 # The value of the last 'KEY=number' line of some output.
 value() { sed -n "s/^$1=\([0-9][0-9.]*\)[[:space:]]*\$/\1/p" | tail -n 1; }
@@ -56,9 +44,6 @@ echo "== smplsynth: $smplsynth bench transfer --variant $variant --threads $thre
 cpp_out="$("$smplsynth" bench transfer --variant "$variant" --threads "$threads" --seconds "$seconds")"
 printf '%s\n' "$cpp_out"
 
-# As in lbs_vs_torch.sh: OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE may be set on this machine for old
-# OpenBLAS builds; they slow a current one down, so the peer runs with both unset.
-torch_env=(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE)
 echo "== torch: $python $here/torch_transfer.py --variant $variant --threads $threads --seconds $seconds"
 torch_out="$("${torch_env[@]}" "$python" "$here/torch_transfer.py" --variant "$variant" \
     --threads "$threads" --seconds "$seconds")"
