@@ -95,17 +95,21 @@ add_library(smplsynth STATIC
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
   src/dataset/verify.cpp
+  src/transfer/check.cpp
+  src/transfer/check_report.cpp
   src/transfer/dataset_transfer.cpp
   src/transfer/metrics.cpp
   src/transfer/norm_passes.cpp
   src/transfer/npt_network.cpp
   src/transfer/npt_weights.cpp
   src/transfer/packed_gemm.cpp
+  src/transfer/triplet_block.cpp
   src/transfer/weights_file.cpp
   src/render/camera.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
   src/render/shade.cpp
+  src/render/transfer_sheet.cpp
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
@@ -125,6 +129,7 @@ add_library(smplsynth_cli STATIC
   src/cli/bench_generate.cpp
   src/cli/bench_lbs.cpp
   src/cli/bench_transfer.cpp
+  src/cli/check.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
   src/cli/verify.cpp

@@ -40,6 +40,7 @@ add_executable(smplsynth_tests
   unit/ranges/table_file_test.cpp
   unit/dataset/manifest_test.cpp
   unit/dataset/plan_test.cpp
+  unit/transfer/check_test.cpp
   unit/transfer/dataset_transfer_test.cpp
   unit/transfer/metrics_test.cpp
   unit/transfer/norm_passes_test.cpp
@@ -51,6 +52,7 @@ add_executable(smplsynth_tests
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
   unit/render/shade_test.cpp
+  cli/check_cli_test.cpp
   cli/cli_test.cpp
   cli/generate_crash_test.cpp
   cli/generate_test.cpp
@@ -72,6 +74,12 @@ add_test(NAME generated_dataset_h5py
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_generated_dataset.py
                  $<TARGET_FILE:smplsynth-cli> ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
 set_tests_properties(generated_dataset_h5py PROPERTIES TIMEOUT 300)
+
+# tools/npt/train.py: 2-step runs on a tiny dataset, resume, and `smplsynth check` on its checkpoint.
+add_test(NAME train_py_smoke
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_train.py
+                 $<TARGET_FILE:smplsynth-cli>)
+set_tests_properties(train_py_smoke PROPERTIES TIMEOUT 300)
 
 # examples/read_shard on a small shuffled dataset, through dataset.h5 and through one shard.
 set(SMPLSYNTH_EXAMPLE_DATA ${CMAKE_CURRENT_BINARY_DIR}/example_dataset)

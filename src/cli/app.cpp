@@ -60,6 +60,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_ranges_sample(*ranges, output);
   setup_ranges_clamp(*ranges, output);
   setup_transfer(app, output);
+  setup_check(app, output);
   CLI::App* weights =
       app.add_subcommand("weights", "NPT weights files: inspect, convert to smplsynth HDF5");
   weights->require_subcommand(1);

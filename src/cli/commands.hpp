@@ -27,6 +27,7 @@ void setup_ranges_diff(CLI::App& ranges, Output& output);       // smplsynth ran
 void setup_ranges_sample(CLI::App& ranges, Output& output);     // smplsynth ranges sample
 void setup_ranges_clamp(CLI::App& ranges, Output& output);      // smplsynth ranges clamp
 void setup_transfer(CLI::App& app, Output& output);             // smplsynth transfer
+void setup_check(CLI::App& app, Output& output);                // smplsynth check
 void setup_weights_info(CLI::App& weights, Output& output);     // smplsynth weights info
 void setup_weights_convert(CLI::App& weights, Output& output);  // smplsynth weights convert
 

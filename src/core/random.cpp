@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <numeric>
+#include <utility>
 
 namespace smplsynth {
 namespace {
@@ -48,6 +50,12 @@ double RandomStream::normal() {
   const double u1 = 1.0 - uniform();  // (0, 1]: log is finite
   const double u2 = uniform();
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+void random_permutation(RandomStream& stream, std::span<std::int32_t> permutation) {
+  std::iota(permutation.begin(), permutation.end(), 0);
+  for (std::size_t i = permutation.size(); i > 1; --i)
+    std::swap(permutation[i - 1], permutation[stream.below(i)]);
 }
 
 }  // namespace smplsynth

@@ -1,7 +1,6 @@
 #include "smplsynth/dataset/samples.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <string>
 
 #include "smplsynth/body/forward.hpp"
@@ -10,18 +9,6 @@
 #include "smplsynth/ranges/sampler.hpp"
 
 namespace smplsynth::dataset {
-namespace {
-
-// permutation: V entries, a uniform random permutation of 0..V−1 (Fisher–Yates).
-void shuffle_order(RandomStream& stream, std::span<std::int32_t> permutation) {
-  std::iota(permutation.begin(), permutation.end(), 0);
-  for (std::size_t i = permutation.size(); i > 1; --i) {
-    std::swap(permutation[i - 1], permutation[stream.below(i)]);
-  }
-}
-
-}  // namespace
-
 struct SampleMaker::State {
   const Plan& plan;
   body::ForwardPass pass;
@@ -159,7 +146,8 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
       if (role != Role::kTarget) {
         std::int32_t* permutation = meshes.permutation.data() + n * V;
         RandomStream stream(plan.seed, permutation_purpose[r], static_cast<std::uint64_t>(sample));
-        shuffle_order(stream, std::span<std::int32_t>(permutation, static_cast<std::size_t>(V)));
+        random_permutation(stream,
+                           std::span<std::int32_t>(permutation, static_cast<std::size_t>(V)));
         order = permutation;
       }
       for (std::int64_t k = 0; k < V; ++k)

@@ -8,7 +8,7 @@
 #include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/hdf5.hpp"
-#include "smplsynth/transfer/metrics.hpp"
+#include "triplet_block.hpp"
 
 namespace smplsynth::transfer {
 namespace {
@@ -16,39 +16,6 @@ namespace {
 namespace h5 = io::hdf5;
 using body::RowMatrixXf;
 using dataset::Role;
-template <class T>
-using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using IndexBlock = RowMatrix<std::int32_t>;
-
-// Rows [first, first + count) of <role>/<name> as a count×(row size) matrix of T.
-template <class T>
-RowMatrix<T> read_block(const DatasetSplit& split, Role role, std::string_view name,
-                        std::int64_t first, std::int64_t count) {
-  const io::NdArray array = split.reader.read(role, name, first, count);
-  std::vector<T> values =
-      io::to_c_order<T>(array, split.reader.path().string() + ": " + split.name + "/" +
-                                   std::string(dataset::role_name(role)) + "/" + std::string(name));
-  const auto cols = static_cast<Eigen::Index>(values.size() / static_cast<std::size_t>(count));
-  return Eigen::Map<RowMatrix<T>>(values.data(), count, cols);
-}
-
-// B meshes in stored vertex order (B×3V) → model vertex order: stored vertex k of mesh b is model
-// vertex permutation(b, k) (dataset/samples.hpp). `first` is mesh 0's sample, for messages.
-void to_model_order(const RowMatrixXf& stored, const IndexBlock& permutation,
-                    const DatasetSplit& split, std::int64_t first, RowMatrixXf& model) {
-  const Eigen::Index V = permutation.cols();
-  model.resize(stored.rows(), stored.cols());
-  for (Eigen::Index b = 0; b < stored.rows(); ++b)
-    for (Eigen::Index k = 0; k < V; ++k) {
-      const std::int32_t m = permutation(b, k);
-      if (m < 0 || m >= V)
-        fail(split.reader.path().string(), split.name + "/identity/permutation: sample " +
-                                               std::to_string(first + b) + " names vertex " +
-                                               std::to_string(m) + " (expected 0.." +
-                                               std::to_string(V - 1) + ")");
-      model.block(b, 3 * m, 1, 3) = stored.block(b, 3 * k, 1, 3);
-    }
-}
 
 void write_attributes(h5::Group& root, const DatasetSplit& split, const NptNetwork& network,
                       const SplitTransferRequest& request, std::int64_t N) {
@@ -118,33 +85,21 @@ SplitTransferResult transfer_split(NptNetwork& network, const DatasetSplit& spli
       double pmd_sum = 0.0;
       for (std::int64_t first = 0; first < N; first += request.batch) {
         const std::int64_t count = std::min<std::int64_t>(request.batch, N - first);
-        const RowMatrixXf identity =
-            read_block<float>(split, Role::kIdentity, "vertices", first, count);
-        const RowMatrixXf pose = read_block<float>(split, Role::kPose, "vertices", first, count);
-        const RowMatrixXf target =
-            read_block<float>(split, Role::kTarget, "vertices", first, count);
-        network.run(identity, pose, predicted);
+        const TripletBlock block = read_triplets(split, first, count);
+        network.run(block.identity, block.pose, predicted);
 
-        std::vector<double> pmd_values(static_cast<std::size_t>(count));
-        for (std::int64_t b = 0; b < count; ++b) {
-          const Eigen::Map<const RowMatrixXf> p(predicted.row(b).data(), V, 3);
-          const Eigen::Map<const RowMatrixXf> t(target.row(b).data(), V, 3);
-          pmd_values[static_cast<std::size_t>(b)] = pmd(p, t);
-          pmd_sum += pmd_values[static_cast<std::size_t>(b)];
-        }
+        const std::vector<double> pmd_values = pmd_per_row(predicted, block.target);
+        for (const double value : pmd_values)
+          pmd_sum += value;
         if (shuffled)
-          to_model_order(
-              predicted,
-              read_block<std::int32_t>(split, Role::kIdentity, "permutation", first, count), split,
-              first, model_order);
+          scatter_vertices(predicted, read_permutation(split, Role::kIdentity, first, count),
+                           model_order);
         const RowMatrixXf& out = shuffled ? model_order : predicted;
         vertices.write_rows(first, std::span<const float>(out.data(), out.size()));
         pmd_set.write_rows(first, std::span<const double>(pmd_values));
 
-        IndexBlock triplets(count, 4);
-        triplets << read_block<std::int32_t>(split, Role::kIdentity, "index", first, count),
-            read_block<std::int32_t>(split, Role::kPose, "index", first, count);
-        triplet.write_rows(first, std::span<const std::int32_t>(triplets.data(), triplets.size()));
+        triplet.write_rows(
+            first, std::span<const std::int32_t>(block.triplet.data(), block.triplet.size()));
         if (request.progress) request.progress(count);
       }
       result.pmd_mean = N > 0 ? pmd_sum / static_cast<double>(N) : 0.0;

@@ -44,17 +44,6 @@ io::TriangleMesh fixture_mesh(const io::NpzArrays& arrays, const std::string& ke
   return mesh;
 }
 
-::testing::AssertionResult fails_with(const Result& r, int status,
-                                      std::initializer_list<std::string_view> fragments) {
-  if (r.status != status)
-    return ::testing::AssertionFailure() << "status " << r.status << ", stderr: " << r.err;
-  for (const std::string_view fragment : fragments)
-    if (r.err.find(fragment) == std::string::npos)
-      return ::testing::AssertionFailure()
-             << "stderr \"" << r.err << "\" lacks \"" << fragment << "\"";
-  return ::testing::AssertionSuccess();
-}
-
 TEST(TransferCli, PairsMatchPyTorchThroughMeshFiles) {
   ScratchDir dir;
   const io::NpzArrays pairs = io::read_npz(data_path("transfer") / "small_pairs.npz");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 
 namespace smplsynth {
@@ -31,5 +32,9 @@ class RandomStream {
   std::uint64_t key_;
   std::uint64_t counter_ = 0;
 };
+
+// Fills `permutation` (V entries) with a uniform random permutation of 0..V−1: the identity,
+// then a Fisher–Yates shuffle (Durstenfeld's form) with one stream.below() draw per step.
+void random_permutation(RandomStream& stream, std::span<std::int32_t> permutation);
 
 }  // namespace smplsynth

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -97,6 +98,29 @@ TEST(RandomStream, NormalHasMeanZeroAndUnitVariance) {
   EXPECT_NEAR(variance, 1.0, 5.0 * std::sqrt(2.0 / kCount));
   // P(|z| > 2) = 0.0455; binomial σ of the fraction ≈ 0.00066.
   EXPECT_NEAR(static_cast<double>(beyond_two_sigma) / kCount, 0.0455, 5 * 0.00066);
+}
+
+TEST(RandomPermutation, IsAPermutationAndEveryPlaceIsUniform) {
+  // Over many shuffles of 4 elements, each of the 4! orders should appear ~1/24 of the time.
+  constexpr int kShuffles = 48000;
+  std::vector<int> counts(256, 0);
+  std::vector<std::int32_t> order(4);
+  for (int n = 0; n < kShuffles; ++n) {
+    RandomStream stream(5, "permutation-test", static_cast<std::uint64_t>(n));
+    random_permutation(stream, order);
+    std::vector<std::int32_t> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    ASSERT_EQ(sorted, (std::vector<std::int32_t>{0, 1, 2, 3}));
+    ++counts[order[0] * 64 + order[1] * 16 + order[2] * 4 + order[3]];
+  }
+  int orders = 0;
+  for (const int c : counts) {
+    if (c == 0) continue;
+    ++orders;
+    // Binomial(48000, 1/24): mean 2000, σ ≈ 44.
+    EXPECT_NEAR(c, kShuffles / 24, 5 * 44);
+  }
+  EXPECT_EQ(orders, 24);
 }
 
 }  // namespace

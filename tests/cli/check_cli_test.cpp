@@ -1,0 +1,127 @@
+// `smplsynth check`, run in-process on a small dataset of the default body with the committed
+// fixture networks (tests/data/transfer). Independent checks: the network's mean PMD equals what
+// `smplsynth transfer --from` stores for the same split (another code path over the same
+// triplets), the contact sheet's PNG header has the size its rows imply, and a report is
+// complete: every table and key is there.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "cli/run_smplsynth.hpp"
+#include "smplsynth/io/hdf5.hpp"
+#include "support/test_data.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+using smplsynth::testing::data_path;
+using smplsynth::testing::ScratchDir;
+
+std::string fixture(std::string_view name) {
+  return (data_path("transfer") / name).string();
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// Width and height from a PNG's IHDR chunk (bytes 16–23, big-endian).
+std::pair<std::uint32_t, std::uint32_t> png_size(const std::filesystem::path& path) {
+  const std::string bytes = read_text(path);
+  EXPECT_GE(bytes.size(), 24u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  const auto be32 = [&](std::size_t at) {
+    std::uint32_t value = 0;
+    for (std::size_t k = 0; k < 4; ++k)
+      value = value << 8 | static_cast<unsigned char>(bytes[at + k]);
+    return value;
+  };
+  return {be32(16), be32(20)};
+}
+
+class CheckCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Result made =
+        smplsynth({"generate", "--out", data().string(), "--identities", "3", "--poses", "4",
+                   "--triplets", "6", "--shard-size", "4", "--seed", "2", "--quiet"});
+    ASSERT_EQ(made.status, 0) << made.err;
+  }
+  std::filesystem::path data() const { return dir.path() / "data"; }
+  ScratchDir dir;
+};
+
+TEST_F(CheckCli, WritesACompleteReport) {
+  const std::filesystem::path report = dir.path() / "report";
+  const Result r =
+      smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--maxpool-weights",
+                 fixture("small_maxpool.legacy.pt"), "--data", data().string(), "--split", "train",
+                 "--report", report.string(), "--batch", "4"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string markdown = read_text(report / "check.md");
+  EXPECT_EQ(r.out, markdown);  // what it prints is what it writes
+  for (const char* fragment :
+       {"| method | train |", "| identity mesh unchanged |", "| NPT maxpool (`",
+        "| **NPT original (`", "| split | triplets | mean | median | 95th percentile | max |",
+        "| train | 6 |", "Worst pairs:", "D.1 vertex-order invariance",
+        "| wrong-correspondence scale | ratio |", "D.2 pose-mesh noise", "σ = 0.5 cm", "σ = 2 cm",
+        "![contact sheet](contact_sheet.png)"})
+    EXPECT_NE(markdown.find(fragment), std::string::npos) << fragment << "\n" << markdown;
+
+  const std::string json = read_text(report / "check.json");
+  for (const char* key :
+       {"\"format\": \"smplsynth-check\"", "\"baseline\"", "\"identity_unchanged\"", "\"median\"",
+        "\"p95\"", "\"worst\"", "\"invariance_max\"", "\"invariance_ratio\"",
+        "\"follows_identity_order\"", "\"noise\"", "\"sigma\": 0.02"})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+
+  // Rows: the 2 best and the 2 worst pairs of the one split, 160×256 cells, 4 columns.
+  EXPECT_EQ(png_size(report / "contact_sheet.png"), std::make_pair(640u, 1024u));
+  EXPECT_FALSE(std::filesystem::exists(report / "check.md.partial"));
+
+  // The network's mean, as `transfer --from` computes it for the same triplets.
+  ASSERT_EQ(smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+                       data().string(), "--split", "train", "--out", (dir.path() / "pred").string(),
+                       "--quiet"})
+                .status,
+            0);
+  const double transfer_mean =
+      io::hdf5::File::open(dir.path() / "pred" / "train.h5").root().real_attribute("pmd_mean");
+  const Result as_json = smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+                                    "--data", data().string(), "--split", "train", "--json"});
+  ASSERT_EQ(as_json.status, 0) << as_json.err;
+  const std::string key = "\"network\": {\n        \"mean\": ";  // splits.train.network.mean
+  const std::size_t at = as_json.out.find(key);
+  ASSERT_NE(at, std::string::npos) << as_json.out;
+  const double check_mean = std::stod(as_json.out.substr(at + key.size()));
+  EXPECT_NEAR(check_mean, transfer_mean, 1e-9 * transfer_mean);
+  EXPECT_EQ(as_json.out.find("\"baseline\""), std::string::npos);
+}
+
+TEST_F(CheckCli, NamesWhatIsWrong) {
+  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+                                    "--data", data().string()}),
+                         1, {"test-seen: unknown split (the dataset has train)"}));
+  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+                                    "--data", dir.path().string(), "--split", "train"}),
+                         1, {"no dataset.h5"}));
+  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", (dir.path() / "none.pt").string(),
+                                    "--data", data().string(), "--split", "train"}),
+                         1, {"none.pt"}));
+  EXPECT_TRUE(
+      fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--data",
+                            data().string(), "--split", "train", "--noise-cm", "1,-1"}),
+                 2, {"--noise-cm"}));
+  smplsynth::testing::write_bytes(dir.path() / "file", "x");
+  EXPECT_TRUE(fails_with(
+      smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--data", data().string(),
+                 "--split", "train", "--report", (dir.path() / "file").string()}),
+      1, {"cannot create the report folder"}));
+}
+
+}  // namespace
+}  // namespace smplsynth::cli
