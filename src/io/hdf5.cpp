@@ -514,6 +514,24 @@ namespace {
 std::int64_t row_elements(const std::vector<std::int64_t>& shape) {
   return shape.empty() ? 1 : product(std::span(shape).subspan(1));
 }
+
+// Rows [first_row, first_row + count[0]) of a dataset: the file's dataspace with those rows
+// selected, and a memory dataspace of shape `count` (the rows' full shape).
+struct RowSelection {
+  RowSelection(hid_t dataset, std::int64_t first_row, const std::vector<hsize_t>& count,
+               const std::string& where)
+      : file(H5Dget_space(dataset), where, "cannot read the dataspace"),
+        memory(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where,
+               "cannot create a dataspace") {
+    std::vector<hsize_t> start(count.size(), 0);
+    start[0] = static_cast<hsize_t>(first_row);
+    check(H5Sselect_hyperslab(file.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                              nullptr),
+          where, "cannot select rows");
+  }
+  Space file;
+  Space memory;
+};
 }  // namespace
 
 void Dataset::write_rows(std::int64_t first_row, std::span<const std::byte> bytes) {
@@ -530,16 +548,10 @@ void Dataset::write_rows(std::int64_t first_row, std::span<const std::byte> byte
                      " are outside " + shape_string(extent));
   }
   if (rows == 0) return;
-  std::vector<hsize_t> start(extent.size(), 0), count = to_hsize(extent, where_);
-  start[0] = static_cast<hsize_t>(first_row);
+  std::vector<hsize_t> count = to_hsize(extent, where_);
   count[0] = static_cast<hsize_t>(rows);
-  const Space file_space(H5Dget_space(id_.get()), where_, "cannot read the dataspace");
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
-                            nullptr),
-        where_, "cannot select rows");
-  const Space memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
-                           where_, "cannot create a dataspace");
-  check(H5Dwrite(id_.get(), native_type(type, where_), memory_space.get(), file_space.get(),
+  const RowSelection selection(id_.get(), first_row, count, where_);
+  check(H5Dwrite(id_.get(), native_type(type, where_), selection.memory.get(), selection.file.get(),
                  H5P_DEFAULT, bytes.data()),
         where_,
         "cannot write rows " + std::to_string(first_row) + ".." + std::to_string(first_row + rows));
@@ -558,16 +570,9 @@ NdArray Dataset::read_rows(std::int64_t first_row, std::int64_t rows) const {
   array.shape[0] = rows;
   array.data.resize(static_cast<std::size_t>(product(array.shape)) * item_size(array.dtype));
   if (rows == 0) return array;
-  std::vector<hsize_t> start(extent.size(), 0), count = to_hsize(array.shape, where_);
-  start[0] = static_cast<hsize_t>(first_row);
-  const Space file_space(H5Dget_space(id_.get()), where_, "cannot read the dataspace");
-  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
-                            nullptr),
-        where_, "cannot select rows");
-  const Space memory_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
-                           where_, "cannot create a dataspace");
-  check(H5Dread(id_.get(), native_type(array.dtype, where_), memory_space.get(), file_space.get(),
-                H5P_DEFAULT, array.data.data()),
+  const RowSelection selection(id_.get(), first_row, to_hsize(array.shape, where_), where_);
+  check(H5Dread(id_.get(), native_type(array.dtype, where_), selection.memory.get(),
+                selection.file.get(), H5P_DEFAULT, array.data.data()),
         where_,
         "cannot read rows " + std::to_string(first_row) + ".." + std::to_string(first_row + rows));
   return array;
