@@ -92,6 +92,7 @@ add_library(smplsynth STATIC
   src/dataset/plan.cpp
   src/dataset/samples.cpp
   src/dataset/schema.cpp
+  src/dataset/shard_range.cpp
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
   src/dataset/verify.cpp

@@ -40,6 +40,7 @@ add_executable(smplsynth_tests
   unit/ranges/table_file_test.cpp
   unit/dataset/manifest_test.cpp
   unit/dataset/plan_test.cpp
+  unit/dataset/shard_range_test.cpp
   unit/transfer/dataset_transfer_test.cpp
   unit/transfer/metrics_test.cpp
   unit/transfer/norm_passes_test.cpp
