@@ -85,10 +85,13 @@ add_library(smplsynth STATIC
   src/ranges/sampler.cpp
   src/ranges/shipped.cpp
   src/ranges/table_file.cpp
+  src/dataset/assemble.cpp
   src/dataset/generate.cpp
+  src/dataset/generate_pieces.cpp
   src/dataset/index_file.cpp
   src/dataset/manifest.cpp
   src/dataset/obj_tree.cpp
+  src/dataset/piece_records.cpp
   src/dataset/plan.cpp
   src/dataset/samples.cpp
   src/dataset/schema.cpp
@@ -128,6 +131,8 @@ add_library(smplsynth_cli STATIC
   src/cli/bench_transfer.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
+  src/cli/manifest.cpp
+  src/cli/mpi_job.cpp
   src/cli/verify.cpp
   src/cli/model_convert.cpp
   src/cli/model_info.cpp

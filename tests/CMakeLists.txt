@@ -55,6 +55,7 @@ add_executable(smplsynth_tests
   cli/cli_test.cpp
   cli/generate_crash_test.cpp
   cli/generate_test.cpp
+  cli/job_array_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
   cli/transfer_cli_test.cpp

@@ -47,6 +47,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_forward(app, output);
   setup_generate(app, output);
   setup_verify(app, output);
+  setup_manifest(app, output);
   CLI::App* bench = app.add_subcommand("bench", "Measure throughput");
   bench->require_subcommand(1);
   setup_bench_lbs(*bench, output);

@@ -22,6 +22,7 @@ void setup_bench_transfer(CLI::App& bench, Output& output);     // smplsynth ben
 void setup_bench_generate(CLI::App& bench, Output& output);     // smplsynth bench generate
 void setup_generate(CLI::App& app, Output& output);             // smplsynth generate
 void setup_verify(CLI::App& app, Output& output);               // smplsynth verify
+void setup_manifest(CLI::App& app, Output& output);             // smplsynth manifest
 void setup_ranges_validate(CLI::App& ranges, Output& output);   // smplsynth ranges validate
 void setup_ranges_diff(CLI::App& ranges, Output& output);       // smplsynth ranges diff
 void setup_ranges_sample(CLI::App& ranges, Output& output);     // smplsynth ranges sample

@@ -9,12 +9,14 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/mpi_job.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/threading.hpp"
+#include "smplsynth/dataset/shard_writer.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -31,6 +33,7 @@ struct GenerateCliOptions {
   bool shuffle_vertices = false;
   double pose_noise = 0.0;
   std::string compression = "none";
+  std::string shard_range;
   bool resume = false, force = false, quiet = false, json = false;
 };
 
@@ -99,7 +102,24 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
   }
 }
 
-void run_generate(const GenerateCliOptions& options, Output& output) {
+// --shard-range, checked against the plan; under mpirun the ranks share the shards themselves.
+std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& options,
+                                                  const dataset::Plan& plan,
+                                                  const dataset::Communicator* ranks) {
+  if (options.shard_range.empty()) return std::nullopt;
+  if (ranks != nullptr && ranks->size() > 1)
+    fail("--shard-range", "is for job arrays without MPI; under mpirun each rank takes its share");
+  return dataset::parse_shard_range(options.shard_range,
+                                    static_cast<std::int64_t>(dataset::plan_shards(plan).size()));
+}
+
+void run_generate(GenerateCliOptions options, Output& output) {
+  const std::unique_ptr<dataset::Communicator> ranks = join_mpi_job();
+  // Rank 0 speaks for the job; the other ranks print only their own errors.
+  if (ranks != nullptr && ranks->rank() != 0) {
+    options.quiet = true;
+    options.json = false;
+  }
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
   const std::filesystem::path model_path =
@@ -118,6 +138,8 @@ void run_generate(const GenerateCliOptions& options, Output& output) {
   generate.out = options.out;
   generate.resume = options.resume;
   generate.force = options.force;
+  generate.shard_range = shard_range_of(options, plan, ranks.get());
+  generate.ranks = ranks.get();
   generate.stop = &g_interrupted;
   generate.progress = [&](std::int64_t count) { progress.advance(count); };
   const InterruptScope interrupt_scope;
@@ -128,6 +150,9 @@ void run_generate(const GenerateCliOptions& options, Output& output) {
     fail(options.out, "interrupted with " + std::to_string(result.written + result.kept) + " of " +
                           std::to_string(result.total) +
                           " done; run the same command with --resume to finish");
+  if (generate.shard_range && !options.quiet && !options.json)
+    output.out << "shards " << to_string(*generate.shard_range)
+               << " done; once every piece is: smplsynth manifest " << options.out << "\n";
 }
 
 }  // namespace
@@ -166,6 +191,11 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_option("--compression", options->compression, "none or gzip (shuffle + deflate)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "gzip"}));
+  command
+      ->add_option("--shard-range", options->shard_range,
+                   "write only some shards, for job arrays (docs/scale-out.md): A:B (shards A to "
+                   "B-1), K/N (piece K of N) or slurm (from SLURM_ARRAY_TASK_ID/COUNT)")
+      ->type_name("RANGE");
   command->add_flag("--resume", options->resume,
                     "continue an interrupted run: keep its complete shards, make the rest");
   command->add_flag("--force", options->force, "replace a dataset of another plan in --out");

@@ -7,12 +7,14 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "dataset/generate_steps.hpp"
+#include "dataset/piece_records.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/serial_worker.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/version.hpp"
-#include "smplsynth/dataset/index_file.hpp"
+#include "smplsynth/dataset/assemble.hpp"
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/obj_tree.hpp"
 #include "smplsynth/dataset/samples.hpp"
@@ -28,7 +30,8 @@ namespace fs = std::filesystem;
 // the batched forward pass efficient.
 constexpr std::int64_t kBlock = 64;
 
-// The first top-level plan field whose value differs ("seed", "splits", ...).
+}  // namespace
+
 std::string first_difference(const std::string& a, const std::string& b) {
   const nlohmann::ordered_json x = nlohmann::ordered_json::parse(a, nullptr, false);
   const nlohmann::ordered_json y = nlohmann::ordered_json::parse(b, nullptr, false);
@@ -40,6 +43,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
   return "plan";
 }
 
+namespace {
+
 // Files of an earlier dataset that --force replaces: only names smplsynth writes.
 void remove_known_files(const fs::path& dir, const Manifest& old) {
   std::error_code ignored;
@@ -47,6 +52,7 @@ void remove_known_files(const fs::path& dir, const Manifest& old) {
     fs::remove(dir / shard.file, ignored);
   fs::remove(dir / kIndexName, ignored);
   fs::remove(dir / kManifestName, ignored);
+  remove_piece_records(dir);
 }
 
 bool is_empty_folder(const fs::path& dir) {
@@ -54,32 +60,44 @@ bool is_empty_folder(const fs::path& dir) {
   return fs::is_empty(dir, ignored);
 }
 
-// Checks the output folder against the plan and returns the manifest to continue from: the
-// earlier one (its shards are candidates to keep) with --resume, else a fresh one.
-Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
-                        const std::string& layout) {
-  const fs::path& dir = options.out;
+}  // namespace
+
+Manifest fresh_manifest(const Plan& plan, const std::string& layout) {
+  Manifest manifest;
+  manifest.generator = std::string(generator_name());
+  manifest.command = plan_command(plan);
+  manifest.plan_json = plan_json(plan);
+  manifest.layout = layout;
+  return manifest;
+}
+
+void create_output_folder(const fs::path& dir) {
   const std::string where = "--out " + dir.string();
   std::error_code error;
   if (fs::exists(dir, error) && !fs::is_directory(dir, error))
     fail(where, "exists and is not a folder");
   fs::create_directories(dir, error);
   if (error) fail(where, "cannot create the folder (" + error.message() + ")");
+}
 
-  Manifest manifest;
-  manifest.generator = std::string(generator_name());
-  manifest.command = plan_command(plan);
-  manifest.plan_json = plan_json(plan);
-  manifest.layout = layout;
+Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
+                        const std::string& layout) {
+  const fs::path& dir = options.out;
+  const std::string where = "--out " + dir.string();
+  create_output_folder(dir);
+  std::error_code error;
 
-  const fs::path manifest_path = dir / kManifestName;
-  if (fs::exists(manifest_path, error)) {
-    std::optional<Manifest> old;
-    try {
-      old = read_manifest(manifest_path);
-    } catch (const Error&) {
-      if (!options.force) throw;
-    }
+  Manifest manifest = fresh_manifest(plan, layout);
+  std::optional<Manifest> old;
+  bool recorded = false;  // a manifest or piece record exists, readable or not
+  try {
+    old = read_recorded_dataset(dir);
+    recorded = old.has_value();
+  } catch (const Error&) {
+    if (!options.force) throw;
+    recorded = true;
+  }
+  if (recorded) {
     const bool same_plan = old && old->plan_json == manifest.plan_json;
     if (same_plan && options.resume) {
       manifest.shards = old->shards;
@@ -95,7 +113,8 @@ Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
                       " differs); it is never overwritten without --force");
     }
     if (old) remove_known_files(dir, *old);
-    fs::remove(manifest_path, error);
+    fs::remove(dir / kManifestName, error);
+    remove_piece_records(dir);
   } else if (!is_empty_folder(dir) && !options.force) {
     fail(where, options.resume ? "has no manifest.json to resume from"
                                : "is not empty and holds no smplsynth dataset; choose an empty "
@@ -103,6 +122,8 @@ Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
   }
   return manifest;
 }
+
+namespace {
 
 // The earlier record of this shard when its file is still whole: the same name, span and bytes.
 std::optional<ShardRecord> keepable(const fs::path& dir, const Manifest& earlier,
@@ -119,18 +140,15 @@ std::optional<ShardRecord> keepable(const fs::path& dir, const Manifest& earlier
   return std::nullopt;
 }
 
-GenerateResult generate_shards(const Plan& plan, const body::Model& model,
-                               const GenerateOptions& options) {
-  const fs::path& dir = options.out;
-  const Manifest earlier = prepare_output(plan, options, "h5");
-  Manifest manifest = earlier;
-  manifest.shards.clear();
-  manifest.complete = false;
-  write_manifest(dir / kManifestName, manifest);
+}  // namespace
 
+GenerateResult write_shards(const Plan& plan, const body::Model& model,
+                            const GenerateOptions& options, std::span<const ShardSpan> spans,
+                            const Manifest& earlier, const ShardRecorded& recorded) {
+  const fs::path& dir = options.out;
   GenerateResult result;
-  for (const SplitPlan& split : plan.splits)
-    result.total += split.triplets;
+  for (const ShardSpan& span : spans)
+    result.total += span.count;
   SampleMaker maker(plan, model);
   // The writer and publisher threads (HDF5's copies, SHA-256) need about one core: the forward
   // pass is done sooner on the others than with every thread contending for every core
@@ -144,7 +162,7 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
   std::shared_ptr<ShardWriter> writer;  // touched only by the writer thread's tasks
   SerialWorker publisher_thread;
   SerialWorker writer_thread;  // declared last: its tasks use everything above
-  for (const ShardSpan& span : plan_shards(plan)) {
+  for (const ShardSpan& span : spans) {
     if (options.stop && options.stop->load()) {
       result.interrupted = true;
       break;
@@ -152,7 +170,7 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
     if (options.resume) {
       if (std::optional<ShardRecord> kept = keepable(dir, earlier, span)) {
         writer_thread.submit([&, kept = *kept] {
-          publisher_thread.submit([&manifest, kept] { manifest.shards.push_back(kept); });
+          publisher_thread.submit([&recorded, kept] { recorded(kept, false); });
         });
         result.kept += span.count;
         if (options.progress) options.progress(span.count);
@@ -187,17 +205,34 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
         record.bytes = static_cast<std::int64_t>(fs::file_size(path));
         result.bytes += record.bytes;
         result.written += span.count;
-        manifest.shards.push_back(record);
-        write_manifest(dir / kManifestName, manifest);
+        recorded(record, true);
       });
     });
   }
   writer_thread.finish();
   publisher_thread.finish();
-  if (result.interrupted) return result;
-  write_index_file(dir, manifest);
-  manifest.complete = true;
-  write_manifest(dir / kManifestName, manifest);
+  return result;
+}
+
+namespace {
+
+// One process makes every shard, recording each in manifest.json as it is published.
+GenerateResult generate_shards(const Plan& plan, const body::Model& model,
+                               const GenerateOptions& options) {
+  const fs::path manifest_path = options.out / kManifestName;
+  const Manifest earlier = prepare_output(plan, options, "h5");
+  Manifest manifest = earlier;
+  manifest.shards.clear();
+  manifest.complete = false;
+  write_manifest(manifest_path, manifest);
+
+  const std::vector<ShardSpan> spans = plan_shards(plan);
+  const GenerateResult result =
+      write_shards(plan, model, options, spans, earlier, [&](const ShardRecord& record, bool made) {
+        manifest.shards.push_back(record);
+        if (made) write_manifest(manifest_path, manifest);
+      });
+  if (!result.interrupted) finish_dataset(options.out, manifest);
   return result;
 }
 
@@ -223,8 +258,16 @@ GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
 
 GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
                                 const GenerateOptions& options) {
-  return plan.layout == Layout::kH5 ? generate_shards(plan, model, options)
-                                    : generate_obj_tree(plan, model, options);
+  const bool scaled_out = options.shard_range || (options.ranks && options.ranks->size() > 1);
+  if (plan.layout == Layout::kNptObj) {
+    if (scaled_out)
+      fail("--layout npt-obj", "is made by one process; --shard-range and mpirun need --layout h5");
+    return generate_obj_tree(plan, model, options);
+  }
+  if (options.ranks && options.ranks->size() > 1)
+    return generate_across_ranks(plan, model, options);
+  if (options.shard_range) return generate_piece(plan, model, options);
+  return generate_shards(plan, model, options);
 }
 
 }  // namespace smplsynth::dataset

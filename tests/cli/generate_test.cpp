@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "cli/run_smplsynth.hpp"
+#include "cli/small_plan.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/core/sha256.hpp"
@@ -22,20 +23,6 @@ using dataset::Role;
 using dataset::ShardReader;
 using testing::ScratchDir;
 namespace fs = std::filesystem;
-
-// A small plan: 5 identities × 7 poses of the released table, 10 train triplets.
-std::vector<std::string> small(const fs::path& out, std::vector<std::string> extra = {}) {
-  std::vector<std::string> args{"generate",     "--out", out.string(), "--ranges", "npt-code:7",
-                                "--identities", "5",     "--triplets", "10",       "--quiet"};
-  args.insert(args.end(), extra.begin(), extra.end());
-  return args;
-}
-
-Result run_ok(const std::vector<std::string>& args) {
-  Result r = smplsynth(args);
-  EXPECT_EQ(r.status, 0) << r.err;
-  return r;
-}
 
 // Every stored array of a split, concatenated over its shards in sample order.
 std::map<std::string, std::vector<std::byte>> split_arrays(const fs::path& dir,

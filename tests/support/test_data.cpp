@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/sha256.hpp"
 
 namespace smplsynth::testing {
 
@@ -38,6 +39,14 @@ std::string read_text(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::map<std::string, std::string> file_digests(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> digests;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir))
+    if (entry.is_regular_file())
+      digests[std::filesystem::relative(entry.path(), dir).string()] = sha256_file(entry.path());
+  return digests;
 }
 
 ::testing::AssertionResult throws_error_with(const std::function<void()>& action,

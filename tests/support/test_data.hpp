@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -31,6 +32,10 @@ class ScratchDir {
 // Writes bytes to a file (for malformed-input tests).
 void write_bytes(const std::filesystem::path& path, std::string_view bytes);
 std::string read_text(const std::filesystem::path& path);
+
+// Every file under `dir` (recursively), by path relative to it, with its SHA-256: two folders
+// hold the same bytes exactly when these are equal.
+std::map<std::string, std::string> file_digests(const std::filesystem::path& dir);
 
 // Passes when `action` throws smplsynth::Error whose message contains every fragment.
 ::testing::AssertionResult throws_error_with(const std::function<void()>& action,

@@ -4,9 +4,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/dataset/communicator.hpp"
 #include "smplsynth/dataset/plan.hpp"
+#include "smplsynth/dataset/shard_range.hpp"
 
 namespace smplsynth::dataset {
 
@@ -19,6 +22,13 @@ struct GenerateOptions {
   bool force = false;
   // When set (by SIGINT), stop after the shard being written and return.
   const std::atomic<bool>* stop = nullptr;
+  // A piece of a job array (docs/scale-out.md): make only these shards (numbered in
+  // plan_shards order) and record them in DIR/pieces/; `smplsynth manifest` finishes the dataset.
+  std::optional<ShardRange> shard_range;
+  // The ranks of an MPI job (docs/scale-out.md), or null for one process. With more than one,
+  // rank r makes piece_of(shards, r, size), and rank 0 gathers the checksums and writes
+  // manifest.json and dataset.h5 once every rank has finished.
+  Communicator* ranks = nullptr;
   // Called with the number of samples (h5: triplets, npt-obj: meshes) just finished.
   std::function<void(std::int64_t)> progress;
 };
@@ -35,6 +45,9 @@ struct GenerateResult {
 // An existing folder must be empty, or hold a manifest of the same plan with --resume, or
 // --force must be given; otherwise Error naming the folder and what differs.
 // Errors (an unwritable folder, a full disk) leave no file with a final name that is incomplete.
+// With ranks, a failure on any rank is an Error on rank 0 naming the rank and its reason, and
+// no manifest.json is written; result then counts the whole job on rank 0, the rank's own
+// shards elsewhere.
 GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
                                 const GenerateOptions& options);
 
