@@ -14,6 +14,7 @@ option(SMPLSYNTH_NATIVE "Compile everything with -march=native (not portable)" O
 option(SMPLSYNTH_TESTS "Build the tests" ON)
 option(SMPLSYNTH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SMPLSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SMPLSYNTH_MPI "generate under mpirun: ranks share the shards (Open MPI; docs/scale-out.md)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SMPLSYNTH_NATIVE)
@@ -147,6 +148,12 @@ add_library(smplsynth_cli STATIC
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
+# MPI stays behind src/cli/mpi_job.cpp (the one file that includes mpi.h); the library never sees it.
+if(SMPLSYNTH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(smplsynth_cli PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES COMPILE_DEFINITIONS SMPLSYNTH_MPI=1)
+endif()
 
 add_executable(smplsynth-cli src/cli/main.cpp)
 set_target_properties(smplsynth-cli PROPERTIES OUTPUT_NAME smplsynth)

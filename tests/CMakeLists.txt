@@ -88,3 +88,14 @@ add_test(NAME example_read_shard_file
 set_tests_properties(example_read_shard_index example_read_shard_file PROPERTIES
                      FIXTURES_REQUIRED example_dataset
                      PASS_REGULAR_EXPRESSION "faces rebuilt for the identity/target order")
+
+# generate under mpirun: only in a build with -DSMPLSYNTH_MPI=ON (tools/dev.sh test builds the
+# mpi preset for these alone: ctest -L mpi).
+if(SMPLSYNTH_MPI)
+  add_executable(smplsynth_mpi_tests cli/mpi_generate_test.cpp)
+  target_link_libraries(smplsynth_mpi_tests PRIVATE smplsynth_test_support GTest::gtest_main)
+  target_compile_definitions(smplsynth_mpi_tests PRIVATE
+    SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>" SMPLSYNTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(smplsynth_mpi_tests default_body range_tables smplsynth-cli)
+  gtest_discover_tests(smplsynth_mpi_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS mpi)
+endif()

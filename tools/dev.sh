@@ -2,7 +2,7 @@
 # smplsynth developer entry point: installs what is missing, builds, and runs.
 #
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
-#   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
+#   tools/dev.sh test     build release + ASan/UBSan + MPI, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
 #   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer, all
 #   tools/dev.sh build    just configure and build the release preset
@@ -19,6 +19,7 @@ BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl
   libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev)
 TEST_PACKAGES=(python3-h5py python3-numpy python3-torch)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
+MPI_PACKAGES=(openmpi-bin libopenmpi-dev)
 BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
@@ -78,13 +79,18 @@ run_demo() {
 }
 
 run_tests() {
-  install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+  install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}" \
+    "${MPI_PACKAGES[@]}"
   build_preset release
   log "tests (release)"
   ctest --preset release -j "$JOBS"
   build_preset asan
   log "tests (AddressSanitizer + UBSan)"
   ctest --preset asan -j "$JOBS"
+  # The mpi preset builds only the command and its MPI tests (CMakePresets.json).
+  build_preset mpi
+  log "tests (generate under mpirun)"
+  ctest --preset mpi
   log "fuzz corpora replay"
   tools/fuzz.sh --regress
 }
