@@ -113,6 +113,21 @@ std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& opti
                                     static_cast<std::int64_t>(dataset::plan_shards(plan).size()));
 }
 
+// What this process makes, for its progress bar: its piece's or its rank's samples, or all.
+std::int64_t samples_made_here(const dataset::Plan& plan,
+                               const dataset::GenerateOptions& generate) {
+  if (plan.layout == dataset::Layout::kNptObj) return plan.identities * plan.poses;
+  const std::vector<dataset::ShardSpan> spans = dataset::plan_shards(plan);
+  const auto shards = static_cast<std::int64_t>(spans.size());
+  dataset::ShardRange share = generate.shard_range.value_or(dataset::ShardRange{0, shards});
+  if (generate.ranks != nullptr && generate.ranks->size() > 1)
+    share = dataset::piece_of(shards, generate.ranks->rank(), generate.ranks->size());
+  std::int64_t samples = 0;
+  for (std::int64_t k = share.first; k < share.last; ++k)
+    samples += spans[k].count;
+  return samples;
+}
+
 void run_generate(GenerateCliOptions options, Output& output) {
   const std::unique_ptr<dataset::Communicator> ranks = join_mpi_job();
   // Rank 0 speaks for the job; the other ranks print only their own errors.
@@ -127,19 +142,15 @@ void run_generate(GenerateCliOptions options, Output& output) {
   const body::Model model = body::load_model(model_path);
   plan.model_sha256 = sha256_file(model_path);
 
-  std::int64_t total = 0;
-  for (const dataset::SplitPlan& split : plan.splits)
-    total += split.triplets;
-  if (plan.layout == dataset::Layout::kNptObj) total = plan.identities * plan.poses;
-  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(),
-                    plan.layout == dataset::Layout::kH5 ? "triplets" : "meshes", total);
-
   dataset::GenerateOptions generate;
   generate.out = options.out;
   generate.resume = options.resume;
   generate.force = options.force;
   generate.shard_range = shard_range_of(options, plan, ranks.get());
   generate.ranks = ranks.get();
+  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(),
+                    plan.layout == dataset::Layout::kH5 ? "triplets" : "meshes",
+                    samples_made_here(plan, generate));
   generate.stop = &g_interrupted;
   generate.progress = [&](std::int64_t count) { progress.advance(count); };
   const InterruptScope interrupt_scope;
