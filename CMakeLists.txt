@@ -148,11 +148,13 @@ add_library(smplsynth_cli STATIC
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
-# MPI stays behind src/cli/mpi_job.cpp (the one file that includes mpi.h); the library never sees it.
+# MPI stays behind src/cli/mpi_job.cpp, the one file that includes mpi.h: only it gets MPI's headers
+# (every other object is compiled exactly as in the default build), and the command links MPI.
 if(SMPLSYNTH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_link_libraries(smplsynth_cli PRIVATE MPI::MPI_CXX)
-  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES COMPILE_DEFINITIONS SMPLSYNTH_MPI=1)
+  target_link_libraries(smplsynth_cli PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES COMPILE_DEFINITIONS SMPLSYNTH_MPI=1
+                              INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}")
 endif()
 
 add_executable(smplsynth-cli src/cli/main.cpp)
