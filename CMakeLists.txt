@@ -14,6 +14,7 @@ option(SMPLSYNTH_NATIVE "Compile everything with -march=native (not portable)" O
 option(SMPLSYNTH_TESTS "Build the tests" ON)
 option(SMPLSYNTH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SMPLSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SMPLSYNTH_MPI "generate under mpirun: ranks share the shards (Open MPI; docs/scale-out.md)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SMPLSYNTH_NATIVE)
@@ -85,13 +86,17 @@ add_library(smplsynth STATIC
   src/ranges/sampler.cpp
   src/ranges/shipped.cpp
   src/ranges/table_file.cpp
+  src/dataset/assemble.cpp
   src/dataset/generate.cpp
+  src/dataset/generate_pieces.cpp
   src/dataset/index_file.cpp
   src/dataset/manifest.cpp
   src/dataset/obj_tree.cpp
+  src/dataset/piece_records.cpp
   src/dataset/plan.cpp
   src/dataset/samples.cpp
   src/dataset/schema.cpp
+  src/dataset/shard_range.cpp
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
   src/dataset/verify.cpp
@@ -132,6 +137,8 @@ add_library(smplsynth_cli STATIC
   src/cli/check.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
+  src/cli/manifest.cpp
+  src/cli/mpi_job.cpp
   src/cli/verify.cpp
   src/cli/model_convert.cpp
   src/cli/model_info.cpp
@@ -146,6 +153,14 @@ add_library(smplsynth_cli STATIC
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
+# MPI stays behind src/cli/mpi_job.cpp, the one file that includes mpi.h: only it gets MPI's headers
+# (every other object is compiled exactly as in the default build), and the command links MPI.
+if(SMPLSYNTH_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(smplsynth_cli PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES COMPILE_DEFINITIONS SMPLSYNTH_MPI=1
+                              INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}")
+endif()
 
 add_executable(smplsynth-cli src/cli/main.cpp)
 set_target_properties(smplsynth-cli PROPERTIES OUTPUT_NAME smplsynth)

@@ -9,12 +9,14 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/mpi_job.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/threading.hpp"
+#include "smplsynth/dataset/shard_writer.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -31,6 +33,7 @@ struct GenerateCliOptions {
   bool shuffle_vertices = false;
   double pose_noise = 0.0;
   std::string compression = "none";
+  std::string shard_range;
   bool resume = false, force = false, quiet = false, json = false;
 };
 
@@ -99,7 +102,39 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
   }
 }
 
-void run_generate(const GenerateCliOptions& options, Output& output) {
+// --shard-range, checked against the plan; under mpirun the ranks share the shards themselves.
+std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& options,
+                                                  const dataset::Plan& plan,
+                                                  const dataset::Communicator* ranks) {
+  if (options.shard_range.empty()) return std::nullopt;
+  if (ranks != nullptr && ranks->size() > 1)
+    fail("--shard-range", "is for job arrays without MPI; under mpirun each rank takes its share");
+  return dataset::parse_shard_range(options.shard_range,
+                                    static_cast<std::int64_t>(dataset::plan_shards(plan).size()));
+}
+
+// What this process makes, for its progress bar: its piece's or its rank's samples, or all.
+std::int64_t samples_made_here(const dataset::Plan& plan,
+                               const dataset::GenerateOptions& generate) {
+  if (plan.layout == dataset::Layout::kNptObj) return plan.identities * plan.poses;
+  const std::vector<dataset::ShardSpan> spans = dataset::plan_shards(plan);
+  const auto shards = static_cast<std::int64_t>(spans.size());
+  dataset::ShardRange share = generate.shard_range.value_or(dataset::ShardRange{0, shards});
+  if (generate.ranks != nullptr && generate.ranks->size() > 1)
+    share = dataset::piece_of(shards, generate.ranks->rank(), generate.ranks->size());
+  std::int64_t samples = 0;
+  for (std::int64_t k = share.first; k < share.last; ++k)
+    samples += spans[k].count;
+  return samples;
+}
+
+void run_generate(GenerateCliOptions options, Output& output) {
+  const std::unique_ptr<dataset::Communicator> ranks = join_mpi_job();
+  // Rank 0 speaks for the job; the other ranks print only their own errors.
+  if (ranks != nullptr && ranks->rank() != 0) {
+    options.quiet = true;
+    options.json = false;
+  }
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
   const std::filesystem::path model_path =
@@ -107,17 +142,15 @@ void run_generate(const GenerateCliOptions& options, Output& output) {
   const body::Model model = body::load_model(model_path);
   plan.model_sha256 = sha256_file(model_path);
 
-  std::int64_t total = 0;
-  for (const dataset::SplitPlan& split : plan.splits)
-    total += split.triplets;
-  if (plan.layout == dataset::Layout::kNptObj) total = plan.identities * plan.poses;
-  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(),
-                    plan.layout == dataset::Layout::kH5 ? "triplets" : "meshes", total);
-
   dataset::GenerateOptions generate;
   generate.out = options.out;
   generate.resume = options.resume;
   generate.force = options.force;
+  generate.shard_range = shard_range_of(options, plan, ranks.get());
+  generate.ranks = ranks.get();
+  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(),
+                    plan.layout == dataset::Layout::kH5 ? "triplets" : "meshes",
+                    samples_made_here(plan, generate));
   generate.stop = &g_interrupted;
   generate.progress = [&](std::int64_t count) { progress.advance(count); };
   const InterruptScope interrupt_scope;
@@ -128,6 +161,9 @@ void run_generate(const GenerateCliOptions& options, Output& output) {
     fail(options.out, "interrupted with " + std::to_string(result.written + result.kept) + " of " +
                           std::to_string(result.total) +
                           " done; run the same command with --resume to finish");
+  if (generate.shard_range && !options.quiet && !options.json)
+    output.out << "shards " << to_string(*generate.shard_range)
+               << " done; once every piece is: smplsynth manifest " << options.out << "\n";
 }
 
 }  // namespace
@@ -166,6 +202,11 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_option("--compression", options->compression, "none or gzip (shuffle + deflate)")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "gzip"}));
+  command
+      ->add_option("--shard-range", options->shard_range,
+                   "write only some shards, for job arrays (docs/scale-out.md): A:B (shards A to "
+                   "B-1), K/N (piece K of N) or slurm (from SLURM_ARRAY_TASK_ID/COUNT)")
+      ->type_name("RANGE");
   command->add_flag("--resume", options->resume,
                     "continue an interrupted run: keep its complete shards, make the rest");
   command->add_flag("--force", options->force, "replace a dataset of another plan in --out");
