@@ -39,6 +39,9 @@ find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# Debian's OpenEXR/Imath CMake configs reference Python bindings that are not installed; the .pc
+# files name only the libraries.
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3.1)
 
 # --- the library ------------------------------------------------------------------------------
 add_library(smplsynth STATIC
@@ -54,6 +57,7 @@ add_library(smplsynth STATIC
   src/core/version.cpp
   src/io/file.cpp
   src/io/hdf5.cpp
+  src/io/exr_file.cpp
   src/io/mesh_file.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
@@ -117,7 +121,7 @@ set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json PkgConfig::OPENEXR)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC

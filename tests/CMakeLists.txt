@@ -23,6 +23,7 @@ add_executable(smplsynth_tests
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp
   unit/io/numpy_pickle_test.cpp
+  unit/io/exr_file_test.cpp
   unit/io/mesh_file_test.cpp
   unit/io/torch_checkpoint_test.cpp
   unit/body/rotation_test.cpp
@@ -61,7 +62,7 @@ add_executable(smplsynth_tests
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")
-target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore)
+target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR)
 # The tests read the built default body and range tables and run the built binary.
 add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

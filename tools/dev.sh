@@ -16,7 +16,8 @@ JOBS=$(nproc)
 
 # What each command needs from Debian.
 BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
-  libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev)
+  libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev
+  libopenexr-dev libembree-dev)
 TEST_PACKAGES=(python3-h5py python3-numpy python3-torch)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
