@@ -42,6 +42,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 # Debian's OpenEXR/Imath CMake configs reference Python bindings that are not installed; the .pc
 # files name only the libraries.
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3.1)
+find_package(embree 3.13 REQUIRED CONFIG)
 
 # --- the library ------------------------------------------------------------------------------
 add_library(smplsynth STATIC
@@ -107,9 +108,14 @@ add_library(smplsynth STATIC
   src/transfer/packed_gemm.cpp
   src/transfer/weights_file.cpp
   src/render/camera.cpp
+  src/render/embree_scene.cpp
+  src/render/layout.cpp
+  src/render/pass_file.cpp
+  src/render/passes.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
   src/render/shade.cpp
+  src/render/vertex_normals.cpp
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
@@ -121,7 +127,7 @@ set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5
-  nlohmann_json::nlohmann_json PkgConfig::OPENEXR)
+  nlohmann_json::nlohmann_json PkgConfig::OPENEXR embree)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC

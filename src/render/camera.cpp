@@ -42,6 +42,16 @@ double fitting_scale(double pixels, double extent) {
 
 }  // namespace
 
+std::optional<View> parse_view(std::string_view name) {
+  for (View view : {View::kFront, View::kSide, View::kBack, View::kTop})
+    if (to_string(view) == name) return view;
+  return std::nullopt;
+}
+
+std::string_view to_string(Projection projection) {
+  return projection == Projection::kPinhole ? "pinhole" : "orthographic";
+}
+
 std::string_view to_string(View view) {
   switch (view) {
     case View::kFront:
@@ -73,25 +83,64 @@ Eigen::Matrix3d view_rotation(View view) {
   detail::check_failed("view_rotation: a View value outside the enum", __FILE__, __LINE__);
 }
 
+Eigen::Matrix3d orbit_rotation(double azimuth, double elevation) {
+  if (!std::isfinite(azimuth) || !(std::abs(elevation) < 0.5 * M_PI))
+    fail("orbit_rotation", "expected a finite azimuth and an elevation in (-90, 90) degrees, got " +
+                               std::to_string(azimuth * 180.0 / M_PI) + " and " +
+                               std::to_string(elevation * 180.0 / M_PI));
+  // 1. The direction towards the viewer; 2. +y made orthogonal to it (never zero: |e| < π/2).
+  const Eigen::Vector3d back(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                             std::cos(azimuth) * std::cos(elevation));
+  const Eigen::Vector3d up = (Eigen::Vector3d::UnitY() - back.y() * back).normalized();
+  return rotation_from_axes(up, back);
+}
+
 Eigen::Vector3d Camera::project(const Eigen::Vector3d& world) const {
   const Eigen::Vector3d p = rotation * (world - centre);
-  return {0.5 * width + pixels_per_metre * p.x(), 0.5 * height - pixels_per_metre * p.y(), -p.z()};
+  const double depth = -p.z();
+  const double scale = projection == Projection::kPinhole ? focal_pixels / depth : pixels_per_metre;
+  return {0.5 * width + scale * p.x(), 0.5 * height - scale * p.y(), depth};
 }
+
+Eigen::Vector3d Camera::unproject(double x, double y, double depth) const {
+  const double scale = projection == Projection::kPinhole ? focal_pixels / depth : pixels_per_metre;
+  const Eigen::Vector3d p((x - 0.5 * width) / scale, (0.5 * height - y) / scale, -depth);
+  return rotation.transpose() * p + centre;
+}
+
+namespace {
+
+// The bounding box of `vertices` in the axes of `rotation` (V×3 · 3×3 → V×3).
+struct CameraBox {
+  Eigen::RowVector3d low;
+  Eigen::RowVector3d high;
+};
+
+CameraBox camera_box(const Eigen::Matrix3d& rotation,
+                     const Eigen::Ref<const RowMatrixXf>& vertices) {
+  const Eigen::MatrixX3d in_camera = vertices.cast<double>() * rotation.transpose();
+  return {in_camera.colwise().minCoeff(), in_camera.colwise().maxCoeff()};
+}
+
+}  // namespace
 
 Camera fit_camera(View view, const Eigen::Ref<const RowMatrixXf>& vertices, int width, int height,
                   double margin) {
+  return fit_camera(view_rotation(view), vertices, width, height, margin);
+}
+
+Camera fit_camera(const Eigen::Matrix3d& rotation, const Eigen::Ref<const RowMatrixXf>& vertices,
+                  int width, int height, double margin) {
   check_arguments(vertices, width, height, margin);
   Camera camera;
   camera.width = width;
   camera.height = height;
 
   // 1. The view's rotation.
-  camera.rotation = view_rotation(view);
+  camera.rotation = rotation;
 
-  // 2. The bounding box in camera axes (V×3 · 3×3 → V×3).
-  const Eigen::MatrixX3d in_camera = vertices.cast<double>() * camera.rotation.transpose();
-  const Eigen::RowVector3d low = in_camera.colwise().minCoeff();
-  const Eigen::RowVector3d high = in_camera.colwise().maxCoeff();
+  // 2. The bounding box in camera axes.
+  const auto [low, high] = camera_box(rotation, vertices);
 
   // 3. Centred across the view, kFitStandoff in front of the near face (camera z grows towards
   // the viewer, so the near face is the largest z).
@@ -104,6 +153,36 @@ Camera fit_camera(View view, const Eigen::Ref<const RowMatrixXf>& vertices, int 
   const double scale = std::min(fitting_scale(usable * width, high.x() - low.x()),
                                 fitting_scale(usable * height, high.y() - low.y()));
   camera.pixels_per_metre = std::isfinite(scale) ? scale : usable * std::min(width, height);
+  return camera;
+}
+
+Camera fit_pinhole_camera(const Eigen::Matrix3d& rotation,
+                          const Eigen::Ref<const RowMatrixXf>& vertices, int width, int height,
+                          double fov_y, double margin) {
+  check_arguments(vertices, width, height, margin);
+  if (!(fov_y > 0.0 && fov_y < M_PI))
+    fail("fit_pinhole_camera",
+         "field of view: expected (0, 180) degrees, got " + std::to_string(fov_y * 180.0 / M_PI));
+  Camera camera;
+  camera.projection = Projection::kPinhole;
+  camera.width = width;
+  camera.height = height;
+  camera.rotation = rotation;
+
+  // 1. The focal length of the field of view.
+  camera.focal_pixels = 0.5 * height / std::tan(0.5 * fov_y);
+
+  // 2. The bounding box in camera axes.
+  const auto [low, high] = camera_box(rotation, vertices);
+
+  // 3. The distance at which the near face fits inside the margins, and the eye there.
+  const double usable = 1.0 - 2.0 * margin;
+  const double fit = std::max(0.5 * (high.x() - low.x()) / (usable * 0.5 * width),
+                              0.5 * (high.y() - low.y()) / (usable * 0.5 * height));
+  const double standoff = std::max(kMinPinholeStandoff, camera.focal_pixels * fit);
+  const Eigen::Vector3d eye_in_camera(0.5 * (low.x() + high.x()), 0.5 * (low.y() + high.y()),
+                                      high.z() + standoff);
+  camera.centre = rotation.transpose() * eye_in_camera;
   return camera;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/render/vertex_normals.hpp"
 
 namespace smplsynth::render {
 namespace {
@@ -22,12 +23,20 @@ constexpr std::int64_t kUnitsPerPixel = std::int64_t{1} << kSubpixelBits;
 constexpr std::int64_t kHalfPixel = kUnitsPerPixel / 2;
 constexpr double kGuardPixels = double(1 << 21);
 
+// A pinhole camera draws only faces whose corners are all at least this far in front, metres
+// (there is no clipping: a face crossing the eye's plane has no bounded image).
+constexpr double kPinholeNearDepth = 1e-6;
+
 // A vertex on the image: position in 1/256 pixel (x right, y down) and depth in metres.
 struct ScreenVertex {
   std::int64_t x = 0;
   std::int64_t y = 0;
   double depth = 0.0;
-  bool in_guard_band = false;
+  // The factor that turns screen-space barycentric weights into perspective-correct ones:
+  // 1 for an orthographic camera, 1/depth for a pinhole one (attributes are linear in screen
+  // space over depth, and 1/depth itself is linear in screen space).
+  double perspective = 1.0;
+  bool drawable = false;  // in the guard band, and (pinhole) in front of the near depth
 };
 
 std::int64_t floor_units_to_pixel(std::int64_t units) {
@@ -77,8 +86,10 @@ struct FaceInput {
   int face = 0;
 };
 
-void check_arguments(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertices,
-                     const FaceMatrix& faces, const Frame& frame, int object_id) {
+}  // namespace
+
+void check_draw(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertices,
+                const FaceMatrix& faces, const Frame& frame, int object_id) {
   const auto side_ok = [](int side) { return side >= 1 && side <= kMaxImageSide; };
   if (!side_ok(camera.width) || !side_ok(camera.height))
     fail(kWhere, "camera: expected an image side in [1, " + std::to_string(kMaxImageSide) +
@@ -94,6 +105,9 @@ void check_arguments(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& 
   if (!(std::isfinite(camera.pixels_per_metre) && camera.pixels_per_metre > 0.0))
     fail(kWhere, "camera: pixels_per_metre must be positive and finite, got " +
                      std::to_string(camera.pixels_per_metre));
+  if (!(std::isfinite(camera.focal_pixels) && camera.focal_pixels > 0.0))
+    fail(kWhere, "camera: focal_pixels must be positive and finite, got " +
+                     std::to_string(camera.focal_pixels));
   if (!camera.rotation.allFinite() || !camera.centre.allFinite())
     fail(kWhere, "camera: rotation and centre must be finite");
   if (vertices.cols() != 3)
@@ -108,31 +122,18 @@ void check_arguments(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& 
   if (object_id < 0) fail(kWhere, "object_id: expected >= 0, got " + std::to_string(object_id));
 }
 
-// Area-weighted vertex normals (V×3, world axes, double sums): each vertex's normalised sum of
-// its faces' (b − a) × (c − a), i.e. twice their area times their unit normal; 0 where the
-// sum vanishes.
-Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const RowMatrixXf>& vertices,
-                                const FaceMatrix& faces) {
-  Eigen::MatrixX3d normals = Eigen::MatrixX3d::Zero(vertices.rows(), 3);
-  for (Eigen::Index f = 0; f < faces.rows(); ++f) {
-    const Eigen::Vector3d a = vertices.row(faces(f, 0)).cast<double>();
-    const Eigen::Vector3d b = vertices.row(faces(f, 1)).cast<double>();
-    const Eigen::Vector3d c = vertices.row(faces(f, 2)).cast<double>();
-    const Eigen::RowVector3d weighted = (b - a).cross(c - a).transpose();
-    for (int k = 0; k < 3; ++k)
-      normals.row(faces(f, k)) += weighted;
-  }
-  for (Eigen::Index v = 0; v < normals.rows(); ++v)
-    normals.row(v).normalize();
-  return normals;
-}
+namespace {
 
 ScreenVertex to_screen(const Camera& camera, const Eigen::Vector3d& world) {
   const Eigen::Vector3d image = camera.project(world);
   ScreenVertex out;
   out.depth = image.z();
-  out.in_guard_band = std::abs(image.x()) <= kGuardPixels && std::abs(image.y()) <= kGuardPixels;
-  if (out.in_guard_band) {
+  const bool pinhole = camera.projection == Projection::kPinhole;
+  const bool in_front = !pinhole || out.depth >= kPinholeNearDepth;
+  out.perspective = pinhole ? 1.0 / out.depth : 1.0;
+  out.drawable =
+      in_front && std::abs(image.x()) <= kGuardPixels && std::abs(image.y()) <= kGuardPixels;
+  if (out.drawable) {
     out.x = std::llround(image.x() * kUnitsPerPixel);
     out.y = std::llround(image.y() * kUnitsPerPixel);
   }
@@ -171,9 +172,14 @@ void draw_face(const FaceInput& in, std::int64_t area, Frame& frame, int object_
       // The OR of the three biased values is negative iff one of them is: outside.
       if (((e0 + edges[0].bias) | (e1 + edges[1].bias) | (e2 + edges[2].bias)) < 0) continue;
 
-      // 3. Depth: barycentric, linear in screen space (orthographic); the nearest in front wins.
-      const double w0 = double(e0) * inverse_area, w1 = double(e1) * inverse_area;
-      const double w2 = 1.0 - w0 - w1;
+      // 3. Depth: the screen-space barycentric weights made perspective-correct (unchanged for
+      // an orthographic camera, where a.perspective = 1 and their sum stays 1); the nearest in
+      // front wins.
+      const double s0 = double(e0) * inverse_area, s1 = double(e1) * inverse_area;
+      const double s2 = 1.0 - s0 - s1;
+      const double q0 = s0 * a.perspective, q1 = s1 * b.perspective, q2 = s2 * c.perspective;
+      const double inverse_sum = 1.0 / (q0 + q1 + q2);
+      const double w0 = q0 * inverse_sum, w1 = q1 * inverse_sum, w2 = q2 * inverse_sum;
       const float depth = static_cast<float>(w0 * a.depth + w1 * b.depth + w2 * c.depth);
       const std::size_t index = std::size_t(row) * std::size_t(frame.width) + std::size_t(col);
       if (!(depth >= 0.0f && depth < frame.depth[index])) continue;
@@ -206,7 +212,7 @@ Frame::Frame(int width, int height) : width(width), height(height) {
 
 void rasterize(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertices,
                const FaceMatrix& faces, Frame& frame, int object_id) {
-  check_arguments(camera, vertices, faces, frame, object_id);
+  check_draw(camera, vertices, faces, frame, object_id);
 
   // 1. Every vertex on the image, and its normal in camera axes.
   const Eigen::Index V = vertices.rows();
@@ -222,8 +228,7 @@ void rasterize(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertic
     int order[3] = {faces(f, 0), faces(f, 1), faces(f, 2)};
     for (int k = 0; k < 3; ++k)
       in.corner[k] = screen[order[k]];
-    if (!in.corner[0].in_guard_band || !in.corner[1].in_guard_band || !in.corner[2].in_guard_band)
-      continue;
+    if (!in.corner[0].drawable || !in.corner[1].drawable || !in.corner[2].drawable) continue;
     std::int64_t area = edge_function(in.corner[0], in.corner[1], in.corner[2].x, in.corner[2].y);
     if (area == 0) continue;
     // Either winding: swap two corners so that the edge functions are positive inside.

@@ -21,10 +21,11 @@ std::uint8_t to_byte(float value) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
 }
 
-}  // namespace
+// The colour of covered pixel `index` (row · W + column), RGB in [0, 1].
+using PixelColour = std::function<Eigen::Vector3f(std::size_t index)>;
 
-std::vector<std::uint8_t> shade(const Frame& frame, const FaceColour& colour,
-                                const ShadeOptions& options) {
+std::vector<std::uint8_t> shade_pixels(const Frame& frame, const PixelColour& colour,
+                                       const ShadeOptions& options) {
   const std::size_t pixels = std::size_t(std::max(frame.width, 0)) * std::max(frame.height, 0);
   if (frame.face.size() != pixels || frame.normal.size() != pixels || frame.object.size() != pixels)
     fail("shade", "frame: expected " + std::to_string(frame.width) + "x" +
@@ -39,12 +40,35 @@ std::vector<std::uint8_t> shade(const Frame& frame, const FaceColour& colour,
       // Lambert under a head-light along +z, lit from both sides, plus ambient.
       const float lambert = std::min(std::abs(frame.normal[i].z()), 1.0f);
       const float light = options.ambient + (1.0f - options.ambient) * lambert;
-      value = colour(frame.object[i], frame.face[i]) * light;
+      value = colour(i) * light;
     }
     for (int c = 0; c < 3; ++c)
       rgb[3 * i + c] = to_byte(value[c]);
   }
   return rgb;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> shade(const Frame& frame, const FaceColour& colour,
+                                const ShadeOptions& options) {
+  return shade_pixels(
+      frame, [&](std::size_t i) { return colour(frame.object[i], frame.face[i]); }, options);
+}
+
+std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::int32_t> part,
+                                      const ShadeOptions& options) {
+  if (part.size() != frame.face.size())
+    fail("shade_parts", "part: expected " + std::to_string(frame.face.size()) +
+                            " entries (W×H), got " + std::to_string(part.size()));
+  for (std::int32_t p : part)
+    if (p < -1 || p >= body::kSmplJointCount)
+      fail("shade_parts", "part: expected indices in [-1, 24), got " + std::to_string(p));
+  const auto palette = part_palette();
+  const Eigen::Vector3f grey = Eigen::Vector3f::Constant(0.7f);
+  return shade_pixels(
+      frame, [&](std::size_t i) { return part[i] >= 0 ? palette[std::size_t(part[i])] : grey; },
+      options);
 }
 
 std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vector3f> face_colour,

@@ -1,4 +1,4 @@
-// An orthographic camera that looks at meshes from a named view, and a fit that frames them.
+// Orthographic and pinhole cameras that look at meshes from a named view, and fits that frame them.
 //
 // Conventions (used by the whole render module):
 //   world   SMPL axes (DESIGN.md §3): y up, the body faces +z, the body's left is +x; metres.
@@ -6,13 +6,17 @@
 //           p_camera = rotation · (p_world − centre).
 //   image   W×H pixels, row-major, row 0 at the top; pixel (column c, row r) covers
 //           [c, c+1) × [r, r+1) and is sampled at its centre (c + ½, r + ½).
-//           image x = W/2 + pixels_per_metre · p_camera.x,
-//           image y = H/2 − pixels_per_metre · p_camera.y,
+//           orthographic: image x = W/2 + pixels_per_metre · p_camera.x,
+//                         image y = H/2 − pixels_per_metre · p_camera.y;
+//           pinhole (eye at `centre`):
+//                         image x = W/2 + focal_pixels · p_camera.x / depth,
+//                         image y = H/2 − focal_pixels · p_camera.y / depth.
 //   depth   −p_camera.z: metres along the view axis from the camera plane (the plane through
 //           `centre` facing the view); points with negative depth are behind the camera.
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <string_view>
 
 #include "smplsynth/body/model.hpp"
@@ -34,24 +38,48 @@ enum class View { kFront, kSide, kBack, kTop };
 
 // "front", "side", "back", "top".
 std::string_view to_string(View view);
+// The inverse of to_string(View); nullopt for any other name.
+std::optional<View> parse_view(std::string_view name);
+
+enum class Projection { kOrthographic, kPinhole };
+
+// "orthographic", "pinhole".
+std::string_view to_string(Projection projection);
 
 // The world→camera rotation of `view` (rows: the camera's right, up and towards-viewer axes in
 // world coordinates); a proper rotation (det = +1).
 Eigen::Matrix3d view_rotation(View view);
 
-// An orthographic camera (conventions above).
+// The world→camera rotation of a camera orbiting the body (the "custom" view): it looks at the
+// body from the direction (sin a · cos e, sin e, cos a · cos e) with up as near +y as it can be:
+//   azimuth    a, radians, about +y from the front (π/2: from +x, the side view; π: the back)
+//   elevation  e, radians, in (−π/2, π/2): above the body for e > 0
+// orbit_rotation(0, 0) is view_rotation(kFront). Throws Error for a non-finite angle or an
+// elevation outside (−π/2, π/2) (straight down or up leaves "up" undefined; use kTop).
+Eigen::Matrix3d orbit_rotation(double azimuth, double elevation);
+
+// An orthographic or pinhole camera (conventions above).
 struct Camera {
+  Projection projection = Projection::kOrthographic;
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // world→camera, orthonormal, det +1
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();        // world point, metres, that maps to the
-                                                           // image centre at depth 0
-  double pixels_per_metre = 1.0;                           // > 0
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();        // world point, metres: orthographic, the
+                                                           // one that maps to the image centre at
+                                                           // depth 0; pinhole, the eye
+  double pixels_per_metre = 1.0;                           // orthographic scale, > 0
+  double focal_pixels = 1.0;                               // pinhole focal length in pixels, > 0
   int width = 0;                                           // W pixels
   int height = 0;                                          // H pixels
 
   // (image x, image y, depth) of a world point: pixels from the image's left and top edges, and
-  // metres from the camera plane.
+  // metres from the camera plane. Pinhole: for depth ≤ 0 the image position is meaningless.
   Eigen::Vector3d project(const Eigen::Vector3d& world) const;
+  // The world point at image position (x, y) and `depth` metres: project()'s inverse.
+  Eigen::Vector3d unproject(double x, double y, double depth) const;
 };
+
+// A fitted pinhole camera sees at least this close, metres: its eye stands no nearer to the
+// bounding box's near face.
+inline constexpr double kMinPinholeStandoff = 0.1;
 
 // The camera plane of a fitted camera stands this far in front of the nearest vertex, so that
 // every vertex has depth ≥ 1 m (any distance works for an orthographic camera).
@@ -68,5 +96,22 @@ inline constexpr double kFitStandoff = 1.0;
 // non-positive size or a margin outside [0, 0.5).
 Camera fit_camera(View view, const Eigen::Ref<const RowMatrixXf>& vertices, int width, int height,
                   double margin = 0.05);
+
+// The same for any world→camera `rotation` (e.g. orbit_rotation()); fit_camera(view, ...) is
+// fit_camera(view_rotation(view), ...).
+Camera fit_camera(const Eigen::Matrix3d& rotation, const Eigen::Ref<const RowMatrixXf>& vertices,
+                  int width, int height, double margin = 0.05);
+
+// A pinhole camera with `rotation` and a vertical field of view of `fov_y` radians (in (0, π))
+// that frames the bounding box of `vertices` (as fit_camera) in a W×H image:
+// 1. focal_pixels = (H/2) / tan(fov_y/2); 2. the box in camera axes; 3. the eye on the axis
+// through the box's centre across the view, at the distance d from the box's near face at which
+// the near face's larger half-extent, in units of the usable half-image, fits:
+// d = focal_pixels · max(half_x / (usable·W/2), half_y / (usable·H/2)), and at least
+// kMinPinholeStandoff (points farther away than the near face project nearer the centre, so the
+// whole box fits). Throws Error as fit_camera does, and for fov_y outside (0, π).
+Camera fit_pinhole_camera(const Eigen::Matrix3d& rotation,
+                          const Eigen::Ref<const RowMatrixXf>& vertices, int width, int height,
+                          double fov_y, double margin = 0.05);
 
 }  // namespace smplsynth::render

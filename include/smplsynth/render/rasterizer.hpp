@@ -1,5 +1,6 @@
-// A CPU z-buffer rasterizer for triangle meshes seen by an orthographic Camera: per pixel, the
-// nearest surface's depth, smooth normal, face and object. Coordinates as in camera.hpp.
+// A CPU z-buffer rasterizer for triangle meshes seen by an orthographic or pinhole Camera: per
+// pixel, the nearest surface's depth, smooth normal, face and object. Coordinates as in
+// camera.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,18 +43,25 @@ struct Frame {
 // Steps, per face: 1. project its vertices (camera.hpp) and snap them to 1/256 pixel;
 // 2. cover the pixels whose centres lie inside the projected triangle, deciding centres exactly
 // on an edge by the top-left rule (Direct3D's: a pixel on an edge shared by two faces is drawn
-// once, by exactly one of them); 3. interpolate depth linearly in screen space with
-// barycentric weights (exact for an orthographic camera) and keep the pixel when it is in front
-// of the camera (depth ≥ 0) and strictly nearer than what the frame holds (equal depth: the
-// earlier draw stays); 4. interpolate the area-weighted vertex normals with the same weights and
-// normalise (a face whose vertex normals cancel gets its own face normal).
-// Both windings are drawn (no back-face culling); degenerate faces (zero projected area) and
-// faces with a vertex more than 2^21 pixels (two million) from the image draw
+// once, by exactly one of them); 3. interpolate depth with perspective-correct barycentric
+// weights (screen-space weights s_k; for a pinhole camera w_k = (s_k/depth_k) / Σ_j s_j/depth_j,
+// for an orthographic one w_k = s_k) and keep the pixel when it is in front of the camera
+// (depth ≥ 0) and strictly nearer than what the frame holds (equal depth: the earlier draw
+// stays); 4. interpolate the area-weighted vertex normals with the same weights and normalise
+// (a face whose vertex normals cancel gets its own face normal).
+// Both windings are drawn (no back-face culling); degenerate faces (zero projected area),
+// faces with a vertex more than 2^21 pixels (two million) from the image, and for a pinhole
+// camera faces with a vertex less than 1e-6 m in front of the eye (nothing is clipped), draw
 // nothing: the snapped edge tests are exact 64-bit integer arithmetic within that range.
 // Throws Error for a camera/frame size mismatch, an image side outside [1, kMaxImageSide], a
-// pixels_per_metre that is not positive and finite, a non-3-column vertex matrix, NaN or infinite
-// vertices, face indices out of range, or a negative object_id.
+// pixels_per_metre or focal_pixels that is not positive and finite, a non-3-column vertex matrix,
+// NaN or infinite vertices, face indices out of range, or a negative object_id.
 void rasterize(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertices,
                const FaceMatrix& faces, Frame& frame, int object_id = 0);
+
+// The checks rasterize() makes before drawing, for backends that draw the same meshes another
+// way (Embree): throws the same Errors.
+void check_draw(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertices,
+                const FaceMatrix& faces, const Frame& frame, int object_id);
 
 }  // namespace smplsynth::render

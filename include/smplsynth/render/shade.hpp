@@ -40,6 +40,14 @@ std::vector<std::uint8_t> shade(const Frame& frame, const FaceColour& colour,
 std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vector3f> face_colour,
                                 const ShadeOptions& options = {});
 
+// The preview of the render passes: each pixel in the colour of its body part (part_palette();
+// part −1 on a covered pixel, a mesh without parts, in neutral grey 0.7), shaded as above:
+//   part  H×W body-part indices (Passes::part)
+// Throws Error as shade() does, and when `part` does not hold W×H entries or names a part
+// outside [−1, 24).
+std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::int32_t> part,
+                                      const ShadeOptions& options = {});
+
 // 24 distinct colours, entry j for SMPL joint j's body part (DESIGN.md §4 order), RGB in [0, 1].
 // Chosen once by greedy farthest-point sampling in CIELAB (D65), the way Glasbey et al. build
 // categorical palettes ("Colour displays for categorical images", 2007): candidates are the

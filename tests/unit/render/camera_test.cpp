@@ -69,6 +69,76 @@ TEST(Camera, ProjectsRightUpAndDepth) {
   EXPECT_TRUE(camera.project({2, 2.5, 3}).isApprox(Eigen::Vector3d(30, 10, 2)));
 }
 
+TEST(Camera, PinholeDividesByDepth) {
+  Camera camera;
+  camera.projection = Projection::kPinhole;
+  camera.centre = Eigen::Vector3d(0, 0, 4);  // the eye
+  camera.focal_pixels = 100;
+  camera.width = 64;
+  camera.height = 48;
+  // 1 m right and 0.5 m up at 2 m in front: (32 + 100·1/2, 24 − 100·0.5/2).
+  EXPECT_TRUE(camera.project({1, 0.5, 2}).isApprox(Eigen::Vector3d(82, -1, 2)));
+  // Twice as far: half the offset from the image centre.
+  EXPECT_TRUE(camera.project({1, 0.5, 0}).isApprox(Eigen::Vector3d(57, 11.5, 4)));
+}
+
+TEST(Camera, UnprojectInvertsProjectForBothProjections) {
+  for (Projection projection : {Projection::kOrthographic, Projection::kPinhole}) {
+    Camera camera;
+    camera.projection = projection;
+    camera.rotation = orbit_rotation(0.7, -0.3);
+    camera.centre = Eigen::Vector3d(0.3, 1.0, 2.0);
+    camera.pixels_per_metre = 90;
+    camera.focal_pixels = 120;
+    camera.width = 100;
+    camera.height = 80;
+    const Eigen::Vector3d world(0.1, 0.8, -0.4);
+    const Eigen::Vector3d image = camera.project(world);
+    EXPECT_TRUE(camera.unproject(image.x(), image.y(), image.z()).isApprox(world, 1e-12))
+        << to_string(projection);
+  }
+}
+
+TEST(OrbitRotation, MatchesTheNamedViewsAndStaysUpright) {
+  EXPECT_TRUE(orbit_rotation(0, 0).isApprox(view_rotation(View::kFront), 1e-12));
+  EXPECT_TRUE(orbit_rotation(M_PI / 2, 0).isApprox(view_rotation(View::kSide), 1e-12));
+  EXPECT_TRUE(orbit_rotation(M_PI, 0).isApprox(view_rotation(View::kBack), 1e-12));
+  const Eigen::Matrix3d r = orbit_rotation(0.4, 0.5);
+  EXPECT_TRUE((r * r.transpose()).isIdentity(1e-12));
+  EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+  EXPECT_NEAR(r(0, 1), 0.0, 1e-12);  // the image's right axis stays horizontal
+  EXPECT_GT((r * kY).y(), 0.0);      // world up points up in the image
+  EXPECT_NEAR((r * Eigen::Vector3d(std::sin(0.4) * std::cos(0.5), std::sin(0.5),
+                                   std::cos(0.4) * std::cos(0.5)))
+                  .z(),
+              1.0, 1e-12);  // the orbit direction points at the viewer
+  EXPECT_TRUE(throws_error_with([] { orbit_rotation(0, M_PI / 2); }, {"elevation"}));
+}
+
+TEST(FitPinholeCamera, FramesTheBoxAtTheFieldOfView) {
+  RowMatrixXf vertices(2, 3);
+  vertices << -1, 0, -0.5, 1, 2, 0.5;  // 2 m wide, 2 m tall, 1 m deep
+  const Camera camera =
+      fit_pinhole_camera(view_rotation(View::kFront), vertices, 200, 100, M_PI / 2, 0.1);
+  EXPECT_EQ(camera.projection, Projection::kPinhole);
+  EXPECT_NEAR(camera.focal_pixels, 50.0, 1e-9);  // (H/2) / tan 45°
+  // The near face's top corner sits on the upper margin (height limits: 80 pixels for 2 m).
+  const Eigen::Vector3d corner = camera.project({1, 2, 0.5});
+  EXPECT_NEAR(corner.y(), 10.0, 1e-6);
+  EXPECT_LE(corner.x(), 190.0);
+  for (double x : {-1.0, 1.0})
+    for (double y : {0.0, 2.0})
+      for (double z : {-0.5, 0.5}) {
+        const Eigen::Vector3d p = camera.project({x, y, z});
+        EXPECT_GE(p.y(), 10.0 - 1e-6);
+        EXPECT_LE(p.y(), 90.0 + 1e-6);
+        EXPECT_GT(p.z(), 0.0);
+      }
+  EXPECT_TRUE(throws_error_with(
+      [&] { fit_pinhole_camera(view_rotation(View::kFront), vertices, 10, 10, 0.0); },
+      {"field of view"}));
+}
+
 TEST(FitCamera, FramesTheBoundingBoxInsideTheMargins) {
   // A box 2 m wide (x), 1 m tall (y), 0.5 m deep (z), off the origin.
   RowMatrixXf vertices(2, 3);
