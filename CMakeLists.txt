@@ -70,6 +70,7 @@ add_library(smplsynth STATIC
   src/io/torch_checkpoint.cpp
   src/io/zip_archive.cpp
   src/body/blend_basis.cpp
+  src/body/checked_mesh.cpp
   src/body/default_body.cpp
   src/body/forward.cpp
   src/body/mesh_topology.cpp
@@ -99,6 +100,7 @@ add_library(smplsynth STATIC
   src/dataset/schema.cpp
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
+  src/dataset/triplet.cpp
   src/dataset/verify.cpp
   src/transfer/dataset_transfer.cpp
   src/transfer/metrics.cpp
@@ -115,6 +117,7 @@ add_library(smplsynth STATIC
   src/render/png.cpp
   src/render/rasterizer.cpp
   src/render/shade.cpp
+  src/render/vertex_colours.cpp
   src/render/vertex_normals.cpp
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the

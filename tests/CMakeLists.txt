@@ -31,6 +31,7 @@ add_executable(smplsynth_tests
   unit/body/model_test.cpp
   unit/body/default_body_test.cpp
   unit/body/forward_test.cpp
+  unit/body/checked_mesh_test.cpp
   unit/body/mesh_topology_test.cpp
   unit/body/self_intersection_test.cpp
   unit/ranges/anatomy_test.cpp
@@ -53,6 +54,7 @@ add_executable(smplsynth_tests
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
   unit/render/shade_test.cpp
+  unit/render/vertex_colours_test.cpp
   cli/cli_test.cpp
   cli/generate_crash_test.cpp
   cli/generate_test.cpp

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
@@ -39,8 +40,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network, Output& output) {
   const auto start = std::chrono::steady_clock::now();
-  const io::TriangleMesh identity = io::read_mesh(options.identity);
-  const io::TriangleMesh pose = io::read_mesh(options.pose);
+  const io::TriangleMesh identity = body::read_mesh_warning(options.identity, output.err);
+  const io::TriangleMesh pose = body::read_mesh_warning(options.pose, output.err);
   if (network.variant() == transfer::NptVariant::kOriginal &&
       identity.vertices.rows() != pose.vertices.rows())
     fail("transfer", "the original variant needs meshes with the same vertex count, but " +

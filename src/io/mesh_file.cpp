@@ -98,10 +98,12 @@ class ArrayImporter : public OpenMesh::IO::BaseImporter {
   void add_texture_information(int, std::string) override {}
 };
 
-// Shows a TriangleMesh to OpenMesh's writers: positions and triangles, nothing else.
+// Shows a TriangleMesh to OpenMesh's writers: positions and triangles, and the vertex normals
+// and colours of `attributes` where it has them.
 class ArrayExporter : public OpenMesh::IO::BaseExporter {
  public:
-  explicit ArrayExporter(const TriangleMesh& mesh) : mesh_(mesh) {}
+  ArrayExporter(const TriangleMesh& mesh, const VertexAttributes& attributes)
+      : mesh_(mesh), attributes_(attributes) {}
 
   OpenMesh::Vec3f point(VertexHandle vh) const override {
     return OpenMesh::Vec3f(mesh_.vertices(vh.idx(), 0), mesh_.vertices(vh.idx(), 1),
@@ -124,23 +126,47 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
   // The PLY writer looks for custom properties through the kernel: offer an empty one.
   const OpenMesh::BaseKernel* kernel() override { return &no_properties_; }
 
-  // No normals, colours, textures or status.
-  OpenMesh::Vec3f normal(VertexHandle) const override { return {0, 0, 0}; }
-  OpenMesh::Vec3d normald(VertexHandle) const override { return {0, 0, 0}; }
+  bool has_vertex_normals() const override { return attributes_.normals.rows() > 0; }
+  bool has_vertex_colors() const override { return attributes_.colours.rows() > 0; }
+  OpenMesh::Vec3f normal(VertexHandle vh) const override {
+    if (!has_vertex_normals()) return {0, 0, 0};
+    const auto row = attributes_.normals.row(vh.idx());
+    return {row(0), row(1), row(2)};
+  }
+  OpenMesh::Vec3d normald(VertexHandle vh) const override { return OpenMesh::Vec3d(normal(vh)); }
   bool is_normal_double() const override { return false; }
-  OpenMesh::Vec3uc color(VertexHandle) const override { return {0, 0, 0}; }
-  OpenMesh::Vec4uc colorA(VertexHandle) const override { return {0, 0, 0, 0}; }
-  OpenMesh::Vec3ui colori(VertexHandle) const override { return {0, 0, 0}; }
-  OpenMesh::Vec4ui colorAi(VertexHandle) const override { return {0, 0, 0, 0}; }
-  OpenMesh::Vec3f colorf(VertexHandle) const override { return {0, 0, 0}; }
-  OpenMesh::Vec4f colorAf(VertexHandle) const override { return {0, 0, 0, 0}; }
+  OpenMesh::Vec3uc color(VertexHandle vh) const override {
+    if (!has_vertex_colors()) return {0, 0, 0};
+    const auto row = attributes_.colours.row(vh.idx());
+    return {row(0), row(1), row(2)};
+  }
+  OpenMesh::Vec4uc colorA(VertexHandle vh) const override {
+    const OpenMesh::Vec3uc c = color(vh);
+    return {c[0], c[1], c[2], 255};
+  }
+  OpenMesh::Vec3ui colori(VertexHandle vh) const override { return OpenMesh::Vec3ui(color(vh)); }
+  OpenMesh::Vec4ui colorAi(VertexHandle vh) const override { return OpenMesh::Vec4ui(colorA(vh)); }
+  OpenMesh::Vec3f colorf(VertexHandle vh) const override {
+    return OpenMesh::Vec3f(color(vh)) / 255.0f;
+  }
+  OpenMesh::Vec4f colorAf(VertexHandle vh) const override {
+    return OpenMesh::Vec4f(colorA(vh)) / 255.0f;
+  }
+  // The flat normal of a face, from its corners (the STL writer asks for it).
+  OpenMesh::Vec3f normal(FaceHandle fh) const override {
+    const OpenMesh::Vec3f a = point(VertexHandle(mesh_.faces(fh.idx(), 0)));
+    const OpenMesh::Vec3f b = point(VertexHandle(mesh_.faces(fh.idx(), 1)));
+    const OpenMesh::Vec3f c = point(VertexHandle(mesh_.faces(fh.idx(), 2)));
+    const OpenMesh::Vec3f n = OpenMesh::cross(b - a, c - a);
+    const float length = n.norm();
+    return length > 0 ? n / length : OpenMesh::Vec3f(0, 0, 0);
+  }
+  OpenMesh::Vec3d normald(FaceHandle fh) const override { return OpenMesh::Vec3d(normal(fh)); }
   OpenMesh::Vec2f texcoord(VertexHandle) const override { return {0, 0}; }
   OpenMesh::Vec2f texcoord(HalfedgeHandle) const override { return {0, 0}; }
   StatusInfo status(VertexHandle) const override { return {}; }
   HalfedgeHandle getHeh(FaceHandle, VertexHandle) const override { return HalfedgeHandle(); }
   unsigned int get_face_texcoords(std::vector<OpenMesh::Vec2f>&) const override { return 0; }
-  OpenMesh::Vec3f normal(FaceHandle) const override { return {0, 0, 0}; }
-  OpenMesh::Vec3d normald(FaceHandle) const override { return {0, 0, 0}; }
   OpenMesh::Vec3uc color(FaceHandle) const override { return {0, 0, 0}; }
   OpenMesh::Vec4uc colorA(FaceHandle) const override { return {0, 0, 0, 0}; }
   OpenMesh::Vec3ui colori(FaceHandle) const override { return {0, 0, 0}; }
@@ -164,6 +190,7 @@ class ArrayExporter : public OpenMesh::IO::BaseExporter {
 
  private:
   const TriangleMesh& mesh_;
+  const VertexAttributes& attributes_;
   OpenMesh::BaseKernel no_properties_;
 };
 
@@ -206,7 +233,9 @@ TextScan scan_text(const std::filesystem::path& path, MeshFormat format) {
   const std::vector<std::byte> raw = read_file_bytes(path);
   const std::string bytes(reinterpret_cast<const char*>(raw.data()), raw.size());
   if (!is_text_mesh(format, bytes)) return scan;
-  std::size_t line = 1;
+  // The first non-finite word is named with its line; all of them are counted.
+  std::size_t line = 1, non_finite = 0;
+  std::string first;
   for (std::size_t pos = 0; pos < bytes.size();) {
     const std::size_t end = std::min(bytes.find('\n', pos), bytes.size());
     const std::string_view text(bytes.data() + pos, end - pos);
@@ -218,15 +247,26 @@ TextScan scan_text(const std::filesystem::path& path, MeshFormat format) {
       std::size_t u = t;
       while (u < text.size() && !std::isspace(static_cast<unsigned char>(text[u])))
         ++u;
-      if (u > t && is_non_finite_word(text.substr(t, u - t)))
-        fail(path.string() + ":" + std::to_string(line),
-             "non-finite number '" + std::string(text.substr(t, u - t)) + "'");
+      if (u > t && is_non_finite_word(text.substr(t, u - t)) && non_finite++ == 0)
+        first = path.string() + ":" + std::to_string(line) + ": non-finite number '" +
+                std::string(text.substr(t, u - t)) + "'";
       t = u;
     }
     ++line;
     pos = end + 1;
   }
+  if (non_finite > 0)
+    fail(first, "NaN or infinity is an error (" + std::to_string(non_finite) +
+                    " non-finite numbers in the file)");
   return scan;
+}
+
+// ".obj" for "Mesh.OBJ"; empty without an extension.
+std::string lower_case_extension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
 }
 
 MeshFormat format_or_fail(const std::filesystem::path& path, bool writing) {
@@ -252,9 +292,7 @@ std::string_view to_string(MeshFormat format) {
 }
 
 std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string extension = lower_case_extension(path);
   if (extension == ".obj") return MeshFormat::kObj;
   if (extension == ".ply") return MeshFormat::kPly;
   if (extension == ".off") return MeshFormat::kOff;
@@ -290,38 +328,43 @@ TriangleMesh read_mesh(const std::filesystem::path& path) {
       importer.points.data(), V, 3);
   mesh.faces = Eigen::Map<const Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>>(
       importer.triangles.data(), F, 3);
+  Eigen::Index non_finite = 0;
   for (Eigen::Index v = 0; v < V; ++v)
+    non_finite += !mesh.vertices.row(v).allFinite();
+  for (Eigen::Index v = 0; v < V && non_finite > 0; ++v)
     if (!mesh.vertices.row(v).allFinite())
-      fail(where, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+      fail(where, "vertex " + std::to_string(v) + " has a non-finite coordinate (" +
+                      std::to_string(non_finite) + " of " + std::to_string(V) +
+                      " vertices have; NaN or infinity is an error)");
   check_faces(mesh, where);
   return mesh;
 }
 
-void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
+namespace {
+
+// Writes through OpenMesh's writer for the path's extension: beside the target under a
+// temporary name with the same extension (OpenMesh picks the writer by extension), then renamed
+// into place.
+void write_through_openmesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                            const VertexAttributes& attributes, OpenMesh::IO::Options options,
+                            std::string_view format_name) {
   const std::string where = path.string();
-  const MeshFormat format = format_or_fail(path, true);
   if (mesh.vertices.cols() != 3)
     fail(where, "vertices: expected V×3, got " + std::to_string(mesh.vertices.cols()) + " columns");
   check_faces(mesh, where);
-
-  // Written beside the target under a temporary name with the same extension (OpenMesh picks
-  // the writer by extension), then renamed into place.
   std::string name = ".";  // (appended piecewise: GCC 12 warns falsely about "." + string)
   name.append(path.stem().string())
       .append(".partial-")
       .append(std::to_string(getpid()))
       .append(path.extension().string());
   const std::filesystem::path partial = path.parent_path() / name;
-  ArrayExporter exporter(mesh);
+  ArrayExporter exporter(mesh, attributes);
   omlog().disable();  // OpenMesh's writers announce themselves on the log stream (stderr)
-  OpenMesh::IO::Options options;
-  if (format == MeshFormat::kPly)
-    options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::LSB;
   const bool written = OpenMesh::IO::IOManager().write(partial.string(), exporter, options, 9);
   std::error_code ignored;
   if (!written) {
     std::filesystem::remove(partial, ignored);
-    fail(where, "cannot write the mesh (OpenMesh's " + std::string(to_string(format)) +
+    fail(where, "cannot write the mesh (OpenMesh's " + std::string(format_name) +
                     " writer failed; is the folder writable?)");
   }
   std::error_code renamed;
@@ -330,6 +373,70 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
     std::filesystem::remove(partial, ignored);
     fail(where, "cannot move the written mesh into place (" + renamed.message() + ")");
   }
+}
+
+void check_attribute_rows(const std::string& where, const char* name, Eigen::Index rows,
+                          Eigen::Index cols, Eigen::Index V) {
+  if (rows != 0 && (rows != V || cols != 3))
+    fail(where, std::string(name) + ": expected V×3 = " + std::to_string(V) + "×3, got " +
+                    std::to_string(rows) + "×" + std::to_string(cols));
+}
+
+}  // namespace
+
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  const MeshFormat format = format_or_fail(path, true);
+  OpenMesh::IO::Options options;
+  if (format == MeshFormat::kPly)
+    options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::LSB;
+  write_through_openmesh(path, mesh, VertexAttributes{}, options, to_string(format));
+}
+
+std::string_view to_string(ExportFormat format) {
+  switch (format) {
+    case ExportFormat::kObj:
+      return "obj";
+    case ExportFormat::kPly:
+      return "ply";
+    case ExportFormat::kOff:
+      return "off";
+    case ExportFormat::kStl:
+      return "stl";
+  }
+  return "?";
+}
+
+std::optional<ExportFormat> export_format_of(const std::filesystem::path& path) {
+  const std::string extension = lower_case_extension(path);
+  if (extension.empty() || extension.front() != '.') return std::nullopt;
+  for (ExportFormat format :
+       {ExportFormat::kObj, ExportFormat::kPly, ExportFormat::kOff, ExportFormat::kStl})
+    if (std::string_view(extension).substr(1) == to_string(format)) return format;
+  return std::nullopt;
+}
+
+void export_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                 const VertexAttributes& attributes) {
+  const std::string where = path.string();
+  const auto format = export_format_of(path);
+  if (!format) fail(where, "unknown mesh extension; expected .obj, .ply, .off or .stl");
+  const Eigen::Index V = mesh.vertices.rows();
+  check_attribute_rows(where, "normals", attributes.normals.rows(), attributes.normals.cols(), V);
+  check_attribute_rows(where, "colours", attributes.colours.rows(), attributes.colours.cols(), V);
+  const bool normals = attributes.normals.rows() > 0, colours = attributes.colours.rows() > 0;
+  if (colours && (*format == ExportFormat::kObj || *format == ExportFormat::kStl))
+    fail(where, "vertex colours: ." + std::string(to_string(*format)) +
+                    " files have none; use .ply or .off");
+  if (normals && *format == ExportFormat::kStl)
+    fail(where, "vertex normals: .stl files have only face normals");
+
+  using Options = OpenMesh::IO::Options;
+  Options options;
+  if (*format == ExportFormat::kPly) options = Options::Binary | Options::LSB;
+  if (*format == ExportFormat::kStl) options = Options::Binary;  // STL is little-endian anyway
+  if (normals) options += Options::VertexNormal;
+  if (colours) options += Options::VertexColor;
+  write_through_openmesh(path, mesh, attributes, options, to_string(*format));
 }
 
 }  // namespace smplsynth::io

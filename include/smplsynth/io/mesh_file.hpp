@@ -28,8 +28,9 @@ std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path);
 
 // Reads an .obj, .ply (ASCII or binary) or .off file. Polygons with more than three corners are
 // split into fans (corner 0 with each later pair). Refuses, naming the file: an unknown extension,
-// a file OpenMesh cannot parse, no faces, a non-finite vertex coordinate ("vertex 12 has a
-// non-finite coordinate"; in text files "mesh.obj:7: non-finite number 'nan'"), a face naming a
+// a file OpenMesh cannot parse, no faces, a non-finite vertex coordinate, with the count ("vertex
+// 12 has a non-finite coordinate (3 of 6890 vertices have ...)"; in text files "mesh.obj:7:
+// non-finite number 'nan' ... (3 non-finite numbers in the file)"), a face naming a
 // vertex outside [0, V).
 TriangleMesh read_mesh(const std::filesystem::path& path);
 
@@ -37,5 +38,27 @@ TriangleMesh read_mesh(const std::filesystem::path& path);
 // file. Atomic: the file appears complete or not at all. Faces must name vertices
 // in [0, V).
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+// What export_mesh() writes besides positions and faces; each array may be empty (not written).
+struct VertexAttributes {
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> normals;  // V×3, unit
+  Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> colours;  // V×3 RGB
+};
+
+// The formats export_mesh() writes, by extension: .obj, .ply, .off and .stl.
+enum class ExportFormat { kObj, kPly, kOff, kStl };
+std::string_view to_string(ExportFormat format);  // "obj", "ply", "off", "stl"
+std::optional<ExportFormat> export_format_of(const std::filesystem::path& path);
+
+// Writes `mesh` with OpenMesh as write_mesh() does, with vertex normals and colours where given:
+//   .obj  ASCII, 9 decimals; normals as `vn` lines; no vertex colours (OBJ has none)
+//   .ply  binary little-endian; normals nx ny nz (float32), colours red green blue (uchar)
+//   .off  ASCII (NOFF / COFF / CNOFF); colours as integers 0..255
+//   .stl  binary; one flat normal per face from its corners (STL has no vertex attributes),
+//         so `attributes` must be empty
+// Atomic. Throws Error naming the file for another extension, attribute arrays that are not
+// V×3, colours for .obj or .stl, normals for .stl, and a failing writer.
+void export_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                 const VertexAttributes& attributes);
 
 }  // namespace smplsynth::io
