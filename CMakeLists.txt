@@ -137,17 +137,23 @@ add_library(smplsynth_cli STATIC
   src/cli/app.cpp
   src/cli/bench_generate.cpp
   src/cli/bench_lbs.cpp
+  src/cli/bench_render.cpp
   src/cli/bench_transfer.cpp
+  src/cli/body_params.cpp
+  src/cli/export.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
   src/cli/verify.cpp
   src/cli/model_convert.cpp
   src/cli/model_info.cpp
+  src/cli/mesh_inputs.cpp
   src/cli/model_synth.cpp
   src/cli/ranges_clamp.cpp
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp
+  src/cli/render.cpp
+  src/cli/scene_views.cpp
   src/cli/transfer.cpp
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp

@@ -56,10 +56,12 @@ add_executable(smplsynth_tests
   unit/render/shade_test.cpp
   unit/render/vertex_colours_test.cpp
   cli/cli_test.cpp
+  cli/export_cli_test.cpp
   cli/generate_crash_test.cpp
   cli/generate_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
+  cli/render_cli_test.cpp
   cli/transfer_cli_test.cpp
   cli/weights_cli_test.cpp
 )

@@ -4,7 +4,8 @@
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
 #   tools/dev.sh test     build release + ASan/UBSan, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
-#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer, all
+#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer,
+#                         render (smplsynth bench render: 512x512 on 2 threads, raster and embree), all
 #   tools/dev.sh build    just configure and build the release preset
 #
 # Debian 12, as root (or with sudo). Packages come only from Debian's archive; nothing else is
@@ -98,8 +99,12 @@ run_bench() {
     lbs | all) tools/bench/lbs_vs_torch.sh ;;&
     generate | all) tools/bench/generate_vs_numpy.sh ;;&
     transfer | all) tools/bench/transfer_vs_torch.sh ;;&
-    lbs | generate | transfer | all) ;;
-    *) echo "tools/dev.sh bench [lbs|generate|transfer|all]" >&2; exit 2 ;;
+    render | all)
+      log "smplsynth bench render (512x512, 2 threads; the budget is 20 ms per view; load: $(uptime | sed 's/.*load/load/'))"
+      build/release/smplsynth bench render --size 512 --threads 2 --method raster
+      ;;&
+    lbs | generate | transfer | render | all) ;;
+    *) echo "tools/dev.sh bench [lbs|generate|transfer|render|all]" >&2; exit 2 ;;
   esac
 }
 

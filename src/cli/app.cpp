@@ -52,6 +52,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   setup_bench_lbs(*bench, output);
   setup_bench_generate(*bench, output);
   setup_bench_transfer(*bench, output);
+  setup_bench_render(*bench, output);
   CLI::App* ranges =
       app.add_subcommand("ranges", "Pose-range tables: validate, compare, sample, clamp");
   ranges->require_subcommand(1);
@@ -65,6 +66,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   weights->require_subcommand(1);
   setup_weights_info(*weights, output);
   setup_weights_convert(*weights, output);
+  setup_render(app, output);
+  setup_export(app, output);
 
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 consumes from the back
   try {

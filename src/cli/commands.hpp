@@ -20,6 +20,7 @@ void setup_forward(CLI::App& app, Output& output);              // smplsynth for
 void setup_bench_lbs(CLI::App& bench, Output& output);          // smplsynth bench lbs
 void setup_bench_transfer(CLI::App& bench, Output& output);     // smplsynth bench transfer
 void setup_bench_generate(CLI::App& bench, Output& output);     // smplsynth bench generate
+void setup_bench_render(CLI::App& bench, Output& output);       // smplsynth bench render
 void setup_generate(CLI::App& app, Output& output);             // smplsynth generate
 void setup_verify(CLI::App& app, Output& output);               // smplsynth verify
 void setup_ranges_validate(CLI::App& ranges, Output& output);   // smplsynth ranges validate
@@ -29,5 +30,7 @@ void setup_ranges_clamp(CLI::App& ranges, Output& output);      // smplsynth ran
 void setup_transfer(CLI::App& app, Output& output);             // smplsynth transfer
 void setup_weights_info(CLI::App& weights, Output& output);     // smplsynth weights info
 void setup_weights_convert(CLI::App& weights, Output& output);  // smplsynth weights convert
+void setup_render(CLI::App& app, Output& output);               // smplsynth render
+void setup_export(CLI::App& app, Output& output);               // smplsynth export
 
 }  // namespace smplsynth::cli

@@ -5,6 +5,7 @@
 #include <memory>
 #include <ostream>
 
+#include "cli/body_params.hpp"
 #include "cli/commands.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -25,42 +26,13 @@ struct ForwardOptions {
   bool quiet = false;
 };
 
-// A (K, columns) parameter array from P.npz as a float matrix.
-body::RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
-                                 const std::string& key, std::int64_t rows, std::int64_t columns) {
-  const std::string where = file + ": " + key;
-  const io::NdArray& array = arrays.at(key);
-  if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
-    fail(where, "expected float32 or float64, got " + std::string(io::to_string(array.dtype)));
-  const bool ok = array.shape.size() == 2 && (rows < 0 || array.shape[0] == rows) &&
-                  (columns < 0 || array.shape[1] == columns);
-  if (!ok)
-    fail(where, "expected (" + (rows < 0 ? std::string("K") : std::to_string(rows)) + "," +
-                    (columns < 0 ? std::string("B") : std::to_string(columns)) + "), got " +
-                    array.shape_string());
-  const std::vector<float> values = io::to_c_order<float>(array, where);
-  return Eigen::Map<const body::RowMatrixXf>(values.data(), array.shape[0], array.shape[1]);
-}
-
 void run_forward(const ForwardOptions& options, Output& output) {
   set_thread_count(options.threads);
   const body::Model model =
       options.model.empty() ? body::load_default_model() : body::load_model(options.model);
-  const io::NpzArrays params = io::read_npz(options.params);
-  for (const char* key : {"betas", "pose"})
-    if (!params.contains(key)) fail(options.params, std::string("missing key '") + key + "'");
-
-  const body::RowMatrixXf pose =
-      read_parameter(params, options.params, "pose", -1, 3 * model.joint_count());
+  const BodyParams params = read_body_params(options.params, model);
+  const auto& [betas, pose, transl] = params;
   const std::int64_t K = pose.rows();
-  const body::RowMatrixXf betas = read_parameter(params, options.params, "betas", K, -1);
-  if (betas.cols() > model.shape_count())
-    fail(options.params + ": betas", "has " + std::to_string(betas.cols()) +
-                                         " components, the model only " +
-                                         std::to_string(model.shape_count()));
-  const body::RowMatrixXf transl = params.contains("transl")
-                                       ? read_parameter(params, options.params, "transl", K, 3)
-                                       : body::RowMatrixXf::Zero(K, 3);
 
   const std::int64_t V = model.vertex_count(), J = model.joint_count();
   std::vector<float> vertices(K * V * 3), joints(K * J * 3);

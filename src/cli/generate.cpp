@@ -9,12 +9,15 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/mesh_inputs.hpp"
+#include "cli/scene_views.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/threading.hpp"
+#include "smplsynth/transfer/dataset_transfer.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -32,6 +35,8 @@ struct GenerateCliOptions {
   double pose_noise = 0.0;
   std::string compression = "none";
   bool resume = false, force = false, quiet = false, json = false;
+  bool render = false;       // --render: passes of every triplet in DIR/renders (docs/format.md)
+  ViewOptions render_views;  // --render-camera, --render-size, ...
 };
 
 // SIGINT asks the generator to stop after the shard it is writing; a second one kills.
@@ -99,9 +104,42 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
   }
 }
 
+// --render: each triplet's passes (render --from's picture: identity, pose and target side by
+// side) as DIR/renders/SPLIT/SPLIT-00000K-VIEW.exr, after the dataset is complete.
+void render_dataset(const GenerateCliOptions& options, const dataset::Plan& plan,
+                    const body::Model& model, const Views& views, Output& output) {
+  const std::vector<std::int32_t> part = render::vertex_parts(model.arrays().weights);
+  std::int64_t total = 0;
+  for (const dataset::SplitPlan& split : plan.splits)
+    total += split.triplets * std::int64_t(views.names.size());
+  Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(), "renders",
+                    total);
+  for (const dataset::SplitPlan& split_plan : plan.splits) {
+    if (split_plan.triplets == 0) continue;
+    const transfer::DatasetSplit split = transfer::open_dataset_split(options.out, split_plan.name);
+    const std::filesystem::path dir = std::filesystem::path(options.out) / "renders" / split.name;
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) fail(dir.string(), "cannot create the renders folder (" + error.message() + ")");
+    for (std::int64_t row = 0; row < split.reader.num_samples(); ++row) {
+      const std::vector<NamedMesh> meshes = triplet_meshes(split.reader, split.name, row, model);
+      const std::string name = meshes.front().name.substr(0, meshes.front().name.rfind('-'));
+      render_views(views, meshes, part, dir, name, false);
+      progress.advance(std::int64_t(views.names.size()));
+    }
+  }
+  progress.finish();
+  if (!options.quiet && !options.json)
+    output.out << options.out << "/renders: " << total << " EXR files (" << views.width << "x"
+               << views.height << ")\n";
+}
+
 void run_generate(const GenerateCliOptions& options, Output& output) {
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
+  if (options.render && plan.layout != dataset::Layout::kH5)
+    fail("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
+  const Views views = parse_views(options.render_views, "render-");  // checked before any work
   const std::filesystem::path model_path =
       options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
   const body::Model model = body::load_model(model_path);
@@ -128,6 +166,7 @@ void run_generate(const GenerateCliOptions& options, Output& output) {
     fail(options.out, "interrupted with " + std::to_string(result.written + result.kept) + " of " +
                           std::to_string(result.total) +
                           " done; run the same command with --resume to finish");
+  if (options.render) render_dataset(options, plan, model, views, output);
 }
 
 }  // namespace
@@ -169,6 +208,11 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_flag("--resume", options->resume,
                     "continue an interrupted run: keep its complete shards, make the rest");
   command->add_flag("--force", options->force, "replace a dataset of another plan in --out");
+  command->add_flag(
+      "--render", options->render,
+      "also write every triplet's render passes to DIR/renders/SPLIT/SPLIT-K-VIEW.exr "
+      "(docs/format.md; views and size: the --render-* options)");
+  add_view_options(*command, options->render_views, "render-");
   command->add_flag("--quiet", options->quiet, "no progress bar and no summary");
   command->add_flag("--json", options->json, "print the summary as JSON");
   command->callback([options, &output] { run_generate(*options, output); });

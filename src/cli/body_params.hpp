@@ -1,0 +1,24 @@
+// The parameter file of `forward`, `render --params` and `export --params`: an npz with betas
+// (K,B), pose (K,72) axis-angle radians and optional transl (K,3), float32 or float64.
+#pragma once
+
+#include <string>
+
+#include "smplsynth/body/model.hpp"
+
+namespace smplsynth::cli {
+
+struct BodyParams {
+  body::RowMatrixXf betas;   // K×B, B ≤ the model's shape count
+  body::RowMatrixXf pose;    // K×3J, radians
+  body::RowMatrixXf transl;  // K×3, metres (zeros when the file has none)
+};
+
+// Reads `path` for `model`. Error naming the file and key for a missing key, a dtype other than
+// float32/float64, a shape other than the above, or more betas than the model has.
+BodyParams read_body_params(const std::string& path, const body::Model& model);
+
+// The K bodies' vertices (each V×3, metres) posed by the forward pass, in K order.
+std::vector<body::RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params);
+
+}  // namespace smplsynth::cli

@@ -1,0 +1,117 @@
+// smplsynth export — sample meshes written with OpenMesh (obj, ply, off, stl), with vertex normals
+// and optional per-vertex colours (body parts, or vertex order as in the seed's Fig. 3); a
+// dataset triplet is written as NAME-identity, NAME-pose, NAME-target (and NAME-prediction with
+// --weights) side by side in one folder (docs/render.md).
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "cli/mesh_inputs.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/threading.hpp"
+#include "smplsynth/io/mesh_file.hpp"
+#include "smplsynth/render/passes.hpp"
+#include "smplsynth/render/vertex_colours.hpp"
+#include "smplsynth/render/vertex_normals.hpp"
+#include "smplsynth/transfer/npt_network.hpp"
+#include "smplsynth/transfer/weights_file.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+struct ExportOptions {
+  MeshInputOptions input;
+  std::string out;
+  std::string format;  // empty: ply with colours, obj without
+  std::string color = "none";
+  std::string weights;
+  int threads = 0;
+  bool quiet = false;
+};
+
+// The network's prediction for a triplet (identity in the pose mesh's pose), named after it.
+NamedMesh prediction(const ExportOptions& options, const std::vector<NamedMesh>& triplet) {
+  transfer::NptNetwork network(transfer::load_npt_weights(options.weights),
+                               transfer::NptVariant::kOriginal);
+  const NamedMesh& identity = triplet[0];
+  const std::string stem = identity.name.substr(0, identity.name.rfind('-'));
+  return {stem + "-prediction", network.transfer(identity.vertices, triplet[1].vertices),
+          identity.faces, identity.model_topology};
+}
+
+io::VertexAttributes attributes_of(const ExportOptions& options, const NamedMesh& mesh,
+                                   const std::vector<std::int32_t>& model_parts,
+                                   io::ExportFormat format) {
+  io::VertexAttributes attributes;
+  if (format != io::ExportFormat::kStl)
+    attributes.normals = render::vertex_normals(mesh.vertices, mesh.faces).cast<float>();
+  if (options.color == "parts") {
+    if (!mesh.model_topology)
+      fail(mesh.name, "--color parts: needs the model's topology (" +
+                          std::to_string(model_parts.size()) + " vertices and its faces), got " +
+                          std::to_string(mesh.vertices.rows()) + " vertices");
+    attributes.colours = render::part_colours(model_parts);
+  } else if (options.color == "order") {
+    attributes.colours = render::order_colours(mesh.vertices.rows());
+  }
+  return attributes;
+}
+
+void run_export(const ExportOptions& options, Output& output) {
+  set_thread_count(options.threads);
+  const std::string format_name =
+      !options.format.empty() ? options.format : (options.color == "none" ? "obj" : "ply");
+  const io::ExportFormat format = *io::export_format_of("mesh." + format_name);
+  if (options.color != "none" &&
+      (format == io::ExportFormat::kObj || format == io::ExportFormat::kStl))
+    fail("--color", options.color + ": ." + format_name +
+                        " files hold no vertex colours; use --format ply or off");
+  if (!options.weights.empty() && options.input.from.empty())
+    fail("--weights", "adds the network's prediction to a dataset triplet; needs --from");
+
+  const body::Model model = load_input_model(options.input);
+  std::vector<NamedMesh> meshes = load_input_meshes(options.input, model, output.err);
+  if (!options.weights.empty()) meshes.push_back(prediction(options, meshes));
+  std::error_code error;
+  std::filesystem::create_directories(options.out, error);
+  if (error) fail(options.out, "cannot create the output folder (" + error.message() + ")");
+
+  const std::vector<std::int32_t> parts = render::vertex_parts(model.arrays().weights);
+  for (const NamedMesh& mesh : meshes) {
+    const std::filesystem::path path =
+        std::filesystem::path(options.out) / (mesh.name + "." + format_name);
+    io::export_mesh(path, {mesh.vertices, mesh.faces}, attributes_of(options, mesh, parts, format));
+    if (!options.quiet) output.out << "wrote " << path.string() << "\n";
+  }
+}
+
+}  // namespace
+
+void setup_export(CLI::App& app, Output& output) {
+  auto options = std::make_shared<ExportOptions>();
+  CLI::App* command = app.add_subcommand(
+      "export",
+      "Sample meshes with vertex normals and optional colours (obj, ply, off, stl); a dataset "
+      "triplet side by side as NAME-identity/-pose/-target (docs/render.md)");
+  add_mesh_input_options(*command, options->input, false);
+  command->add_option("--out", options->out, "output folder")->required();
+  command
+      ->add_option("--format", options->format,
+                   "obj, ply (binary), off or stl; default: ply with --color, obj without")
+      ->check(CLI::IsMember({"obj", "ply", "off", "stl"}));
+  command
+      ->add_option("--color", options->color,
+                   "per-vertex colours: none, parts (body part, 24 colours) or order (vertex "
+                   "index on a hue ramp)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "parts", "order"}));
+  command->add_option("--weights", options->weights,
+                      "with --from: NPT weights; adds NAME-prediction (the original variant)");
+  command->add_option("--threads", options->threads, "threads (0 = all cores)")
+      ->capture_default_str();
+  command->add_flag("--quiet", options->quiet, "print nothing on success");
+  command->callback([options, &output] { run_export(*options, output); });
+}
+
+}  // namespace smplsynth::cli
