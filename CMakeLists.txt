@@ -40,6 +40,10 @@ find_package(OpenMesh REQUIRED)
 find_package(PNG REQUIRED)
 find_package(tomlplusplus 3.3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+# Debian's OpenEXR/Imath CMake configs reference Python bindings that are not installed; the .pc
+# files name only the libraries.
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3.1)
+find_package(embree 3.13 REQUIRED CONFIG)
 
 # --- the library ------------------------------------------------------------------------------
 add_library(smplsynth STATIC
@@ -55,6 +59,7 @@ add_library(smplsynth STATIC
   src/core/version.cpp
   src/io/file.cpp
   src/io/hdf5.cpp
+  src/io/exr_file.cpp
   src/io/mesh_file.cpp
   src/io/ndarray.cpp
   src/io/npy.cpp
@@ -66,6 +71,7 @@ add_library(smplsynth STATIC
   src/io/torch_checkpoint.cpp
   src/io/zip_archive.cpp
   src/body/blend_basis.cpp
+  src/body/checked_mesh.cpp
   src/body/default_body.cpp
   src/body/forward.cpp
   src/body/mesh_topology.cpp
@@ -99,6 +105,7 @@ add_library(smplsynth STATIC
   src/dataset/shard_range.cpp
   src/dataset/shard_reader.cpp
   src/dataset/shard_writer.cpp
+  src/dataset/triplet.cpp
   src/dataset/verify.cpp
   src/transfer/check.cpp
   src/transfer/check_report.cpp
@@ -111,10 +118,16 @@ add_library(smplsynth STATIC
   src/transfer/triplet_block.cpp
   src/transfer/weights_file.cpp
   src/render/camera.cpp
+  src/render/embree_scene.cpp
+  src/render/layout.cpp
+  src/render/pass_file.cpp
+  src/render/passes.cpp
   src/render/png.cpp
   src/render/rasterizer.cpp
   src/render/shade.cpp
   src/render/transfer_sheet.cpp
+  src/render/vertex_colours.cpp
+  src/render/vertex_normals.cpp
 )
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
@@ -126,15 +139,18 @@ set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json PkgConfig::OPENEXR embree)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC
   src/cli/app.cpp
   src/cli/bench_generate.cpp
   src/cli/bench_lbs.cpp
+  src/cli/bench_render.cpp
   src/cli/bench_transfer.cpp
+  src/cli/body_params.cpp
   src/cli/check.cpp
+  src/cli/export.cpp
   src/cli/forward.cpp
   src/cli/generate.cpp
   src/cli/manifest.cpp
@@ -142,11 +158,14 @@ add_library(smplsynth_cli STATIC
   src/cli/verify.cpp
   src/cli/model_convert.cpp
   src/cli/model_info.cpp
+  src/cli/mesh_inputs.cpp
   src/cli/model_synth.cpp
   src/cli/ranges_clamp.cpp
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp
+  src/cli/render.cpp
+  src/cli/scene_views.cpp
   src/cli/transfer.cpp
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp

@@ -23,6 +23,7 @@ add_executable(smplsynth_tests
   unit/io/npz_test.cpp
   unit/io/pickle_test.cpp
   unit/io/numpy_pickle_test.cpp
+  unit/io/exr_file_test.cpp
   unit/io/mesh_file_test.cpp
   unit/io/torch_checkpoint_test.cpp
   unit/body/rotation_test.cpp
@@ -30,6 +31,7 @@ add_executable(smplsynth_tests
   unit/body/model_test.cpp
   unit/body/default_body_test.cpp
   unit/body/forward_test.cpp
+  unit/body/checked_mesh_test.cpp
   unit/body/mesh_topology_test.cpp
   unit/body/self_intersection_test.cpp
   unit/ranges/anatomy_test.cpp
@@ -50,22 +52,26 @@ add_executable(smplsynth_tests
   unit/transfer/packed_gemm_test.cpp
   unit/transfer/weights_file_test.cpp
   unit/render/camera_test.cpp
+  unit/render/passes_test.cpp
   unit/render/png_test.cpp
   unit/render/rasterizer_test.cpp
   unit/render/shade_test.cpp
+  unit/render/vertex_colours_test.cpp
   cli/check_cli_test.cpp
   cli/cli_test.cpp
+  cli/export_cli_test.cpp
   cli/generate_crash_test.cpp
   cli/generate_test.cpp
   cli/job_array_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
+  cli/render_cli_test.cpp
   cli/transfer_cli_test.cpp
   cli/weights_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")
-target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore)
+target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR)
 # The tests read the built default body and range tables and run the built binary.
 add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

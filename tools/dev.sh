@@ -4,7 +4,8 @@
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
 #   tools/dev.sh test     build release + ASan/UBSan + MPI, run every test, replay the fuzz corpora
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
-#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer, all
+#   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer,
+#                         render (smplsynth bench render: 512x512 on 2 threads, raster and embree), all
 #   tools/dev.sh build    just configure and build the release preset
 #
 # Debian 12, as root (or with sudo). Packages come only from Debian's archive; nothing else is
@@ -16,7 +17,8 @@ JOBS=$(nproc)
 
 # What each command needs from Debian.
 BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
-  libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev)
+  libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev
+  libopenexr-dev libembree-dev)
 TEST_PACKAGES=(python3-h5py python3-numpy python3-torch)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 MPI_PACKAGES=(openmpi-bin libopenmpi-dev)
@@ -103,8 +105,12 @@ run_bench() {
     lbs | all) tools/bench/lbs_vs_torch.sh ;;&
     generate | all) tools/bench/generate_vs_numpy.sh ;;&
     transfer | all) tools/bench/transfer_vs_torch.sh ;;&
-    lbs | generate | transfer | all) ;;
-    *) echo "tools/dev.sh bench [lbs|generate|transfer|all]" >&2; exit 2 ;;
+    render | all)
+      log "smplsynth bench render (512x512, 2 threads; the budget is 20 ms per view; load: $(uptime | sed 's/.*load/load/'))"
+      build/release/smplsynth bench render --size 512 --threads 2 --method raster
+      ;;&
+    lbs | generate | transfer | render | all) ;;
+    *) echo "tools/dev.sh bench [lbs|generate|transfer|render|all]" >&2; exit 2 ;;
   esac
 }
 
