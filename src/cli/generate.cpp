@@ -175,8 +175,9 @@ void run_generate(GenerateCliOptions options, Output& output) {
   if (options.render && plan.layout != dataset::Layout::kH5)
     fail("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
   if (options.render && !options.shard_range.empty())
-    fail("--render", "needs the whole dataset, which a --shard-range piece is not; once "
-                     "`smplsynth manifest` has run, `generate --render --resume` renders it");
+    fail("--render",
+         "needs the whole dataset, which a --shard-range piece is not; once "
+         "`smplsynth manifest` has run, `generate --render --resume` renders it");
   const Views views = parse_views(options.render_views, "render-");  // checked before any work
   const std::filesystem::path model_path =
       options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);

@@ -102,6 +102,34 @@ TEST_F(CheckCli, WritesACompleteReport) {
   EXPECT_EQ(as_json.out.find("\"baseline\""), std::string::npos);
 }
 
+TEST(CheckShippedWeights, BeatTheIdentityBaselineAsDocumented) {
+  // weights/npt-default-body.pt (docs/weights.md) on the test splits of --preset npt (the train
+  // split cut to 8 triplets; the test splits do not depend on it): it must move the identity
+  // towards the target pose, scoring well below the identity left unchanged, and reach the
+  // PMD ×10⁴ that docs/weights.md reports (307.01 seen, 292.60 unseen).
+  ScratchDir dir;
+  const Result made = smplsynth({"generate", "--preset", "npt", "--triplets", "8", "--out",
+                                 (dir / "npt").string(), "--quiet"});
+  ASSERT_EQ(made.status, 0) << made.err;
+  const std::filesystem::path weights = data_path("../../weights/npt-default-body.pt");
+  const Result r = smplsynth({"check", "--weights", weights.string(), "--data",
+                              (dir / "npt").string(), "--json", "--noise-cm", "0"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // splits.S.network.mean and splits.S.identity_unchanged.mean, m².
+  const auto mean_of = [&](const std::string& split, const std::string& method) {
+    const std::size_t at = r.out.find("\"" + method + "\"", r.out.find("\"" + split + "\": {"));
+    EXPECT_NE(at, std::string::npos) << split << " " << method;
+    return std::stod(r.out.substr(r.out.find("\"mean\": ", at) + 8));
+  };
+  const double documented[2] = {307.01e-4, 292.60e-4};
+  int s = 0;
+  for (const std::string split : {"test-seen", "test-unseen"}) {
+    const double network = mean_of(split, "network");
+    EXPECT_LT(network, 0.7 * mean_of(split, "identity_unchanged")) << split;
+    EXPECT_NEAR(network, documented[s++], 0.01e-4) << split;
+  }
+}
+
 TEST_F(CheckCli, NamesWhatIsWrong) {
   EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
                                     "--data", data().string()}),
