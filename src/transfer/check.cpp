@@ -7,6 +7,7 @@
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
+#include "smplsynth/dataset/triplet.hpp"
 #include "triplet_block.hpp"
 
 namespace smplsynth::transfer {
@@ -198,22 +199,20 @@ SplitCheck check_split(NptNetwork& network, NptNetwork* baseline, const DatasetS
 
 TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,
                                std::int64_t sample) {
+  // The network runs on the meshes as stored (as check_split scores them); the pictures need
+  // model order, which dataset::read_triplet gives for the inputs and the target.
   const TripletBlock block = read_triplets(split, sample, 1);
-  RowMatrixXf predicted;
+  RowMatrixXf predicted, model_order;
   network.run(block.identity, block.pose, predicted);
-  RowMatrixXf identity = block.identity, pose = block.pose, target = block.target;
   if (split.reader.has(dataset::Role::kIdentity, "permutation")) {
-    const IndexBlock order = read_permutation(split, dataset::Role::kIdentity, sample, 1);
-    scatter_vertices(block.identity, order, identity);
-    scatter_vertices(block.target, order, target);
-    scatter_vertices(RowMatrixXf(predicted), order, predicted);
-    scatter_vertices(block.pose, read_permutation(split, dataset::Role::kPose, sample, 1), pose);
+    scatter_vertices(predicted, read_permutation(split, dataset::Role::kIdentity, sample, 1),
+                     model_order);
+    predicted.swap(model_order);
   }
-  const auto V = static_cast<Eigen::Index>(block.identity.cols() / 3);
-  const auto as_mesh = [V](const RowMatrixXf& row) -> RowMatrixXf {
-    return Eigen::Map<const RowMatrixXf>(row.data(), V, 3);
-  };
-  return {as_mesh(identity), as_mesh(pose), as_mesh(predicted), as_mesh(target)};
+  dataset::Triplet triplet = dataset::read_triplet(split.reader, sample);
+  const auto V = static_cast<Eigen::Index>(triplet.identity.rows());
+  return {std::move(triplet.identity), std::move(triplet.pose),
+          Eigen::Map<const RowMatrixXf>(predicted.data(), V, 3), std::move(triplet.target)};
 }
 
 }  // namespace smplsynth::transfer

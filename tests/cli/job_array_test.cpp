@@ -91,6 +91,9 @@ TEST(JobArray, BadRangesAndCombinationsGiveClearErrors) {
   const Result obj =
       smplsynth(in_shards(dir / "obj", {"--shard-range", "0:1", "--layout", "npt-obj"}));
   EXPECT_NE(obj.err.find("--layout npt-obj: is made by one process"), std::string::npos) << obj.err;
+  const Result render = smplsynth(in_shards(dir / "r", {"--shard-range", "0:1", "--render"}));
+  EXPECT_EQ(render.status, 1);
+  EXPECT_NE(render.err.find("--render: needs the whole dataset"), std::string::npos) << render.err;
   // A piece of another plan never mixes into the folder.
   run_ok(in_shards(dir / "mixed", {"--shard-range", "0:1"}));
   const Result other = smplsynth(in_shards(dir / "mixed", {"--shard-range", "1:2", "--seed", "7"}));
