@@ -128,6 +128,11 @@ ExrImage read_exr(const std::filesystem::path& path) {
     if (count > kMaxExrChannels)
       fail(where, "expected at most " + std::to_string(kMaxExrChannels) + " channels, got " +
                       std::to_string(count));
+    // A header alone can claim any size: refuse before allocating what it claims.
+    if (width * height * count > kMaxExrValues)
+      fail(where, std::to_string(width) + "x" + std::to_string(height) + " pixels of " +
+                      std::to_string(count) + " channels: expected at most " +
+                      std::to_string(kMaxExrValues) + " values in all");
 
     ExrImage image;
     image.width = int(width);

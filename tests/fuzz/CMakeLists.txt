@@ -1,5 +1,6 @@
 # libFuzzer targets for the file readers that meet untrusted bytes: .npy, .npz, pickles,
-# pose-range tables (TOML) and dataset manifests (JSON, with their plans and embedded tables).
+# pose-range tables (TOML), dataset manifests (JSON, with their plans and embedded tables),
+# imported meshes (OBJ/PLY/OFF) and EXR render passes.
 # Included by the top-level CMakeLists.txt when SMPLSYNTH_FUZZ=ON; configure with the `fuzz`
 # preset (clang++-14), build with `cmake --build build/fuzz`, run with tools/fuzz.sh.
 #
@@ -21,7 +22,7 @@ target_compile_options(smplsynth PRIVATE
   -fsanitize=fuzzer-no-link,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
 target_link_options(smplsynth INTERFACE -fsanitize=${SMPLSYNTH_FUZZ_SANITIZERS})
 
-foreach(name IN ITEMS npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz)
+foreach(name IN ITEMS npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz mesh_fuzz exr_fuzz)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE
     -fsanitize=fuzzer,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
@@ -36,7 +37,7 @@ set_target_properties(smplsynth_cli smplsynth-cli PROPERTIES EXCLUDE_FROM_ALL ON
 # Regression check: every committed seed once (-runs=0), with no fuzzing. Run it with
 # `ctest --test-dir build/fuzz/tests/fuzz`, or `tools/fuzz.sh --regress` (which also builds).
 enable_testing()
-foreach(format IN ITEMS npy npz pickle ranges manifest)
+foreach(format IN ITEMS npy npz pickle ranges manifest mesh exr)
   add_test(NAME ${format}_fuzz_regress
            COMMAND ${format}_fuzz -runs=0 -rss_limit_mb=2048 -timeout=25
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})

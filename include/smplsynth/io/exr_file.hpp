@@ -20,9 +20,11 @@ struct ExrChannel {
   ExrPixelType stored = ExrPixelType::kFloat;  // as found in the file (read_exr)
 };
 
-// The largest image side read_exr() accepts, in pixels; and the most channels.
+// The largest image side read_exr() accepts, in pixels; the most channels; and the most values
+// (width × height × channels; 2^27 float32 = 512 MiB) it will allocate.
 inline constexpr int kMaxExrSide = 1 << 15;
 inline constexpr int kMaxExrChannels = 1024;
+inline constexpr long long kMaxExrValues = 1LL << 27;
 
 struct ExrImage {
   int width = 0;                     // W pixels
@@ -42,8 +44,8 @@ void write_exr(const std::filesystem::path& path, const ExrImage& image);
 // Reads every channel of a scanline or tiled EXR file (its first part) over its data window,
 // converted to float32 (uint32 values above 2^24 round). Throws Error naming the file for a file
 // that is missing or not EXR, a data window with a side outside [1, kMaxExrSide], more than
-// kMaxExrChannels channels, a subsampled channel, and any OpenEXR error (truncated or corrupt
-// pixel data).
+// kMaxExrChannels channels or kMaxExrValues values, a subsampled channel, and any OpenEXR error
+// (truncated or corrupt pixel data).
 ExrImage read_exr(const std::filesystem::path& path);
 
 }  // namespace smplsynth::io

@@ -81,6 +81,20 @@ TEST(ExrFile, ReadsHalfAndUintChannelsWrittenByOpenExr) {
   EXPECT_EQ(image.find("u")->values, (std::vector<float>{7.0f, 4000000.0f}));
 }
 
+TEST(ExrFile, ReadRefusesAHeaderThatClaimsTooManyValuesBeforeAllocating) {
+  // 16384 × 16384 pixels of one channel: within the side limit, but 2^28 values (1 GiB of
+  // float32) — more than kMaxExrValues. Only the header (and an empty offset table) is written.
+  ScratchDir dir;
+  const auto path = dir / "huge.exr";
+  {
+    Imf::Header header(16384, 16384);
+    header.channels().insert("depth", Imf::Channel(Imf::FLOAT));
+    Imf::OutputFile file(path.c_str(), header);
+  }
+  EXPECT_TRUE(throws_error_with([&] { read_exr(path); },
+                                {"huge.exr", "16384x16384 pixels of 1 channels", "values in all"}));
+}
+
 TEST(ExrFile, WriteRefusesInconsistentImages) {
   ScratchDir dir;
   ExrImage image = two_channel_image();
