@@ -228,10 +228,113 @@ bool is_text_mesh(MeshFormat format, const std::string& bytes) {
   return header.substr(0, header.find('\n')).find("BINARY") == std::string_view::npos;
 }
 
+// The whitespace-separated words of a line.
+std::vector<std::string_view> split_words(std::string_view line) {
+  std::vector<std::string_view> words;
+  for (std::size_t t = 0; t < line.size();) {
+    while (t < line.size() && std::isspace(static_cast<unsigned char>(line[t])))
+      ++t;
+    std::size_t u = t;
+    while (u < line.size() && !std::isspace(static_cast<unsigned char>(line[u])))
+      ++u;
+    if (u > t) words.push_back(line.substr(t, u - t));
+    t = u;
+  }
+  return words;
+}
+
+// A decimal count of at most `file_size` (every element takes at least a byte of the file);
+// OpenMesh reserves memory for a count before it reads the elements.
+bool is_small_count(std::string_view word, std::size_t file_size) {
+  if (word.empty() || word.size() > 9 ||
+      !std::all_of(word.begin(), word.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
+  return std::stoull(std::string(word)) <= file_size;
+}
+
+// OpenMesh 9's OFF reader loops for ever or allocates without bound on a counts line that is not
+// three decimal counts (a negative face count reads as a huge one), so the first two lines are
+// checked first: `[ST][C][N][4][n]OFF` (binary or not), then `VERTICES FACES EDGES`.
+void check_off_header(const std::string& bytes, const std::string& where) {
+  const std::size_t first_end = std::min(bytes.find('\n'), bytes.size());
+  std::string_view first(bytes.data(), first_end);
+  if (first.ends_with('\r')) first.remove_suffix(1);
+  const std::size_t off = first.find("OFF");
+  if (off == std::string_view::npos || off > 6)
+    fail(where, "not an OFF file: expected its first line to be OFF (or COFF, NOFF, ...)");
+  if (first.find("BINARY") != std::string_view::npos) return;  // counts are binary there
+  // The counts: the first line after OFF that is neither empty nor a comment.
+  for (std::size_t pos = first_end + 1; pos < bytes.size();) {
+    const std::size_t end = std::min(bytes.find('\n', pos), bytes.size());
+    std::string_view line(bytes.data() + pos, end - pos);
+    pos = end + 1;
+    const std::vector<std::string_view> words = split_words(line);
+    if (words.empty() || words.front().starts_with('#')) continue;
+    if (words.size() >= 2 && is_small_count(words[0], bytes.size()) &&
+        is_small_count(words[1], bytes.size()) &&
+        (words.size() == 2 || is_small_count(words[2], bytes.size())))
+      return;
+    fail(where, "OFF counts line '" + std::string(line.substr(0, 80)) +
+                    "': expected VERTICES FACES [EDGES], decimal counts that the file can hold");
+  }
+  fail(where, "OFF file has no counts line");
+}
+
+// OpenMesh 9's PLY reader parses the header word by word and loops for ever when a line lacks a
+// word (a header without `end_header`, a `property` without a name: it then keeps reporting the
+// last word it read), so the header's lines are checked before OpenMesh sees the file: `ply`,
+// then `format F 1.0`, `comment ...`, `obj_info ...`, `element NAME COUNT` (COUNT decimal, < 10^9:
+// OpenMesh misreads anything else as a huge count and allocates for it), `property TYPE NAME` or
+// `property list COUNT_TYPE TYPE NAME` (TYPE one of PLY's scalar types), up to `end_header`.
+void check_ply_header(const std::string& bytes, const std::string& where) {
+  std::size_t line_number = 0;
+  bool in_element = false;  // a property before any element crashes OpenMesh's reader
+  for (std::size_t pos = 0; pos < bytes.size();) {
+    const std::size_t end = std::min(bytes.find('\n', pos), bytes.size());
+    std::string_view line(bytes.data() + pos, end - pos);
+    if (line.ends_with('\r')) line.remove_suffix(1);
+    pos = end + 1;
+    ++line_number;
+    const std::vector<std::string_view> words = split_words(line);
+    const std::string_view first = words.empty() ? std::string_view() : words.front();
+    if (line_number == 1) {
+      if (line != "ply") fail(where, "not a PLY file: expected its first line to be 'ply'");
+      continue;
+    }
+    if (first == "end_header" && words.size() == 1) return;
+    if (first == "comment" || first == "obj_info") continue;
+    const bool list = words.size() >= 2 && words[1] == "list";
+    const auto is_type = [](std::string_view word) {
+      for (const char* type :
+           {"char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8", "uint8",
+            "int16", "uint16", "int32", "uint32", "float32", "float64"})
+        if (word == type) return true;
+      return false;
+    };
+    const auto is_count = [&](std::string_view word) { return is_small_count(word, bytes.size()); };
+    if ((first == "format" && words.size() == 3 && words[2] == "1.0" &&
+         (words[1] == "ascii" || words[1] == "binary_little_endian" ||
+          words[1] == "binary_big_endian")) ||
+        (first == "element" && words.size() == 3 && is_count(words[2]) && (in_element = true)) ||
+        (first == "property" && in_element && !list && words.size() == 3 && is_type(words[1])) ||
+        (first == "property" && in_element && list && words.size() == 5 && is_type(words[2]) &&
+         is_type(words[3])))
+      continue;
+    fail(where + ":" + std::to_string(line_number),
+         "PLY header line '" + std::string(line.substr(0, 80)) +
+             "': expected format ascii|binary_little_endian|binary_big_endian 1.0, comment, "
+             "element NAME COUNT (decimal), property TYPE NAME, property list COUNT_TYPE TYPE "
+             "NAME (after an element) or end_header");
+  }
+  fail(where, "PLY header has no 'end_header' line");
+}
+
 TextScan scan_text(const std::filesystem::path& path, MeshFormat format) {
   TextScan scan;
   const std::vector<std::byte> raw = read_file_bytes(path);
   const std::string bytes(reinterpret_cast<const char*>(raw.data()), raw.size());
+  if (format == MeshFormat::kPly) check_ply_header(bytes, path.string());
+  if (format == MeshFormat::kOff) check_off_header(bytes, path.string());
   if (!is_text_mesh(format, bytes)) return scan;
   // The first non-finite word is named with its line; all of them are counted.
   std::size_t line = 1, non_finite = 0;

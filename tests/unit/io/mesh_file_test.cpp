@@ -106,7 +106,35 @@ TEST(MeshFile, OtherBadInput) {
   EXPECT_TRUE(
       throws_error_with([&] { read_mesh(dir / "none.obj"); }, {"none.obj", "no such file"}));
   write_bytes(dir / "junk.ply", "not a ply file\n");
-  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "junk.ply"); }, {"junk.ply", "OpenMesh"}));
+  EXPECT_TRUE(
+      throws_error_with([&] { read_mesh(dir / "junk.ply"); },
+                        {"junk.ply", "not a PLY file: expected its first line to be 'ply'"}));
+  // A header cut short before end_header (found by mesh_fuzz: OpenMesh's reader would loop).
+  write_bytes(dir / "cut.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n0\n0 1 0\n3 0 2 1\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "cut.ply"); },
+                                {"cut.ply:5", "PLY header line '0': expected format ascii"}));
+  write_bytes(dir / "unnamed.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float\nend_header\n0\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "unnamed.ply"); },
+                                {"unnamed.ply:4", "'property float'"}));
+  write_bytes(dir / "count.ply",
+              "ply\nformat ascii 1.0\nelement vertex 3x\nproperty float x\nend_header\n");
+  EXPECT_TRUE(
+      throws_error_with([&] { read_mesh(dir / "count.ply"); }, {"count.ply:3", "COUNT (decimal)"}));
+  write_bytes(dir / "orphan.ply",
+              "ply\nformat binary_little_endian 1.0\nproperty uchar blue\nelement face 4\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "orphan.ply"); },
+                                {"orphan.ply:3", "(after an element)"}));
+  write_bytes(dir / "negative.off", "OFF\n4\n-4 4 6\n0 0 0\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "negative.off"); },
+                                {"negative.off", "OFF counts line '4': expected VERTICES FACES"}));
+  write_bytes(dir / "huge.off", "OFF\n4 99999999 0\n0 0 0\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "huge.off"); },
+                                {"huge.off", "counts that the file can hold"}));
+  write_bytes(dir / "endless.ply", "ply\nformat ascii 1.0\ncomment no end\n");
+  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "endless.ply"); },
+                                {"endless.ply", "PLY header has no 'end_header' line"}));
   EXPECT_TRUE(throws_error_with([&] { write_mesh(dir / "m.off", tetrahedron_with_fin()); },
                                 {"m.off", "expected .obj or .ply"}));
   EXPECT_TRUE(throws_error_with(
