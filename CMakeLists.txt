@@ -15,8 +15,27 @@ option(SMPLSYNTH_TESTS "Build the tests" ON)
 option(SMPLSYNTH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(SMPLSYNTH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SMPLSYNTH_MPI "generate under mpirun: ranks share the shards (Open MPI; docs/scale-out.md)" OFF)
+option(SMPLSYNTH_WERROR "Make a warning in smplsynth's own code an error (CI does; users need not)" OFF)
+option(SMPLSYNTH_UNITY "Compile the command and the tests as a few large units (docs/building.md)" ON)
+option(SMPLSYNTH_CCACHE "Compile through ccache when it is installed" ON)
 
+# ccache, with paths taken relative to the source tree: build folders of the same flags (release and
+# ci, say) then share every object, and so do two clones of the repository.
+if(SMPLSYNTH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(SMPLSYNTH_CCACHE_PROGRAM ccache)
+  if(SMPLSYNTH_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+        ${SMPLSYNTH_CCACHE_PROGRAM})
+  endif()
+endif()
+
+# Third-party headers come in through imported targets, whose include folders are system folders
+# (-isystem): their warnings are theirs. Everything compiled here is ours.
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(SMPLSYNTH_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(SMPLSYNTH_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -172,6 +191,14 @@ add_library(smplsynth_cli STATIC
 )
 target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
+# Every subcommand file instantiates much the same CLI11 templates, and optimising those took most
+# of each file's 12 s: two units of 13 files compile 5x faster than the 26 files one by one.
+if(SMPLSYNTH_UNITY)
+  set_target_properties(smplsynth_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 13)
+  # Alone in every build, so that the units are the same with and without MPI (and ccache serves
+  # the ci build's from the release build's).
+  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 # MPI stays behind src/cli/mpi_job.cpp, the one file that includes mpi.h: only it gets MPI's headers
 # (every other object is compiled exactly as in the default build), and the command links MPI.
 if(SMPLSYNTH_MPI)
@@ -228,6 +255,7 @@ if(SMPLSYNTH_TESTS)
   add_subdirectory(tests)
   add_subdirectory(tools/pictures)
 endif()
-if(SMPLSYNTH_FUZZ)
+# The libFuzzer targets (SMPLSYNTH_FUZZ), or with the tests their corpus replays.
+if(SMPLSYNTH_FUZZ OR SMPLSYNTH_TESTS)
   add_subdirectory(tests/fuzz)
 endif()

@@ -70,8 +70,17 @@ add_executable(smplsynth_tests
   cli/weights_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
+# Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,
+# once per unit instead of once per file.
+if(SMPLSYNTH_UNITY)
+  set_target_properties(smplsynth_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")
 target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR)
+# Reading colours back instantiates OpenMesh's PropertyT<Vec3uc>::push_back, for which GCC 12
+# reports a false -Wmaybe-uninitialized inside OpenMesh's and libstdc++'s headers (it is
+# OpenMesh's code inlined here, so -isystem does not hide it). The file compiles on its own.
+set_source_files_properties(cli/export_cli_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The tests read the built default body and range tables and run the built binary.
 add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -2,9 +2,11 @@
 # smplsynth developer entry point: installs what is missing, builds, and runs.
 #
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
-#   tools/dev.sh test     build release + ASan/UBSan + MPI, run every test, replay the fuzz corpora
+#   tools/dev.sh test     what CI runs: build release + MPI and ASan/UBSan (warnings are errors), run
+#                         every test in both, the fuzz corpora replayed under ASan; prints stage times
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
 #   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer,
+#                         train (tools/npt/train.py against its whole-mesh baseline),
 #                         render (smplsynth bench render: 512x512 on 2 threads, raster and embree), all
 #   tools/dev.sh build    just configure and build the release preset
 #
@@ -16,13 +18,13 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 JOBS=$(nproc)
 
 # What each command needs from Debian.
-BUILD_PACKAGES=(g++ cmake ninja-build pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
+BUILD_PACKAGES=(g++ cmake ninja-build ccache pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
   libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev
   libopenexr-dev libembree-dev)
 TEST_PACKAGES=(python3-h5py python3-numpy python3-torch)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 MPI_PACKAGES=(openmpi-bin libopenmpi-dev)
-BENCH_PACKAGES=(python3-torch libopenblas0-pthread)
+BENCH_PACKAGES=(python3-torch python3-h5py libopenblas0-pthread)
 
 log() { printf '\033[1m==> %s\033[0m\n' "$*" >&2; }
 
@@ -44,16 +46,32 @@ install_packages() {
     "${missing[@]}" >/dev/null
 }
 
+# build_preset CONFIGURE [BUILD]: configure with one preset, build with another (default the same).
 build_preset() {
-  local preset=$1
-  log "building ($preset)"
+  local preset=$1 build=${2:-$1}
+  log "building ($build)"
   cmake --preset "$preset" >/dev/null
-  cmake --build --preset "$preset" -j "$JOBS"
+  cmake --build --preset "$build" -j "$JOBS"
+}
+
+# stage NAME COMMAND...: runs the command and keeps its wall-clock time for print_stages.
+STAGES=()
+stage() {
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  STAGES+=("$(printf '%-52s %5d s' "$name" $((SECONDS - start)))")
+}
+print_stages() {
+  [ ${#STAGES[@]} -eq 0 ] && return 0
+  log "stage times (wall clock; docs/building.md)"
+  printf '  %s\n' "${STAGES[@]}" >&2
 }
 
 run_demo() {
   install_packages "${BUILD_PACKAGES[@]}"
-  build_preset release
+  # Only what the demo runs: the command, the default body, the tables and two small programs.
+  build_preset release demo
   local bin=build/release/smplsynth out=build/demo
   mkdir -p "$out"
   log "smplsynth model info   (no file: the built-in default body, made by the build)"
@@ -83,21 +101,19 @@ run_demo() {
   log "the report: $out/check/check.md, check.json, contact_sheet.png"
 }
 
+# Two builds cover what CI checks (docs/building.md): `ci` is the release build with MPI compiled in
+# (the command behaves as the plain one unless mpirun started it), so its tests are the release
+# tests plus those under mpirun; `ci-asan` runs the same tests, and the fuzz corpora through the
+# fuzz targets, under AddressSanitizer + UBSan. Both make a warning in our code an error.
 run_tests() {
-  install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${FUZZ_PACKAGES[@]}" \
-    "${MPI_PACKAGES[@]}"
-  build_preset release
-  log "tests (release)"
-  ctest --preset release -j "$JOBS"
-  build_preset asan
-  log "tests (AddressSanitizer + UBSan)"
-  ctest --preset asan -j "$JOBS"
-  # The mpi preset builds only the command and its MPI tests (CMakePresets.json).
-  build_preset mpi
-  log "tests (generate under mpirun)"
-  ctest --preset mpi
-  log "fuzz corpora replay"
-  tools/fuzz.sh --regress
+  install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${MPI_PACKAGES[@]}"
+  trap print_stages EXIT
+  stage "build: release + MPI (ci)" build_preset ci
+  log "tests (release + MPI: every test, generate under mpirun too)"
+  stage "tests: release + MPI" ctest --preset ci -j "$JOBS"
+  stage "build: ASan + UBSan (ci-asan)" build_preset ci-asan
+  log "tests (AddressSanitizer + UBSan; the fuzz corpora replayed)"
+  stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset ci-asan -j "$JOBS"
 }
 
 run_bench() {
@@ -108,12 +124,13 @@ run_bench() {
     lbs | all) tools/bench/lbs_vs_torch.sh ;;&
     generate | all) tools/bench/generate_vs_numpy.sh ;;&
     transfer | all) tools/bench/transfer_vs_torch.sh ;;&
+    train | all) tools/bench/train_vs_baseline.sh ;;&
     render | all)
       log "smplsynth bench render (512x512, 2 threads; the budget is 20 ms per view; load: $(uptime | sed 's/.*load/load/'))"
       build/release/smplsynth bench render --size 512 --threads 2 --method raster
       ;;&
-    lbs | generate | transfer | render | all) ;;
-    *) echo "tools/dev.sh bench [lbs|generate|transfer|render|all]" >&2; exit 2 ;;
+    lbs | generate | transfer | train | render | all) ;;
+    *) echo "tools/dev.sh bench [lbs|generate|transfer|train|render|all]" >&2; exit 2 ;;
   esac
 }
 
@@ -132,7 +149,7 @@ case "$command" in
     build_preset release
     ;;
   *)
-    sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
     exit 2
     ;;
 esac

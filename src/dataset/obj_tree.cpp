@@ -48,7 +48,7 @@ void write_whole_file(const fs::path& path, const std::string& text) {
 std::string list_text(const Plan& plan, const SplitPlan& split) {
   std::string text;
   for (std::int64_t n = 0; n < split.triplets; ++n) {
-    const Triplet t = draw_triplet(plan, split, n);
+    const TripletDraw t = draw_triplet(plan, split, n);
     text += obj_mesh_name(t.identity, t.identity_pose) + " " +
             obj_mesh_name(t.pose_identity, t.pose) + " " + obj_mesh_name(t.identity, t.pose) + "\n";
   }

@@ -89,13 +89,6 @@ constexpr std::int64_t kMaxTriplets = std::int64_t{1} << 31;
 // Shards a plan may cut its splits into (each is a file and a manifest entry).
 constexpr std::int64_t kMaxShards = std::int64_t{1} << 20;
 
-// A split name becomes a folder name: letters, digits, '-' and '_' only.
-bool is_safe_name(std::string_view name) {
-  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
-  });
-}
-
 // An id set of at least two ids in [0, limit), its intervals ascending and apart, so that every
 // triplet can draw two different ids (i ≠ j, p1 ≠ p2).
 void check_id_set(const IdSet& set, std::int64_t limit, const std::string& where) {
@@ -227,7 +220,7 @@ const PoseSource& Plan::source_of_pose(std::int64_t pose) const {
   SMPLSYNTH_CHECK(false);
 }
 
-Triplet draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n) {
+TripletDraw draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n) {
   RandomStream stream(plan.seed, "dataset.triplet." + split.name, static_cast<std::uint64_t>(n));
   // 1. The identity and the identity mesh's pose.
   const std::int64_t identity_k =
@@ -235,7 +228,7 @@ Triplet draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n) {
   const std::int64_t identity_pose_k =
       static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(split.poses.size())));
   // 2. The pose mesh: another identity in another pose.
-  Triplet triplet;
+  TripletDraw triplet;
   triplet.identity = split.identities.at(identity_k);
   triplet.identity_pose = split.poses.at(identity_pose_k);
   triplet.pose_identity = draw_other(stream, split.identities, identity_k);

@@ -18,7 +18,7 @@ struct SampleMaker::State {
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
   body::RowMatrixXf batch_betas, batch_poses;
   body::BodyBatch bodies;
-  std::vector<Triplet> triplets;
+  std::vector<TripletDraw> triplets;
 };
 
 SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
@@ -83,7 +83,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
   s.batch_betas.resize(3 * count, B);
   s.batch_poses.resize(3 * count, 72);
   for (std::int64_t n = 0; n < count; ++n) {
-    const Triplet t = draw_triplet(plan, split, first + n);
+    const TripletDraw t = draw_triplet(plan, split, first + n);
     s.triplets[static_cast<std::size_t>(n)] = t;
     const std::int64_t identity[3] = {t.identity, t.pose_identity, t.identity};
     const std::int64_t pose[3] = {t.identity_pose, t.pose, t.pose};
@@ -112,7 +112,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
   const std::string noise_purpose = "dataset.pose-noise." + split.name;
 #pragma omp parallel for schedule(static)
   for (std::int64_t n = 0; n < count; ++n) {
-    const Triplet& t = s.triplets[static_cast<std::size_t>(n)];
+    const TripletDraw& t = s.triplets[static_cast<std::size_t>(n)];
     const std::int64_t sample = first + n;
     std::vector<float> noisy;
     for (const Role role : kRoles) {

@@ -18,9 +18,7 @@ namespace {
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 
-std::string fixture(std::string_view name) {
-  return (data_path("transfer") / name).string();
-}
+using smplsynth::testing::transfer_fixture;
 
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
@@ -58,8 +56,8 @@ class CheckCli : public ::testing::Test {
 TEST_F(CheckCli, WritesACompleteReport) {
   const std::filesystem::path report = dir.path() / "report";
   const Result r =
-      smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--maxpool-weights",
-                 fixture("small_maxpool.legacy.pt"), "--data", data().string(), "--split", "train",
+      smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"), "--maxpool-weights",
+                 transfer_fixture("small_maxpool.legacy.pt"), "--data", data().string(), "--split", "train",
                  "--report", report.string(), "--batch", "4"});
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string markdown = read_text(report / "check.md");
@@ -84,14 +82,14 @@ TEST_F(CheckCli, WritesACompleteReport) {
   EXPECT_FALSE(std::filesystem::exists(report / "check.md.partial"));
 
   // The network's mean, as `transfer --from` computes it for the same triplets.
-  ASSERT_EQ(smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+  ASSERT_EQ(smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                        data().string(), "--split", "train", "--out", (dir.path() / "pred").string(),
                        "--quiet"})
                 .status,
             0);
   const double transfer_mean =
       io::hdf5::File::open(dir.path() / "pred" / "train.h5").root().real_attribute("pmd_mean");
-  const Result as_json = smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+  const Result as_json = smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
                                     "--data", data().string(), "--split", "train", "--json"});
   ASSERT_EQ(as_json.status, 0) << as_json.err;
   const std::string key = "\"network\": {\n        \"mean\": ";  // splits.train.network.mean
@@ -131,22 +129,22 @@ TEST(CheckShippedWeights, BeatTheIdentityBaselineAsDocumented) {
 }
 
 TEST_F(CheckCli, NamesWhatIsWrong) {
-  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
                                     "--data", data().string()}),
                          1, {"test-seen: unknown split (the dataset has train)"}));
-  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"),
+  EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
                                     "--data", dir.path().string(), "--split", "train"}),
                          1, {"no dataset.h5"}));
   EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", (dir.path() / "none.pt").string(),
                                     "--data", data().string(), "--split", "train"}),
                          1, {"none.pt"}));
   EXPECT_TRUE(
-      fails_with(smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--data",
+      fails_with(smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"), "--data",
                             data().string(), "--split", "train", "--noise-cm", "1,-1"}),
                  2, {"--noise-cm"}));
   smplsynth::testing::write_bytes(dir.path() / "file", "x");
   EXPECT_TRUE(fails_with(
-      smplsynth({"check", "--weights", fixture("small_original.zip.pt"), "--data", data().string(),
+      smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"), "--data", data().string(),
                  "--split", "train", "--report", (dir.path() / "file").string()}),
       1, {"cannot create the report folder"}));
 }

@@ -26,9 +26,7 @@ using smplsynth::testing::ScratchDir;
 
 constexpr double kParity = 1e-5;  // metres, max abs (the target)
 
-std::string fixture(std::string_view name) {
-  return (data_path("transfer") / name).string();
-}
+using smplsynth::testing::transfer_fixture;
 
 // Mesh `b` of a (B,V,3) fixture array, with faces (3k, 3k+1, 3k+2): any valid triangles do, the
 // network does not read them.
@@ -56,11 +54,11 @@ TEST(TransferCli, PairsMatchPyTorchThroughMeshFiles) {
     const std::vector<float> want = io::to_c_order<float>(pairs.at("out_" + variant), "out");
     const std::string h5 = (dir / (variant + ".h5")).string();
     ASSERT_EQ(
-        smplsynth({"weights", "convert", fixture("small_" + variant + ".zip.pt"), h5, "--quiet"})
+        smplsynth({"weights", "convert", transfer_fixture("small_" + variant + ".zip.pt"), h5, "--quiet"})
             .status,
         0);
-    for (const std::string& weights : {fixture("small_" + variant + ".legacy.pt"),
-                                       fixture("small_" + variant + ".zip.pt"), h5}) {
+    for (const std::string& weights : {transfer_fixture("small_" + variant + ".legacy.pt"),
+                                       transfer_fixture("small_" + variant + ".zip.pt"), h5}) {
       for (const char* out : {"out.ply", "out.obj"}) {
         const Result r = smplsynth({"transfer", "--variant", variant, "--weights", weights,
                                     "--identity", (dir / "identity.ply").string(), "--pose",
@@ -91,7 +89,7 @@ TEST(TransferCli, DefaultBodyMeshesWithTheFixtureWeights) {
   for (const std::string variant : {"original", "maxpool"}) {
     const std::string out = (dir / (variant + ".ply")).string();
     const Result r = smplsynth(
-        {"transfer", "--variant", variant, "--weights", fixture("small_" + variant + ".legacy.pt"),
+        {"transfer", "--variant", variant, "--weights", transfer_fixture("small_" + variant + ".legacy.pt"),
          "--identity", identity_file, "--pose", pose_file, "--out", out, "--threads", "2"});
     ASSERT_EQ(r.status, 0) << r.err;
     const io::TriangleMesh identity = io::read_mesh(identity_file);
@@ -106,7 +104,7 @@ TEST(TransferCli, DefaultBodyMeshesWithTheFixtureWeights) {
     EXPECT_LT((got.vertices.rowwise() - centre).cwiseAbs().maxCoeff(), 2.0f);
     // PLY is exact: the command wrote what the library computes for these meshes.
     transfer::NptNetwork network(
-        transfer::load_npt_weights(fixture("small_" + variant + ".legacy.pt")),
+        transfer::load_npt_weights(transfer_fixture("small_" + variant + ".legacy.pt")),
         *transfer::parse_npt_variant(variant));
     EXPECT_EQ(got.vertices, network.transfer(identity.vertices, io::read_mesh(pose_file).vertices));
   }
@@ -118,7 +116,7 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
       smplsynth({"generate", "--out", (dir / "data").string(), "--identities", "3", "--poses", "4",
                  "--triplets", "5", "--shard-size", "2", "--seed", "3", "--quiet"});
   ASSERT_EQ(made.status, 0) << made.err;
-  const Result r = smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+  const Result r = smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                               (dir / "data").string(), "--split", "train", "--out",
                               (dir / "pred").string(), "--batch", "2", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -141,24 +139,24 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
     mean += pmd[n] / 5;
   }
   EXPECT_NEAR(pred.real_attribute("pmd_mean"), mean, 1e-12 * mean);
-  EXPECT_EQ(pred.string_attribute("weights"), fixture("small_original.zip.pt"));
+  EXPECT_EQ(pred.string_attribute("weights"), transfer_fixture("small_original.zip.pt"));
   EXPECT_FALSE(std::filesystem::exists(dir / "pred" / "train.h5.partial"));
 
   const Result missing =
-      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+      smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  dir.path().string(), "--split", "train", "--out", (dir / "pred2").string()});
   EXPECT_TRUE(fails_with(missing, 1, {"no dataset.h5"}));
   const Result split =
-      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+      smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "test", "--out", (dir / "pred").string()});
   EXPECT_TRUE(fails_with(split, 1, {"test: unknown split (the dataset has train)"}));
   const Result into_dataset =
-      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+      smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "train", "--out", (dir / "data").string()});
   EXPECT_TRUE(fails_with(into_dataset, 1, {"is the dataset folder"}));
   smplsynth::testing::write_bytes(dir / "file", "x");
   const Result onto_file =
-      smplsynth({"transfer", "--weights", fixture("small_original.zip.pt"), "--from",
+      smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "train", "--out", (dir / "file").string()});
   EXPECT_TRUE(fails_with(onto_file, 1, {"file: cannot create the output folder"}));
 }
@@ -183,21 +181,21 @@ class TransferCliErrors : public ::testing::Test {
     EXPECT_FALSE(std::filesystem::exists(dir_ / "out.obj.partial"));
   }
   ScratchDir dir_;
-  const std::string weights_ = fixture("small_original.zip.pt");
+  const std::string weights_ = transfer_fixture("small_original.zip.pt");
 };
 
 TEST_F(TransferCliErrors, CheckpointOfAnotherArchitecture) {
-  EXPECT_TRUE(fails_with(transfer(fixture("other_architecture.zip.pt")), 1,
+  EXPECT_TRUE(fails_with(transfer(transfer_fixture("other_architecture.zip.pt")), 1,
                          {"smplsynth: error: ", "other_architecture.zip.pt",
                           "missing key 'encoder.conv1.weight'", "NPT network"}));
 }
 
 TEST_F(TransferCliErrors, TruncatedCheckpoints) {
   for (const char* name : {"small_original.zip.pt", "small_original.legacy.pt"}) {
-    smplsynth::testing::write_truncated_copy(fixture(name), path(name), 20000);
+    smplsynth::testing::write_truncated_copy(transfer_fixture(name), path(name), 20000);
     EXPECT_TRUE(fails_with(transfer(path(name)), 1, {name})) << name;
   }
-  smplsynth::testing::write_truncated_copy(fixture("small_original.zip.pt"), path("empty.pt"), 0);
+  smplsynth::testing::write_truncated_copy(transfer_fixture("small_original.zip.pt"), path("empty.pt"), 0);
   EXPECT_TRUE(fails_with(transfer(path("empty.pt")), 1, {"empty.pt", "not a weights file"}));
 }
 
@@ -236,7 +234,7 @@ TEST_F(TransferCliErrors, DifferentVertexCountsWithTheOriginalVariant) {
                          {"same vertex count", "has 300", "has 220", "--variant maxpool"}));
   // The max-pool variant takes them.
   const Result r = smplsynth({"transfer", "--variant", "maxpool", "--weights",
-                              fixture("small_maxpool.zip.pt"), "--identity", path("identity.obj"),
+                              transfer_fixture("small_maxpool.zip.pt"), "--identity", path("identity.obj"),
                               "--pose", path("pose220.obj"), "--out", path("maxpool.obj")});
   EXPECT_EQ(r.status, 0) << r.err;
 }
@@ -247,7 +245,7 @@ TEST_F(TransferCliErrors, UnknownOutputFormat) {
 }
 
 TEST(TransferCli, UsageErrorsExitTwo) {
-  const std::string w = fixture("small_original.zip.pt");
+  const std::string w = transfer_fixture("small_original.zip.pt");
   EXPECT_EQ(
       smplsynth({"transfer", "--identity", "a.obj", "--pose", "b.obj", "--out", "o.obj"}).status,
       2);  // no --weights
@@ -266,7 +264,7 @@ TEST(TransferCli, UsageErrorsExitTwo) {
 }
 
 TEST(TransferCli, BenchEndsWithTheFigures) {
-  const Result r = smplsynth({"bench", "transfer", "--weights", fixture("small_maxpool.zip.pt"),
+  const Result r = smplsynth({"bench", "transfer", "--weights", transfer_fixture("small_maxpool.zip.pt"),
                               "--variant", "maxpool", "--vertices", "500", "--pose-vertices", "400",
                               "--batch", "1,3", "--threads", "1", "--seconds", "0"});
   ASSERT_EQ(r.status, 0) << r.err;

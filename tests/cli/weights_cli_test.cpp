@@ -18,9 +18,7 @@ using body::RowMatrixXf;
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 
-std::string fixture(std::string_view name) {
-  return (data_path("transfer") / name).string();
-}
+using smplsynth::testing::transfer_fixture;
 
 // What `weights info` prints from the "network:" line on, without the HDF5 attributes: the part
 // that depends only on the tensors.
@@ -48,8 +46,8 @@ void expect_same_tensors(const io::StateDict& a, const io::StateDict& b) {
 TEST(WeightsCli, ConvertAndInfoRoundTrip) {
   ScratchDir dir;
   for (const std::string variant : {"original", "maxpool"}) {
-    const std::string legacy = fixture("small_" + variant + ".legacy.pt");
-    const std::string zip = fixture("small_" + variant + ".zip.pt");
+    const std::string legacy = transfer_fixture("small_" + variant + ".legacy.pt");
+    const std::string zip = transfer_fixture("small_" + variant + ".zip.pt");
     const std::string a = (dir / "a.h5").string(), b = (dir / "b.hdf5").string(),
                       c = (dir / "c.h5").string();
     const Result converted = smplsynth({"weights", "convert", legacy, a});
@@ -93,32 +91,32 @@ TEST(WeightsCli, ConvertAndInfoRoundTrip) {
 TEST(WeightsCli, ConvertRefusesWhatIsNotAnNptNetwork) {
   ScratchDir dir;
   const std::string out = (dir / "o.h5").string();
-  const Result other = smplsynth({"weights", "convert", fixture("other_architecture.zip.pt"), out});
+  const Result other = smplsynth({"weights", "convert", transfer_fixture("other_architecture.zip.pt"), out});
   EXPECT_EQ(other.status, 1);
   EXPECT_NE(other.err.find("missing key 'encoder.conv1.weight'"), std::string::npos) << other.err;
   const Result extension =
-      smplsynth({"weights", "convert", fixture("small_original.zip.pt"), (dir / "o.pt").string()});
+      smplsynth({"weights", "convert", transfer_fixture("small_original.zip.pt"), (dir / "o.pt").string()});
   EXPECT_EQ(extension.status, 1);
   EXPECT_NE(extension.err.find("o.pt: the output must end in .h5"), std::string::npos);
   // Converting a file onto itself would destroy it.
-  ASSERT_EQ(smplsynth({"weights", "convert", fixture("small_original.zip.pt"), out}).status, 0);
+  ASSERT_EQ(smplsynth({"weights", "convert", transfer_fixture("small_original.zip.pt"), out}).status, 0);
   const Result self = smplsynth({"weights", "convert", out, out});
   EXPECT_EQ(self.status, 1);
   EXPECT_NE(self.err.find("is the input file"), std::string::npos) << self.err;
   EXPECT_EQ(transfer::load_npt_weights(out).parameter_count(), 9117);
   EXPECT_FALSE(std::filesystem::exists(dir / "o.pt"));
-  EXPECT_EQ(smplsynth({"weights", "convert", fixture("small_original.zip.pt")}).status, 2);
+  EXPECT_EQ(smplsynth({"weights", "convert", transfer_fixture("small_original.zip.pt")}).status, 2);
 }
 
 TEST(WeightsCli, InfoDescribesOtherNetworksAndRefusesBrokenFiles) {
-  const Result other = smplsynth({"weights", "info", fixture("other_architecture.zip.pt")});
+  const Result other = smplsynth({"weights", "info", transfer_fixture("other_architecture.zip.pt")});
   ASSERT_EQ(other.status, 0) << other.err;
   EXPECT_NE(other.out.find("not an NPT network"), std::string::npos) << other.out;
   EXPECT_NE(other.out.find("0.weight"), std::string::npos);
   EXPECT_NE(other.out.find("(4,3,1)"), std::string::npos);
 
   ScratchDir dir;
-  smplsynth::testing::write_truncated_copy(fixture("small_original.legacy.pt"), dir / "cut.pt",
+  smplsynth::testing::write_truncated_copy(transfer_fixture("small_original.legacy.pt"), dir / "cut.pt",
                                            30000);
   const Result cut = smplsynth({"weights", "info", (dir / "cut.pt").string()});
   EXPECT_EQ(cut.status, 1);

@@ -1,8 +1,27 @@
 # libFuzzer targets for the file readers that meet untrusted bytes: .npy, .npz, pickles,
 # pose-range tables (TOML), dataset manifests (JSON, with their plans and embedded tables),
 # imported meshes (OBJ/PLY/OFF) and EXR render passes.
-# Included by the top-level CMakeLists.txt when SMPLSYNTH_FUZZ=ON; configure with the `fuzz`
-# preset (clang++-14), build with `cmake --build build/fuzz`, run with tools/fuzz.sh.
+#
+# Two builds use these sources:
+#  * SMPLSYNTH_FUZZ=ON (the `fuzz` preset, clang++-14): the libFuzzer targets, for tools/fuzz.sh.
+#  * Any build with the tests (the ASan one in CI): FORMAT_fuzz_replay, the same target with the
+#    plain main of replay_main.cpp, and a ctest FORMAT_fuzz_replay that runs it once over every
+#    committed seed — what `FORMAT_fuzz -runs=0` does, without a second build of the library.
+set(SMPLSYNTH_FUZZ_FORMATS npy npz pickle ranges manifest mesh exr)
+
+if(NOT SMPLSYNTH_FUZZ)
+  foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
+    add_executable(${format}_fuzz_replay ${format}_fuzz.cpp replay_main.cpp)
+    target_link_libraries(${format}_fuzz_replay PRIVATE smplsynth)
+    add_test(NAME ${format}_fuzz_replay
+             COMMAND ${format}_fuzz_replay --timeout 25 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
+    # libFuzzer's -rss_limit_mb=2048 (and its -malloc_limit_mb, which defaults to it), in the
+    # sanitizer's terms; a release build ignores ASAN_OPTIONS.
+    set_tests_properties(${format}_fuzz_replay PROPERTIES TIMEOUT 300 LABELS fuzz ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=1:hard_rss_limit_mb=2048:max_allocation_size_mb=2048:allocator_may_return_null=0")
+  endforeach()
+  return()
+endif()
 #
 # The whole smplsynth library is compiled with coverage instrumentation and ASan/UBSan here, so
 # that a fuzzer sees (and checks) the library's own code, not just its entry points. Every UBSan
@@ -22,7 +41,8 @@ target_compile_options(smplsynth PRIVATE
   -fsanitize=fuzzer-no-link,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
 target_link_options(smplsynth INTERFACE -fsanitize=${SMPLSYNTH_FUZZ_SANITIZERS})
 
-foreach(name IN ITEMS npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz mesh_fuzz exr_fuzz)
+foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
+  set(name ${format}_fuzz)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE
     -fsanitize=fuzzer,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
@@ -37,7 +57,7 @@ set_target_properties(smplsynth_cli smplsynth-cli PROPERTIES EXCLUDE_FROM_ALL ON
 # Regression check: every committed seed once (-runs=0), with no fuzzing. Run it with
 # `ctest --test-dir build/fuzz/tests/fuzz`, or `tools/fuzz.sh --regress` (which also builds).
 enable_testing()
-foreach(format IN ITEMS npy npz pickle ranges manifest mesh exr)
+foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
   add_test(NAME ${format}_fuzz_regress
            COMMAND ${format}_fuzz -runs=0 -rss_limit_mb=2048 -timeout=25
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})

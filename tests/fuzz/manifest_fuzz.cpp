@@ -27,7 +27,7 @@ void check_plan(const Plan& plan, const std::string& text) {
   for (const SplitPlan& split : plan.splits) {
     planned += split.triplets;
     for (std::int64_t n = 0; n < std::min<std::int64_t>(split.triplets, 4); ++n) {
-      const Triplet t = draw_triplet(plan, split, n);
+      const TripletDraw t = draw_triplet(plan, split, n);
       if (t.identity == t.pose_identity || t.identity_pose == t.pose) std::abort();
       if (!split.identities.contains(t.identity) || !split.identities.contains(t.pose_identity) ||
           !split.poses.contains(t.identity_pose) || !split.poses.contains(t.pose))

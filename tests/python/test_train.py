@@ -1,11 +1,17 @@
 #!/usr/bin/python3
-"""Smoke test of tools/npt/train.py (ctest `train_py_smoke`): on a tiny generated dataset,
+"""Tests of tools/npt/train.py (ctest `train_py_smoke`): on a tiny generated dataset,
 
   * 2 steps of a small network write model.pt, state.pt and a loss line per epoch;
   * an interrupted run (--max-steps) resumed with --resume ends with the same weights, bit for
-    bit, as an uninterrupted one (same batches, same optimiser state);
+    bit, as an uninterrupted one (same batches, same optimiser state), on subsets and on whole
+    meshes;
   * the edge loss is 0 for a prediction equal to the identity, and the known value for a mesh
     scaled by 2 (every edge ratio is 2: 3 edges · |2 - 1| = 3 per face);
+  * a subset's identity and target points are the same vertices of the two meshes, and its faces
+    index corners of real faces;
+  * the trainer learns: 200 steps on subsets cut the loss by 8x or more (with the target's points
+    shuffled against the identity's, as a broken subset would, it falls only ~3x);
+  * --eval-every writes PMDs at full resolution; the benchmark's quick mode prints a ratio;
   * `smplsynth check` loads the checkpoint train.py wrote and reports on it.
 
 usage: test_train.py SMPLSYNTH_BINARY
@@ -13,6 +19,7 @@ usage: test_train.py SMPLSYNTH_BINARY
 
 import csv
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -24,6 +31,7 @@ REPO = Path(__file__).resolve().parents[2]
 TRAIN = REPO / "tools" / "npt" / "train.py"
 sys.path.insert(0, str(TRAIN.parent))
 import train  # noqa: E402
+from subsets import SplitInMemory  # noqa: E402
 
 FAILURES = []
 
@@ -55,6 +63,32 @@ def test_edge_loss():
           "edge loss 3 for a mesh scaled by 2")
 
 
+def test_subsets(data):
+    split = SplitInMemory(data, "train")
+    batch = split.subset_batch([0, 3], 50, torch.Generator().manual_seed(0))
+    check(batch["identity"].shape == (2, 150, 3) and batch["pose"].shape == (2, 150, 3)
+          and batch["faces"].shape == (2, 50, 3), "subset shapes (B, 3K, 3) and faces (B, K, 3)")
+    faces = {tuple(sorted(f)) for f in split.faces.tolist()}
+    same, real = True, True
+    for b, row in enumerate([0, 3]):
+        # Each identity point is one vertex of the whole identity mesh; the target point beside it
+        # must be the target mesh's same vertex.
+        ids = [(split.identity[row] == p).all(dim=1).nonzero()[0, 0].item() for p in batch["identity"][b]]
+        same &= torch.equal(split.target[row][ids], batch["target"][b])
+        real &= all(tuple(sorted(ids[k] for k in f)) in faces for f in batch["faces"][b].tolist())
+    check(same, "identity and target subsets are the same vertices")
+    check(real, "subset faces are faces of the mesh")
+
+
+def test_learns(data, tmp):
+    train_run(data, tmp / "learn", "--epochs", "1000", "--max-steps", "200", "--lr", "2e-3",
+              "--edge-weight", "0", "--widths", "8,16,32", "--batch", "4")
+    with open(tmp / "learn" / "log.csv") as f:
+        rows = list(csv.DictReader(f))
+    first, last = float(rows[0]["mse"]), float(rows[-1]["mse"])
+    check(first / last >= 8, f"the trainer learns: MSE {first:.4f} -> {last:.4f} in 200 steps")
+
+
 def main():
     binary = Path(sys.argv[1])
     test_edge_loss()
@@ -72,15 +106,31 @@ def main():
         check(len(rows) == 1 and rows[0]["steps"] == "2" and float(rows[0]["loss"]) > 0,
               f"one loss line per epoch: {rows}")
 
-        train_run(data, tmp / "full", "--epochs", "2")
-        train_run(data, tmp / "split", "--epochs", "2", "--max-steps", "3")
-        resumed = train_run(data, tmp / "split", "--epochs", "2", "--resume")
-        check("resumed" in resumed and "batch 1" in resumed, "resumed mid-epoch")
-        full = torch.load(tmp / "full" / "model.pt")
-        split = torch.load(tmp / "split" / "model.pt")
-        check(full.keys() == split.keys() and all(torch.equal(full[k], split[k]) for k in full),
-              "an interrupted and resumed run ends with the same weights as an uninterrupted one")
-        wrong = subprocess.run([sys.executable, TRAIN, data, "--out", tmp / "split", "--widths", "4,8,32",
+        for how in (["--points", "300"], ["--points", "0"]):
+            name = "-".join(how)
+            train_run(data, tmp / f"full{name}", "--epochs", "2", *how)
+            train_run(data, tmp / f"split{name}", "--epochs", "2", "--max-steps", "3", *how)
+            resumed = train_run(data, tmp / f"split{name}", "--epochs", "2", "--resume", *how)
+            check("resumed" in resumed and "batch 1" in resumed, f"resumed mid-epoch ({' '.join(how)})")
+            full = torch.load(tmp / f"full{name}" / "model.pt")
+            split = torch.load(tmp / f"split{name}" / "model.pt")
+            check(full.keys() == split.keys() and all(torch.equal(full[k], split[k]) for k in full),
+                  f"an interrupted and resumed run ends with the same weights ({' '.join(how)})")
+        train_run(data, tmp / "full", "--epochs", "2", "--eval-every", "2", "--eval-splits", "train")
+        with open(tmp / "full" / "eval.csv") as f:
+            rows = list(csv.DictReader(f))
+        check(len(rows) == 2 and rows[1]["step"] == "4" and float(rows[1]["pmd_train_x1e4"]) > 0,
+              f"--eval-every writes eval.csv: {rows}")
+
+        test_subsets(data)
+        more = tmp / "data16"
+        run(binary, "generate", "--out", more, "--identities", "3", "--poses", "4", "--triplets", "16", "--quiet")
+        test_learns(more, tmp)
+        bench = subprocess.run([str(REPO / "tools" / "bench" / "train_vs_baseline.sh"), "--quick"],
+                               capture_output=True, text=True, env={**os.environ, "SMPLSYNTH": str(binary)})
+        check(bench.returncode == 0 and "ratio=" in bench.stdout and "baseline_triplets_per_s=" in bench.stdout,
+              f"tools/bench/train_vs_baseline.sh --quick prints both rates and the ratio {bench.stderr[-500:]}")
+        wrong = subprocess.run([sys.executable, TRAIN, data, "--out", tmp / "split--points-300", "--widths", "4,8,32",
                                 "--batch", "2", "--resume"], capture_output=True, text=True)
         check(wrong.returncode != 0 and "was trained with" in wrong.stderr,
               f"--resume refuses other settings: {wrong.stderr.strip()}")

@@ -3,17 +3,33 @@
 
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <map>
+#include <numbers>
+#include <span>
 #include <string>
 #include <string_view>
 
 namespace smplsynth::testing {
 
+// One degree, in radians: range tables are in degrees, the code works in radians.
+inline constexpr double kDegree = std::numbers::pi / 180.0;
+
+// The bytes of a string, as the parsers take them.
+inline std::span<const std::byte> as_span(const std::string& bytes) {
+  return std::as_bytes(std::span(bytes.data(), bytes.size()));
+}
+
 // A file under tests/data/ (the small committed fixtures; see tests/data/README.md).
 std::filesystem::path data_path(std::string_view name);
+
+// A file under tests/data/transfer/ (the NPT fixtures of tools/npt/make_fixtures.py), as a string.
+inline std::string transfer_fixture(std::string_view name) {
+  return (data_path("transfer") / name).string();
+}
 
 // A fresh, empty directory for this test, removed when the object goes away.
 class ScratchDir {

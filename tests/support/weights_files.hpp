@@ -7,8 +7,12 @@
 #include <string_view>
 
 #include "smplsynth/io/state_dict.hpp"
+#include "smplsynth/transfer/npt_weights.hpp"
 
 namespace smplsynth::testing {
+
+// The widths of the small random NPT networks the transfer tests make (encoder, decoder).
+inline const transfer::NptWidths kSmallWidths{{8, 16, 32}, {35, 17, 8}};
 
 // Writes `dict` as docs/weights-format.md lays weights out (root attributes format,
 // format_version, architecture; one dataset per key under /parameters), without any check of

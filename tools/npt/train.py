@@ -13,16 +13,29 @@ The recipe of the authors' released code (DESIGN.md section 5):
 Either variant (`--variant original|maxpool`) and any width (`--widths C1,C2,C3`, the encoder's
 three widths; the decoder follows as C3+3, (C3+3)//2, (C3+3)//4; the paper's net is 64,128,1024).
 
+How a step is computed (docs/weights.md measures each choice):
+
+  --points N       train on N-point subsets of each mesh (subsets.py: the corners of N/3 random
+                   faces of the identity, with the edge loss on those faces; N random pose
+                   vertices), the split held in memory. Evaluation is always on whole meshes.
+                   0: whole meshes, streamed from the file through a DataLoader, shuffled as the
+                   NPT loader does: the trainer as it was before subsets, and the baseline of
+                   tools/bench/train_vs_baseline.sh.
+  --schedule       constant, or cosine decay to 0 at --max-steps after --warmup linear steps.
+
 Output folder OUT:
   OUT/model.pt        torch.save(model.state_dict()), after every epoch and every --save-every
                       steps: what `smplsynth check --weights` and `smplsynth transfer` read
   OUT/state.pt        model + optimizer + position + settings, for --resume
   OUT/log.csv         one line per finished epoch: epoch, steps, loss, mse, edge, seconds
+  OUT/eval.csv        with --eval-every: step, seconds of training, PMD x 1e4 of each evaluated
+                      split at full resolution (both meshes centred on their bounding boxes)
   OUT/model-epochN.pt the weights after epoch N (with --keep-epochs)
 
 Resumable: `--resume` continues from OUT/state.pt at the exact batch it stopped after. Batches
-are drawn from a permutation seeded by (--seed, epoch), so an interrupted and resumed run sees
-the same batches as an uninterrupted one. `--minutes M` stops cleanly (saving) after M minutes.
+are drawn from a permutation seeded by (--seed, epoch) and subsets from a generator seeded by
+(--seed, step), so an interrupted and resumed run sees the same batches as an uninterrupted one.
+`--minutes M` stops cleanly (saving) after M minutes.
 
 Runs on the CPU (Debian's python3-torch) or on a GPU when one is there (`--device auto`).
 
@@ -31,21 +44,26 @@ Runs on the CPU (Debian's python3-torch) or on a GPU when one is there (`--devic
 
 import argparse
 import csv
+import math
 import os
 import sys
 import time
 from pathlib import Path
 
-import torch
-from torch.utils.data import DataLoader
+# torch's own threads (--threads) split each operation; OpenBLAS's threads beside them would
+# oversubscribe the cores (measured slower on 2 cores: docs/weights.md).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import torch  # noqa: E402
+from torch.utils.data import DataLoader  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent.parent / "examples"))
 from npt_model import NPT, parameter_count  # noqa: E402
+from subsets import SplitInMemory  # noqa: E402
 from torch_dataset import SmplsynthTriplets  # noqa: E402
 
-STATE_FORMAT = "smplsynth-npt-train-state-1"
+STATE_FORMAT = "smplsynth-npt-train-state-2"
 
 
 def init_weights(module):
@@ -74,6 +92,17 @@ def npt_loss(pred, target, identity, faces, edge_weight):
     return mse + edge_weight * edge, mse, edge
 
 
+def centred(vertices):
+    """vertices (B, V, 3) -> the same, each mesh moved so that its bounding-box centre is 0."""
+    return vertices - (vertices.amin(dim=1, keepdim=True) + vertices.amax(dim=1, keepdim=True)) / 2
+
+
+def pmd(pred, target):
+    """PMD of each item, m²: mean over vertices and coordinates of the squared difference, both
+    meshes centred on their own bounding boxes (what `smplsynth check` reports). (B, V, 3) -> (B,)"""
+    return ((centred(pred) - centred(target)) ** 2).mean(dim=(1, 2))
+
+
 def parse_widths(text):
     try:
         widths = tuple(int(w) for w in text.split(","))
@@ -98,6 +127,14 @@ def epoch_batches(length, batch, seed, epoch):
     return [order[k:k + batch] for k in range(0, length - batch + 1, batch)]  # full batches only
 
 
+def learning_rate(args, step):
+    """The rate of step `step` (0-based): --lr, after --warmup linear steps, decayed by --schedule."""
+    scale = min(1.0, (step + 1) / args.warmup) if args.warmup else 1.0
+    if args.schedule == "cosine":
+        scale *= 0.5 * (1 + math.cos(math.pi * min(step, args.max_steps) / args.max_steps))
+    return args.lr * scale
+
+
 class Trainer:
     def __init__(self, args):
         self.args = args
@@ -105,22 +142,32 @@ class Trainer:
             ("cuda" if torch.cuda.is_available() else "cpu") if args.device == "auto" else args.device)
         self.out = Path(args.out)
         self.out.mkdir(parents=True, exist_ok=True)
-        self.dataset = SmplsynthTriplets(args.data, args.split, shuffle_points=True)
+        if args.points:
+            self.dataset = SplitInMemory(args.data, args.split)
+            if args.points > self.dataset.pose.shape[1]:
+                raise ValueError(f"--points {args.points}: the meshes of {self.dataset.path} have only "
+                                 f"{self.dataset.pose.shape[1]} vertices")
+        else:
+            self.dataset = SmplsynthTriplets(args.data, args.split, shuffle_points=True)
         if len(self.dataset) < args.batch:
             raise ValueError(f"{self.dataset.path}: split {args.split!r} has {len(self.dataset)} "
                              f"triplets, fewer than one batch of {args.batch}")
+        self.evaluated = {split: SplitInMemory(args.eval_data or args.data, split)
+                          for split in args.eval_splits} if args.eval_every else {}
         torch.manual_seed(args.seed)
         self.model = NPT(args.widths, maxpool=args.variant == "maxpool").to(self.device)
         self.model.apply(init_weights)
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=args.lr)
-        self.epoch, self.batch_in_epoch, self.steps = 0, 0, 0
+        self.epoch, self.batch_in_epoch, self.steps, self.seconds = 0, 0, 0, 0.0
         if args.resume:
             self.load_state()
 
     def settings(self):
-        return {"variant": self.args.variant, "widths": list(self.args.widths),
-                "batch": self.args.batch, "lr": self.args.lr, "edge_weight": self.args.edge_weight,
-                "seed": self.args.seed, "split": self.args.split}
+        args = self.args
+        return {"variant": args.variant, "widths": list(args.widths), "batch": args.batch, "lr": args.lr,
+                "edge_weight": args.edge_weight, "seed": args.seed, "split": args.split,
+                "points": args.points, "schedule": args.schedule, "warmup": args.warmup,
+                "max_steps": args.max_steps if args.schedule == "cosine" else 0}
 
     def load_state(self):
         path = self.out / "state.pt"
@@ -128,13 +175,14 @@ class Trainer:
             raise ValueError(f"{path}: --resume needs the state of an earlier run; there is none")
         state = torch.load(path, map_location=self.device)
         if state.get("format") != STATE_FORMAT:
-            raise ValueError(f"{path}: not a train.py state (format {state.get('format')!r})")
+            raise ValueError(f"{path}: not a train.py state of this version (format {state.get('format')!r})")
         if state["settings"] != self.settings():
             raise ValueError(f"{path}: was trained with {state['settings']}, "
                              f"but this run asks for {self.settings()}")
         self.model.load_state_dict(state["model"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.epoch, self.batch_in_epoch, self.steps = state["epoch"], state["batch_in_epoch"], state["steps"]
+        self.seconds = state["seconds"]
         torch.set_rng_state(state["torch_rng"])
         print(f"resumed {path}: epoch {self.epoch}, batch {self.batch_in_epoch}, step {self.steps}")
 
@@ -143,7 +191,8 @@ class Trainer:
         save_atomically({"format": STATE_FORMAT, "settings": self.settings(), "model": weights,
                          "optimizer": self.optimizer.state_dict(), "epoch": self.epoch,
                          "batch_in_epoch": self.batch_in_epoch, "steps": self.steps,
-                         "torch_rng": torch.get_rng_state()}, self.out / "state.pt")
+                         "seconds": self.seconds, "torch_rng": torch.get_rng_state()},
+                        self.out / "state.pt")
         save_atomically(weights, self.out / "model.pt")
 
     def log_epoch(self, totals, count, seconds):
@@ -158,12 +207,59 @@ class Trainer:
         print(f"epoch {self.epoch}: {count} batches, loss {row[2]}, mse {row[3]}, edge {row[4]}, "
               f"{seconds:.0f} s", flush=True)
 
+    def predict(self, pose, identity):
+        """pose (B, Vp, 3), identity (B, Vi, 3), centred -> (B, Vi, 3)."""
+        return self.model(pose.transpose(1, 2), identity.transpose(1, 2))
+
+    def evaluate(self):
+        """Mean PMD (m²) of each --eval-splits split, on whole meshes."""
+        means = {}
+        with torch.no_grad():
+            for split, data in self.evaluated.items():
+                total = 0.0
+                for start in range(0, len(data), 8):
+                    rows = slice(start, start + 8)
+                    pred = self.predict(data.pose[rows].to(self.device), data.identity[rows].to(self.device))
+                    total += pmd(pred, data.target[rows].to(self.device)).sum().item()
+                means[split] = total / len(data)
+        return means
+
+    def log_evaluation(self):
+        path = self.out / "eval.csv"
+        means = self.evaluate()
+        new = not path.exists()
+        with open(path, "a", newline="") as f:
+            writer = csv.writer(f)
+            if new:
+                writer.writerow(["step", "seconds"] + [f"pmd_{split}_x1e4" for split in means])
+            writer.writerow([self.steps, f"{self.seconds:.1f}"] + [f"{1e4 * m:.3f}" for m in means.values()])
+        print(f"  step {self.steps}: PMD x 1e4 " +
+              ", ".join(f"{split} {1e4 * m:.2f}" for split, m in means.items()), flush=True)
+
+    def batches(self, indices_per_batch):
+        """The batches of one epoch from the batch at self.batch_in_epoch on, as dicts of identity,
+        pose, target (B, V, 3) and faces (B, F, 3) on the CPU."""
+        if self.args.points:
+            first_step = self.steps
+            for offset, indices in enumerate(indices_per_batch[self.batch_in_epoch:]):
+                step = first_step + offset
+                generator = torch.Generator().manual_seed(self.args.seed * 1_000_003 + step)
+                yield self.dataset.subset_batch(indices, self.args.points // 3, generator)
+            return
+        # A private generator: DataLoader draws a worker base seed from it per epoch, which
+        # would otherwise move the global RNG (the vertex shuffles) differently on --resume.
+        loader = DataLoader(self.dataset, batch_sampler=indices_per_batch[self.batch_in_epoch:],
+                            num_workers=self.args.workers,
+                            generator=torch.Generator().manual_seed(self.args.seed + self.epoch))
+        for batch in loader:
+            yield {"identity": batch["identity_vertices"], "pose": batch["pose_vertices"],
+                   "target": batch["target_vertices"], "faces": batch["faces"]}
+
     def step(self, batch):
-        identity = batch["identity_vertices"].to(self.device)   # (B, V, 3)
-        pose = batch["pose_vertices"].to(self.device)
-        target = batch["target_vertices"].to(self.device)
-        faces = batch["faces"].to(self.device)                   # (B, F, 3), identity order
-        pred = self.model(pose.transpose(1, 2), identity.transpose(1, 2))
+        for group in self.optimizer.param_groups:
+            group["lr"] = learning_rate(self.args, self.steps)
+        identity, pose, target, faces = (batch[k].to(self.device) for k in ("identity", "pose", "target", "faces"))
+        pred = self.predict(pose, identity)
         loss, mse, edge = npt_loss(pred, target, identity, faces, self.args.edge_weight)
         self.optimizer.zero_grad()
         loss.backward()
@@ -174,29 +270,36 @@ class Trainer:
         args = self.args
         deadline = time.monotonic() + args.minutes * 60 if args.minutes else None
         print(f"NPT {args.variant} {args.widths}: {parameter_count(self.model)} parameters, "
-              f"{len(self.dataset)} triplets in {args.split!r}, device {self.device}", flush=True)
+              f"{len(self.dataset)} triplets in {args.split!r}, device {self.device}, "
+              f"{f'{args.points}-point subsets' if args.points else 'whole meshes'}", flush=True)
+        self.rate = [0, 0.0]  # steps and seconds of this run, after its first (warm-up) step
+        first_epoch = self.epoch
         while self.epoch < args.epochs:
-            batches = epoch_batches(len(self.dataset), args.batch, args.seed, self.epoch)
-            # A private generator: DataLoader draws a worker base seed from it per epoch, which
-            # would otherwise move the global RNG (the vertex shuffles) differently on --resume.
-            loader = DataLoader(self.dataset, batch_sampler=batches[self.batch_in_epoch:],
-                                num_workers=args.workers,
-                                generator=torch.Generator().manual_seed(args.seed + self.epoch))
+            indices_per_batch = epoch_batches(len(self.dataset), args.batch, args.seed, self.epoch)
             totals, count, start = [0.0, 0.0, 0.0], 0, time.monotonic()
-            for batch in loader:
+            clock = time.monotonic()
+            for batch in self.batches(indices_per_batch):
                 totals = [t + v for t, v in zip(totals, self.step(batch))]
                 count += 1
                 self.batch_in_epoch += 1
                 self.steps += 1
+                now = time.monotonic()
+                if count > 1 or self.epoch != first_epoch:
+                    self.rate = [self.rate[0] + 1, self.rate[1] + now - clock]
+                self.seconds, clock = self.seconds + now - clock, now
                 if args.print_every and count % args.print_every == 0:
-                    print(f"  epoch {self.epoch} batch {self.batch_in_epoch}/{len(batches)}: mean loss "
-                          f"{totals[0] / count:.4e} ({(time.monotonic() - start) / count:.2f} s/step)", flush=True)
+                    print(f"  epoch {self.epoch} batch {self.batch_in_epoch}/{len(indices_per_batch)}: mean loss "
+                          f"{totals[0] / count:.4e} ({(now - start) / count:.3f} s/step)", flush=True)
+                if args.eval_every and self.steps % args.eval_every == 0:
+                    self.log_evaluation()
+                    clock = time.monotonic()  # evaluation is not training time
                 if args.save_every and self.steps % args.save_every == 0:
                     self.save()
                 if args.max_steps and self.steps >= args.max_steps or deadline and time.monotonic() > deadline:
                     self.save()
                     print(f"stopped at step {self.steps} (epoch {self.epoch}, batch {self.batch_in_epoch}); "
                           f"continue with --resume", flush=True)
+                    self.print_rate()
                     return
             self.log_epoch(totals, count, time.monotonic() - start)
             self.epoch, self.batch_in_epoch = self.epoch + 1, 0
@@ -204,6 +307,14 @@ class Trainer:
             if args.keep_epochs:
                 save_atomically(torch.load(self.out / "model.pt"), self.out / f"model-epoch{self.epoch}.pt")
         print(f"done: {self.epoch} epochs, {self.steps} steps; weights in {self.out / 'model.pt'}")
+        self.print_rate()
+
+    def print_rate(self):
+        """The training rate of this run, for tools/bench/train_vs_baseline.sh."""
+        steps, seconds = self.rate
+        if steps:
+            print(f"rate: {steps * self.args.batch / seconds:.2f} triplets/s "
+                  f"({seconds / steps:.4f} s/step over {steps} steps after the first)", flush=True)
 
 
 def main():
@@ -219,16 +330,30 @@ def main():
     ap.add_argument("--minutes", type=float, default=0, help="stop after this many minutes (0: no limit)")
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--lr", type=float, default=5e-5)
+    ap.add_argument("--schedule", choices=["constant", "cosine"], default="constant",
+                    help="cosine: decay to 0 at --max-steps")
+    ap.add_argument("--warmup", type=int, default=0, help="steps of linear warm-up of the learning rate")
     ap.add_argument("--edge-weight", type=float, default=0.0005)
+    ap.add_argument("--points", type=int, default=510,
+                    help="points per training mesh (a multiple of 3; 0: whole meshes)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--save-every", type=int, default=200, help="steps between saves (0: per epoch only)")
     ap.add_argument("--print-every", type=int, default=50, help="steps between progress lines (0: none)")
+    ap.add_argument("--eval-every", type=int, default=0,
+                    help="steps between evaluations at full resolution (0: none)")
+    ap.add_argument("--eval-splits", default="test-seen,test-unseen", type=lambda s: s.split(","),
+                    help="splits evaluated by --eval-every (comma-separated)")
+    ap.add_argument("--eval-data", help="dataset the --eval-splits come from (default: DATA)")
     ap.add_argument("--keep-epochs", action="store_true", help="also keep OUT/model-epochN.pt")
     ap.add_argument("--resume", action="store_true", help="continue from OUT/state.pt")
     ap.add_argument("--device", default="auto", help="auto (a GPU when there is one), cpu, cuda, ...")
     ap.add_argument("--threads", type=int, default=0, help="CPU threads for torch (0: torch's default)")
-    ap.add_argument("--workers", type=int, default=0, help="DataLoader worker processes")
+    ap.add_argument("--workers", type=int, default=0, help="DataLoader worker processes (--points 0)")
     args = ap.parse_args()
+    if args.points % 3:
+        ap.error(f"--points {args.points}: expected a multiple of 3 (the corners of whole faces)")
+    if args.schedule == "cosine" and not args.max_steps:
+        ap.error("--schedule cosine decays to 0 at --max-steps: give --max-steps")
     if args.threads:
         torch.set_num_threads(args.threads)
     try:

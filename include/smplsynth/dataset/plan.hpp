@@ -70,9 +70,10 @@ struct Plan {
   const PoseSource& source_of_pose(std::int64_t pose) const;
 };
 
-// A triplet: the identity mesh is identity `identity` in pose `identity_pose`, the pose mesh is
-// identity `pose_identity` in pose `pose`, and the target is `identity` in `pose`.
-struct Triplet {
+// The ids a triplet is drawn with (the meshes themselves are dataset::Triplet): the identity mesh
+// is identity `identity` in pose `identity_pose`, the pose mesh is identity `pose_identity` in
+// pose `pose`, and the target is `identity` in `pose`.
+struct TripletDraw {
   std::int64_t identity = 0, identity_pose = 0;
   std::int64_t pose_identity = 0, pose = 0;
 };
@@ -81,7 +82,7 @@ struct Triplet {
 // the identity and the identity mesh's pose uniformly from the split's sets, the pose mesh's
 // identity uniformly from the split's other identities and its pose from the other poses (when
 // the sets have more than one member), so that a triplet never transfers a body onto itself.
-Triplet draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n);
+TripletDraw draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t n);
 
 // What the user asks for; make_plan checks it and fills in a Plan (without the model's fields).
 struct PlanRequest {

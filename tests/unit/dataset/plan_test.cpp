@@ -48,7 +48,7 @@ TEST(DatasetPlan, TripletsStayInsideTheirSplitAndNeverPairABodyWithItself) {
   for (const SplitPlan& split : plan.splits) {
     std::set<std::int64_t> identities_seen;
     for (std::int64_t n = 0; n < split.triplets; ++n) {
-      const Triplet t = draw_triplet(plan, split, n);
+      const TripletDraw t = draw_triplet(plan, split, n);
       EXPECT_TRUE(split.identities.contains(t.identity)) << split.name << " " << n;
       EXPECT_TRUE(split.identities.contains(t.pose_identity)) << split.name << " " << n;
       EXPECT_TRUE(split.poses.contains(t.identity_pose)) << split.name << " " << n;
@@ -62,8 +62,8 @@ TEST(DatasetPlan, TripletsStayInsideTheirSplitAndNeverPairABodyWithItself) {
         << split.name;
   }
   // A pure function of (seed, split, n).
-  const Triplet a = draw_triplet(plan, plan.split("train"), 17);
-  const Triplet b = draw_triplet(npt_plan(), npt_plan().split("train"), 17);
+  const TripletDraw a = draw_triplet(plan, plan.split("train"), 17);
+  const TripletDraw b = draw_triplet(npt_plan(), npt_plan().split("train"), 17);
   EXPECT_EQ(a.identity, b.identity);
   EXPECT_EQ(a.pose, b.pose);
 }

@@ -21,16 +21,13 @@
 namespace smplsynth::io {
 namespace {
 
+using smplsynth::testing::as_span;
 using smplsynth::testing::throws_error_with;
 
-constexpr std::string_view kWhere = "arrays/thing.npy";
-
-std::span<const std::byte> as_span(const std::string& bytes) {
-  return std::as_bytes(std::span(bytes.data(), bytes.size()));
-}
+constexpr std::string_view kNpyWhere = "arrays/thing.npy";
 
 NdArray parse(const std::string& bytes) {
-  return parse_npy(as_span(bytes), kWhere);
+  return parse_npy(as_span(bytes), kNpyWhere);
 }
 
 // The little-endian bytes of `values` (the host is little-endian; ndarray.cpp asserts it).
@@ -79,7 +76,7 @@ TEST(NpyParse, Version1BytesAsNumpyWritesThem) {
   EXPECT_EQ(array.dtype, DType::kInt32);
   EXPECT_EQ(array.shape, (std::vector<std::int64_t>{3}));
   EXPECT_FALSE(array.fortran_order);
-  EXPECT_EQ(to_c_order<std::int32_t>(array, kWhere), (std::vector<std::int32_t>{1, 2, 3}));
+  EXPECT_EQ(to_c_order<std::int32_t>(array, kNpyWhere), (std::vector<std::int32_t>{1, 2, 3}));
 }
 
 TEST(NpyParse, Versions2And3HaveFourByteHeaderLengths) {
@@ -91,13 +88,13 @@ TEST(NpyParse, Versions2And3HaveFourByteHeaderLengths) {
         std::string("\x01\x00\x00\x00\x02\x00\x00\x00\x03\x00\x00\x00", 12);
     const NdArray array = parse(bytes);
     EXPECT_EQ(array.dtype, DType::kInt32) << int(major);
-    EXPECT_EQ(to_c_order<std::int64_t>(array, kWhere), (std::vector<std::int64_t>{1, 2, 3}));
+    EXPECT_EQ(to_c_order<std::int64_t>(array, kNpyWhere), (std::vector<std::int64_t>{1, 2, 3}));
   }
   // Version 3.0 allows a UTF-8 header; spacing and key order are free.
   const NdArray array = parse(
       npy(3, "{ 'shape':(2,),'fortran_order':False,  'descr':'<f8' }", le_bytes({0.5, -2.0})));
   EXPECT_EQ(array.dtype, DType::kFloat64);
-  EXPECT_EQ(to_c_order<double>(array, kWhere), (std::vector<double>{0.5, -2.0}));
+  EXPECT_EQ(to_c_order<double>(array, kNpyWhere), (std::vector<double>{0.5, -2.0}));
 }
 
 TEST(NpyParse, EverySupportedDtype) {
@@ -128,7 +125,7 @@ TEST(NpyParse, EverySupportedDtype) {
     const NdArray array = parse(npy(1, dict(c.descr, false, "(3,)"), c.data));
     EXPECT_EQ(array.dtype, c.dtype);
     EXPECT_EQ(array.data.size(), c.data.size());
-    EXPECT_EQ(to_c_order<double>(array, kWhere), c.values);
+    EXPECT_EQ(to_c_order<double>(array, kNpyWhere), c.values);
   }
 }
 
@@ -137,7 +134,7 @@ TEST(NpyParse, ZeroToThreeDimensions) {
   EXPECT_TRUE(scalar.shape.empty());
   EXPECT_EQ(scalar.element_count(), 1);
   EXPECT_EQ(scalar.shape_string(), "()");
-  EXPECT_EQ(to_c_order<double>(scalar, kWhere), (std::vector<double>{2.5}));
+  EXPECT_EQ(to_c_order<double>(scalar, kNpyWhere), (std::vector<double>{2.5}));
 
   const NdArray vector =
       parse(npy(1, dict("<i8", false, "(4,)"), le_bytes<std::int64_t>({4, 3, 2, 1})));
@@ -155,16 +152,16 @@ TEST(NpyParse, ZeroToThreeDimensions) {
   std::memcpy(cube_data.data(), cube_values.data(), cube_data.size());
   const NdArray cube = parse(npy(1, dict("<i4", false, "(2, 3, 4)"), cube_data));
   EXPECT_EQ(cube.shape, (std::vector<std::int64_t>{2, 3, 4}));
-  EXPECT_EQ(to_c_order<std::int32_t>(cube, kWhere), cube_values);
+  EXPECT_EQ(to_c_order<std::int32_t>(cube, kNpyWhere), cube_values);
 }
 
 TEST(NpyParse, EmptyArrays) {
   const NdArray empty = parse(npy(1, dict("<f4", false, "(0,)"), ""));
   EXPECT_EQ(empty.element_count(), 0);
-  EXPECT_TRUE(to_c_order<float>(empty, kWhere).empty());
+  EXPECT_TRUE(to_c_order<float>(empty, kNpyWhere).empty());
   const NdArray empty2 = parse(npy(1, dict("<f8", true, "(3, 0)"), ""));
   EXPECT_EQ(empty2.shape, (std::vector<std::int64_t>{3, 0}));
-  EXPECT_TRUE(to_c_order<double>(empty2, kWhere).empty());
+  EXPECT_TRUE(to_c_order<double>(empty2, kNpyWhere).empty());
 }
 
 TEST(NpyParse, TextArraysAreFixedWidthUtf32) {
@@ -182,15 +179,15 @@ TEST(NpyParse, TextArraysAreFixedWidthUtf32) {
   const NdArray array = parse(npy(1, dict("<U6", false, "(2,)"), data));
   EXPECT_EQ(array.dtype, DType::kUnicode);
   EXPECT_EQ(array.text_width, 6u);
-  EXPECT_EQ(to_strings(array, kWhere), (std::vector<std::string>{"pelvis", "h\xc3\xa9"}));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<float>(array, kWhere); }, {kWhere, "text"}));
+  EXPECT_EQ(to_strings(array, kNpyWhere), (std::vector<std::string>{"pelvis", "h\xc3\xa9"}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<float>(array, kNpyWhere); }, {kNpyWhere, "text"}));
   // make_text_array → serialize → parse gives the same strings and the same bytes as numpy's.
   const std::vector<std::string> names = {"pelvis", "h\xc3\xa9"};
   const NdArray made = make_text_array(names);
   EXPECT_EQ(made.data, array.data);
   const NdArray back = parse(std::string(reinterpret_cast<const char*>(serialize_npy(made).data()),
                                          serialize_npy(made).size()));
-  EXPECT_EQ(to_strings(back, kWhere), names);
+  EXPECT_EQ(to_strings(back, kNpyWhere), names);
 }
 
 TEST(NpyParse, FortranOrderGivesCOrderValues) {
@@ -198,8 +195,8 @@ TEST(NpyParse, FortranOrderGivesCOrderValues) {
   const NdArray matrix =
       parse(npy(1, dict("<f4", true, "(2, 3)"), le_bytes<float>({0, 3, 1, 4, 2, 5})));
   EXPECT_TRUE(matrix.fortran_order);
-  EXPECT_EQ(to_c_order<float>(matrix, kWhere), (std::vector<float>{0, 1, 2, 3, 4, 5}));
-  EXPECT_EQ(to_c_order<std::int64_t>(matrix, kWhere),
+  EXPECT_EQ(to_c_order<float>(matrix, kNpyWhere), (std::vector<float>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(to_c_order<std::int64_t>(matrix, kNpyWhere),
             (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5}));
 
   // 3-d: element (i, j, k) = 100 i + 10 j + k, stored with i fastest (Fortran).
@@ -211,7 +208,7 @@ TEST(NpyParse, FortranOrderGivesCOrderValues) {
   std::string data(fortran_storage.size() * 8, '\0');
   std::memcpy(data.data(), fortran_storage.data(), data.size());
   const NdArray cube = parse(npy(1, dict("<f8", true, "(2, 3, 4)"), data));
-  const std::vector<double> c_order = to_c_order<double>(cube, kWhere);
+  const std::vector<double> c_order = to_c_order<double>(cube, kNpyWhere);
   ASSERT_EQ(c_order.size(), 24u);
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 3; ++j)
@@ -221,7 +218,7 @@ TEST(NpyParse, FortranOrderGivesCOrderValues) {
   // 1-d and 0-d arrays are the same in either order.
   const NdArray vector =
       parse(npy(1, dict("<i4", true, "(3,)"), le_bytes<std::int32_t>({7, 8, 9})));
-  EXPECT_EQ(to_c_order<std::int32_t>(vector, kWhere), (std::vector<std::int32_t>{7, 8, 9}));
+  EXPECT_EQ(to_c_order<std::int32_t>(vector, kNpyWhere), (std::vector<std::int32_t>{7, 8, 9}));
 }
 
 // -- serialize_npy
@@ -242,7 +239,7 @@ TEST(NpySerialize, RoundTripsEveryDtypeAndOrder) {
         SCOPED_TRACE(std::string(to_string(dtype)) + " " + array.shape_string() +
                      (fortran ? " F" : " C"));
         const std::vector<std::byte> bytes = serialize_npy(array);
-        const NdArray back = parse_npy(bytes, kWhere);
+        const NdArray back = parse_npy(bytes, kNpyWhere);
         EXPECT_EQ(back.dtype, array.dtype);
         EXPECT_EQ(back.shape, array.shape);
         EXPECT_EQ(back.fortran_order, array.fortran_order);
@@ -288,42 +285,42 @@ TEST(NpySerialize, OutputIsWhatTheSpecSays) {
 TEST(NpyErrors, WrongMagic) {
   std::string bytes = npy(1, dict("<f8", false, "(1,)"), le_bytes({1.0}));
   bytes[1] = 'M';
-  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kWhere, "magic", "\\x93NUMPY"}));
-  EXPECT_TRUE(throws_error_with([&] { parse(""); }, {kWhere, "magic"}));
-  EXPECT_TRUE(throws_error_with([&] { parse("\x93NUM"); }, {kWhere, "magic"}));
-  EXPECT_TRUE(throws_error_with([&] { parse("PK\x03\x04 this is a zip"); }, {kWhere, "magic"}));
+  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kNpyWhere, "magic", "\\x93NUMPY"}));
+  EXPECT_TRUE(throws_error_with([&] { parse(""); }, {kNpyWhere, "magic"}));
+  EXPECT_TRUE(throws_error_with([&] { parse("\x93NUM"); }, {kNpyWhere, "magic"}));
+  EXPECT_TRUE(throws_error_with([&] { parse("PK\x03\x04 this is a zip"); }, {kNpyWhere, "magic"}));
 }
 
 TEST(NpyErrors, UnsupportedVersion) {
   std::string bytes = npy(2, dict("<f8", false, "(1,)"), le_bytes({1.0}));
   bytes[6] = '\x04';
   EXPECT_TRUE(
-      throws_error_with([&] { parse(bytes); }, {kWhere, "version 4", "expected 1, 2 or 3"}));
+      throws_error_with([&] { parse(bytes); }, {kNpyWhere, "version 4", "expected 1, 2 or 3"}));
   bytes[6] = '\x00';
-  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kWhere, "version 0"}));
+  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kNpyWhere, "version 0"}));
 }
 
 TEST(NpyErrors, TruncatedHeader) {
   // The magic and version, then only one of the two header-length bytes.
   EXPECT_TRUE(throws_error_with([&] { parse(std::string("\x93NUMPY\x01\x00\x76", 9)); },
-                                {kWhere, "truncated .npy header"}));
+                                {kNpyWhere, "truncated .npy header"}));
   // Version 2 needs four length bytes.
   EXPECT_TRUE(throws_error_with([&] { parse(std::string("\x93NUMPY\x02\x00\x76\x00\x00", 11)); },
-                                {kWhere, "truncated .npy header"}));
+                                {kNpyWhere, "truncated .npy header"}));
   // Cut in the middle of the dict.
   const std::string whole = npy(1, dict("<f8", false, "(1,)"), le_bytes({1.0}));
   EXPECT_TRUE(
-      throws_error_with([&] { parse(whole.substr(0, 40)); }, {kWhere, "truncated .npy header"}));
+      throws_error_with([&] { parse(whole.substr(0, 40)); }, {kNpyWhere, "truncated .npy header"}));
 }
 
 TEST(NpyErrors, HeaderLengthBeyondTheData) {
   std::string bytes = npy(1, dict("<f8", false, "(1,)"), le_bytes({1.0}));
   bytes[8] = '\xE8';  // declares 1000 bytes of header in a 136-byte file
   bytes[9] = '\x03';
-  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kWhere, "truncated .npy header", "1000"}));
+  EXPECT_TRUE(throws_error_with([&] { parse(bytes); }, {kNpyWhere, "truncated .npy header", "1000"}));
   std::string v2 = npy(2, dict("<f8", false, "(1,)"), le_bytes({1.0}));
   v2[8] = v2[9] = v2[10] = v2[11] = '\xFF';  // 4 GiB
-  EXPECT_TRUE(throws_error_with([&] { parse(v2); }, {kWhere, "truncated .npy header"}));
+  EXPECT_TRUE(throws_error_with([&] { parse(v2); }, {kNpyWhere, "truncated .npy header"}));
 }
 
 TEST(NpyErrors, BadDictSyntax) {
@@ -343,7 +340,7 @@ TEST(NpyErrors, BadDictSyntax) {
       "",
   };
   for (const std::string& text : bad)
-    EXPECT_TRUE(throws_error_with([&] { parse(npy(1, text, data)); }, {kWhere, "bad .npy header"}))
+    EXPECT_TRUE(throws_error_with([&] { parse(npy(1, text, data)); }, {kNpyWhere, "bad .npy header"}))
         << text;
 }
 
@@ -354,7 +351,7 @@ TEST(NpyErrors, MissingKey) {
         std::string("{'descr': '<f8', 'shape': (1,)}"),
         std::string("{'fortran_order': False, 'shape': (1,)}"), std::string("{}")})
     EXPECT_TRUE(throws_error_with([&] { parse(npy(1, text, data)); },
-                                  {kWhere, "'descr', 'fortran_order' and 'shape'"}))
+                                  {kNpyWhere, "'descr', 'fortran_order' and 'shape'"}))
         << text;
 }
 
@@ -362,7 +359,7 @@ TEST(NpyErrors, UnsupportedDtypes) {
   const auto refused = [](std::string_view descr, const std::string& data,
                           std::initializer_list<std::string_view> extra) {
     const std::string bytes = npy(1, dict(descr, false, "(1,)"), data);
-    std::vector<std::string_view> fragments = {kWhere, "unsupported dtype '", descr,
+    std::vector<std::string_view> fragments = {kNpyWhere, "unsupported dtype '", descr,
                                                "expected little-endian"};
     fragments.insert(fragments.end(), extra);
     try {
@@ -393,13 +390,13 @@ TEST(NpyErrors, UnsupportedDtypes) {
       [&] {
         parse(npy(1, "{'descr': [('a', '<f4')], 'fortran_order': False, 'shape': (1,)}", "xxxx"));
       },
-      {kWhere}));
+      {kNpyWhere}));
 }
 
 TEST(NpyErrors, MoreThanThreeDimensions) {
   EXPECT_TRUE(
       throws_error_with([&] { parse(npy(1, dict("<f8", false, "(1, 1, 1, 1)"), le_bytes({1.0}))); },
-                        {kWhere, "at most 3 dimensions", "(1,1,1,1)"}));
+                        {kNpyWhere, "at most 3 dimensions", "(1,1,1,1)"}));
 }
 
 TEST(NpyErrors, DataTooShortOrTooLong) {
@@ -408,35 +405,35 @@ TEST(NpyErrors, DataTooShortOrTooLong) {
       [&] {
         parse(npy(1, header, le_bytes({1.0, 2.0})));
       },
-      {kWhere, "16 bytes", "expected 24", "float64 (3,)"}));
+      {kNpyWhere, "16 bytes", "expected 24", "float64 (3,)"}));
   EXPECT_TRUE(throws_error_with(
       [&] {
         parse(npy(1, header, le_bytes({1.0, 2.0, 3.0, 4.0})));
       },
-      {kWhere, "32 bytes", "expected 24"}));
+      {kNpyWhere, "32 bytes", "expected 24"}));
   EXPECT_TRUE(throws_error_with(
       [&] {
         parse(npy(1, header, le_bytes({1.0, 2.0, 3.0}) + "x"));
       },
-      {kWhere, "25 bytes", "expected 24"}));
+      {kNpyWhere, "25 bytes", "expected 24"}));
   EXPECT_TRUE(throws_error_with([&] { parse(npy(1, dict("<f4", false, "()"), "")); },
-                                {kWhere, "0 bytes", "expected 4"}));
+                                {kNpyWhere, "0 bytes", "expected 4"}));
 }
 
 TEST(NpyErrors, ShapeWhoseSizeOverflowsIsRefused) {
   // 2^32 · 2^32 · 2^32 elements: the byte count overflows 64 bits.
   EXPECT_TRUE(throws_error_with(
       [&] { parse(npy(1, dict("<f8", false, "(4294967296, 4294967296, 4294967296)"), "")); },
-      {kWhere}));
+      {kNpyWhere}));
   EXPECT_TRUE(throws_error_with(
-      [&] { parse(npy(1, dict("<f8", false, "(99999999999999999999,)"), "")); }, {kWhere}));
+      [&] { parse(npy(1, dict("<f8", false, "(99999999999999999999,)"), "")); }, {kNpyWhere}));
 }
 
 TEST(NpyErrors, ShapeWhoseNonzeroExtentsOverflowIsRefused) {
   // A zero extent makes the array empty, but the other extents still multiply to 2^63, which
   // does not fit NdArray::element_count()'s int64 (numpy refuses such shapes as "too big").
   EXPECT_TRUE(throws_error_with(
-      [&] { parse(npy(1, dict("|u1", false, "(4294967296, 2147483648, 0)"), "")); }, {kWhere}));
+      [&] { parse(npy(1, dict("|u1", false, "(4294967296, 2147483648, 0)"), "")); }, {kNpyWhere}));
 }
 
 // -- to_c_order conversions on parsed arrays
@@ -445,20 +442,20 @@ TEST(NpyErrors, ShapeWhoseNonzeroExtentsOverflowIsRefused) {
 TEST(NpyToCOrder, RefusesValuesTheTargetCannotHold) {
   const NdArray big =
       parse(npy(1, dict("<u8", false, "(1,)"), le_bytes<std::uint64_t>({1ull << 63})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(big, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(big, kNpyWhere); }, {kNpyWhere}));
   const NdArray u32 =
       parse(npy(1, dict("<u4", false, "(1,)"), le_bytes<std::uint32_t>({4294967295u})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(u32, kWhere); }, {kWhere}));
-  EXPECT_EQ(to_c_order<std::int64_t>(u32, kWhere), (std::vector<std::int64_t>{4294967295}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(u32, kNpyWhere); }, {kNpyWhere}));
+  EXPECT_EQ(to_c_order<std::int64_t>(u32, kNpyWhere), (std::vector<std::int64_t>{4294967295}));
   const NdArray fraction = parse(npy(1, dict("<f8", false, "(1,)"), le_bytes({0.5})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(fraction, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(fraction, kNpyWhere); }, {kNpyWhere}));
   const NdArray nan = parse(npy(1, dict("<f8", false, "(1,)"), le_bytes({std::nan("")})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(nan, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(nan, kNpyWhere); }, {kNpyWhere}));
   const NdArray inf =
       parse(npy(1, dict("<f4", false, "(1,)"), le_bytes({std::numeric_limits<float>::infinity()})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(inf, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(inf, kNpyWhere); }, {kNpyWhere}));
   const NdArray whole = parse(npy(1, dict("<f8", false, "(2,)"), le_bytes({-3.0, 4.0})));
-  EXPECT_EQ(to_c_order<std::int32_t>(whole, kWhere), (std::vector<std::int32_t>{-3, 4}));
+  EXPECT_EQ(to_c_order<std::int32_t>(whole, kNpyWhere), (std::vector<std::int32_t>{-3, 4}));
 }
 
 TEST(NpyToCOrder, FloatsJustPastTheIntegerRangeAreRefused) {
@@ -466,13 +463,13 @@ TEST(NpyToCOrder, FloatsJustPastTheIntegerRangeAreRefused) {
   // converting them is undefined behaviour, so they must be refused, not cast.
   const NdArray two63 =
       parse(npy(1, dict("<f8", false, "(1,)"), le_bytes({9223372036854775808.0})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(two63, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int64_t>(two63, kNpyWhere); }, {kNpyWhere}));
   const NdArray two31 = parse(npy(1, dict("<f4", false, "(1,)"), le_bytes({2147483648.0f})));
-  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(two31, kWhere); }, {kWhere}));
+  EXPECT_TRUE(throws_error_with([&] { to_c_order<std::int32_t>(two31, kNpyWhere); }, {kNpyWhere}));
   // The minima themselves are fine.
   const NdArray min64 =
       parse(npy(1, dict("<f8", false, "(1,)"), le_bytes({-9223372036854775808.0})));
-  EXPECT_EQ(to_c_order<std::int64_t>(min64, kWhere),
+  EXPECT_EQ(to_c_order<std::int64_t>(min64, kNpyWhere),
             (std::vector<std::int64_t>{std::numeric_limits<std::int64_t>::min()}));
 }
 

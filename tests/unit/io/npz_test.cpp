@@ -27,12 +27,9 @@ namespace fs = std::filesystem;
 using smplsynth::testing::data_path;
 using smplsynth::testing::read_text;
 using smplsynth::testing::ScratchDir;
+using smplsynth::testing::as_span;
 using smplsynth::testing::throws_error_with;
 using smplsynth::testing::write_bytes;
-
-std::span<const std::byte> as_span(const std::string& bytes) {
-  return std::as_bytes(std::span(bytes.data(), bytes.size()));
-}
 
 NpzArrays read_bytes(const std::string& bytes, std::string_view where = "memory.npz") {
   return read_npz_bytes(as_span(bytes), where);

@@ -22,17 +22,14 @@
 namespace smplsynth::io {
 namespace {
 
+using smplsynth::testing::as_span;
 using smplsynth::testing::throws_error_with;
 
-constexpr std::string_view kWhere = "test.pkl";
+constexpr std::string_view kPickleWhere = "test.pkl";
 
 // -- assembling pickles ------------------------------------------------------------------------
 
 using namespace smplsynth::testing::pickle_bytes;
-
-std::span<const std::byte> as_span(const std::string& bytes) {
-  return std::as_bytes(std::span(bytes.data(), bytes.size()));
-}
 
 UnpicklePolicy no_globals() {
   return UnpicklePolicy{};
@@ -44,7 +41,7 @@ UnpicklePolicy allowing(std::vector<std::string> globals) {
 }
 
 PickleGraph load(const std::string& bytes, const UnpicklePolicy& policy = no_globals()) {
-  return unpickle(as_span(bytes), policy, kWhere);
+  return unpickle(as_span(bytes), policy, kPickleWhere);
 }
 
 // A Python-like rendering of the graph, for compact assertions. Bytes print as b'...', text as
@@ -169,8 +166,8 @@ TEST(PickleProtocol0, Floats) {
   EXPECT_EQ(repr_of("F0\n."), "0");
   const PickleGraph graph = load("F0.10000000000000001\n.");
   EXPECT_EQ(graph.at(graph.root()).real, 0.1);
-  EXPECT_TRUE(throws_error_with([] { load("F1.5x\n."); }, {kWhere, "offset 0", "float"}));
-  EXPECT_TRUE(throws_error_with([] { load("F\n."); }, {kWhere, "offset 0", "float"}));
+  EXPECT_TRUE(throws_error_with([] { load("F1.5x\n."); }, {kPickleWhere, "offset 0", "float"}));
+  EXPECT_TRUE(throws_error_with([] { load("F\n."); }, {kPickleWhere, "offset 0", "float"}));
 }
 
 TEST(PickleProtocol0, StringWithEscapes) {
@@ -184,7 +181,7 @@ TEST(PickleProtocol0, StringWithEscapes) {
   EXPECT_EQ(graph.at(graph.root()).kind, PickleKind::kBytes);
   for (const char* bad :
        {"Sabc\n.", "S'abc\n.", "S'abc\"\n.", "S'\\x4'\n.", "S'\\xzz'\n.", "S'\n."})
-    EXPECT_TRUE(throws_error_with([&] { load(bad); }, {kWhere, "offset 0"})) << bad;
+    EXPECT_TRUE(throws_error_with([&] { load(bad); }, {kPickleWhere, "offset 0"})) << bad;
 }
 
 TEST(PickleProtocol0, UnicodeWithEscapes) {
@@ -196,9 +193,9 @@ TEST(PickleProtocol0, UnicodeWithEscapes) {
   EXPECT_EQ(latin.at(latin.root()).text, "\xc3\xa9");
   EXPECT_EQ(repr_of("Va'b\\u000a\n."), "'a\\'b\\x0a'");
   EXPECT_EQ(repr_of("V\n."), "''");
-  EXPECT_TRUE(throws_error_with([] { load("V\\u12\n."); }, {kWhere, "offset 0"}));
-  EXPECT_TRUE(throws_error_with([] { load("V\\u12zz\n."); }, {kWhere, "offset 0"}));
-  EXPECT_TRUE(throws_error_with([] { load("V\\U00110000\n."); }, {kWhere, "offset 0"}));
+  EXPECT_TRUE(throws_error_with([] { load("V\\u12\n."); }, {kPickleWhere, "offset 0"}));
+  EXPECT_TRUE(throws_error_with([] { load("V\\u12zz\n."); }, {kPickleWhere, "offset 0"}));
+  EXPECT_TRUE(throws_error_with([] { load("V\\U00110000\n."); }, {kPickleWhere, "offset 0"}));
 }
 
 TEST(PickleProtocol0, ContainersAndMemo) {
@@ -217,8 +214,8 @@ TEST(PickleProtocol0, ContainersAndMemo) {
   const std::string python =
       "(dp0\nVa\np1\n(lp2\nI1\naF2.5\naVx\np3\naV\xe9\np4\nasVb\np5\n(NI01\ntp6\ns.";
   EXPECT_EQ(repr_of(python), "{'a': [1, 2.5, 'x', '\xc3\xa9'], 'b': (None, True)}");
-  EXPECT_TRUE(throws_error_with([] { load("(I1\nd."); }, {kWhere, "odd"}));
-  EXPECT_TRUE(throws_error_with([] { load("I1\np0\ngx\n."); }, {kWhere, "offset 6"}));
+  EXPECT_TRUE(throws_error_with([] { load("(I1\nd."); }, {kPickleWhere, "odd"}));
+  EXPECT_TRUE(throws_error_with([] { load("I1\np0\ngx\n."); }, {kPickleWhere, "offset 6"}));
 }
 
 TEST(PickleProtocol0, Inst) {
@@ -231,10 +228,10 @@ TEST(PickleProtocol0, Inst) {
   EXPECT_EQ(graph.class_name(graph.root()), "mymod.MyClass");
   // INST's class is checked against the policy like any global.
   EXPECT_TRUE(
-      throws_error_with([] { load("(ios\nsystem\n."); }, {kWhere, "offset 1", "'os.system'"}));
+      throws_error_with([] { load("(ios\nsystem\n."); }, {kPickleWhere, "offset 1", "'os.system'"}));
   // OBJ: class and arguments above a mark.
   EXPECT_EQ(repr_of("(cmymod\nMyClass\nI3\no.", policy), "<mymod.MyClass (3,)>");
-  EXPECT_TRUE(throws_error_with([] { load("(I3\no."); }, {kWhere, "OBJ"}));
+  EXPECT_TRUE(throws_error_with([] { load("(I3\no."); }, {kPickleWhere, "OBJ"}));
 }
 
 TEST(PickleProtocol0, CopyRegReconstructor) {
@@ -268,11 +265,11 @@ TEST(PicklePrefix, StopsAtStopAndSaysWhere) {
   const std::string first = proto(2) + binint2(1001) + ".";
   const std::string bytes = first + proto(2) + binint1(7) + "." + "raw bytes";
   std::size_t consumed = 0;
-  const PickleGraph one = unpickle_prefix(as_span(bytes), no_globals(), kWhere, consumed);
+  const PickleGraph one = unpickle_prefix(as_span(bytes), no_globals(), kPickleWhere, consumed);
   EXPECT_EQ(one.at(one.root()).integer, 1001);
   ASSERT_EQ(consumed, first.size());
   const PickleGraph two =
-      unpickle_prefix(as_span(bytes).subspan(consumed), no_globals(), kWhere, consumed);
+      unpickle_prefix(as_span(bytes).subspan(consumed), no_globals(), kPickleWhere, consumed);
   EXPECT_EQ(two.at(two.root()).integer, 7);
   EXPECT_EQ(consumed, 5u);
 }
@@ -334,13 +331,13 @@ TEST(PickleProtocol2, DictsListsAndSets) {
   EXPECT_EQ(repr_of(proto(4) + byte(0x8f) + "(" + binint1(1) + binint1(2) + byte(0x90) + "."),
             "{1, 2}");
   EXPECT_EQ(repr_of(proto(4) + "(" + binint1(7) + byte(0x91) + "."), "{7}");  // FROZENSET
-  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "}(K" + byte(1) + "u."); }, {kWhere, "odd"}));
+  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "}(K" + byte(1) + "u."); }, {kPickleWhere, "odd"}));
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + ")N" + "a."); }, {kWhere, "offset 4", "APPEND"}));
+      throws_error_with([] { load(proto(2) + ")N" + "a."); }, {kPickleWhere, "offset 4", "APPEND"}));
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + "]NN" + "s."); }, {kWhere, "offset 5", "SETITEM"}));
+      throws_error_with([] { load(proto(2) + "]NN" + "s."); }, {kPickleWhere, "offset 5", "SETITEM"}));
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(4) + "](N" + byte(0x90) + "."); }, {kWhere, "ADDITEMS"}));
+      throws_error_with([] { load(proto(4) + "](N" + byte(0x90) + "."); }, {kPickleWhere, "ADDITEMS"}));
 }
 
 TEST(PickleProtocol2, MemoSharesOneObject) {
@@ -388,10 +385,10 @@ TEST(PickleProtocol2, NewObjAndBuild) {
                              binint1(1) + "sb.";
   EXPECT_EQ(repr_of(python, allowing({"mymod.*"})), "<mymod.MyClass () state={'a': 1}>");
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "N)" + kNewObj + "."); },
-                                {kWhere, "offset 4", "NEWOBJ"}));
+                                {kPickleWhere, "offset 4", "NEWOBJ"}));
   EXPECT_TRUE(throws_error_with(
       [&] { load(proto(2) + global("chumpy", "Ch") + "N" + kNewObj + ".", smpl_pickle_policy()); },
-      {kWhere, "NEWOBJ", "tuple"}));
+      {kPickleWhere, "NEWOBJ", "tuple"}));
 }
 
 TEST(PickleProtocol2, CodecsEncodeGivesBytes) {
@@ -414,14 +411,14 @@ TEST(PickleProtocol2, CodecsEncodeGivesBytes) {
                  binunicode("latin1") + kTuple2 + "R.",
              smpl_pickle_policy());
       },
-      {kWhere, "latin-1"}));
+      {kPickleWhere, "latin-1"}));
   EXPECT_TRUE(throws_error_with(
       [] {
         load(proto(2) + global("_codecs", "encode") + binunicode("a") + binunicode("utf-8") +
                  kTuple2 + "R.",
              smpl_pickle_policy());
       },
-      {kWhere, "_codecs.encode"}));
+      {kPickleWhere, "_codecs.encode"}));
   // builtins.bytes() is the empty bytes object (Python 3 at protocol 2).
   const PickleGraph empty =
       load(proto(2) + global("__builtin__", "bytes") + ")R.", smpl_pickle_policy());
@@ -447,48 +444,48 @@ TEST(PickleProtocol2, SetFromList) {
       [] {
         load(proto(2) + global("__builtin__", "set") + "N" + kTuple1 + "R.", smpl_pickle_policy());
       },
-      {kWhere, "set"}));
+      {kPickleWhere, "set"}));
 }
 
 TEST(PickleProtocol2, ReduceOfOtherCallablesIsRecordedNotCalled) {
   const UnpicklePolicy policy = allowing({"mymod.make"});
   EXPECT_EQ(repr_of(proto(2) + global("mymod", "make") + binint1(1) + kTuple1 + "R.", policy),
             "<mymod.make (1,)>");
-  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "N)R."); }, {kWhere, "offset 4", "REDUCE"}));
+  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "N)R."); }, {kPickleWhere, "offset 4", "REDUCE"}));
   EXPECT_TRUE(throws_error_with([&] { load(proto(2) + global("mymod", "make") + "NR.", policy); },
-                                {kWhere, "REDUCE", "tuple"}));
+                                {kPickleWhere, "REDUCE", "tuple"}));
 }
 
 // -- globals and the policy ----------------------------------------------------------------------
 
 TEST(PickleGlobals, RefusedWithTheirName) {
   EXPECT_TRUE(throws_error_with([] { load(global("os", "system") + "."); },
-                                {kWhere, "offset 0", "global 'os.system' is not allowed"}));
+                                {kPickleWhere, "offset 0", "global 'os.system' is not allowed"}));
   EXPECT_TRUE(throws_error_with(
       [] {
         load(proto(2) + global("posix", "system") + binunicode("echo hi") + kTuple1 + "R.",
              smpl_pickle_policy());
       },
-      {kWhere, "offset 2", "global 'posix.system' is not allowed"}));
+      {kPickleWhere, "offset 2", "global 'posix.system' is not allowed"}));
   EXPECT_TRUE(throws_error_with(
       [] { load(proto(2) + global("__builtin__", "eval") + ".", smpl_pickle_policy()); },
-      {kWhere, "'builtins.eval'"}));
+      {kPickleWhere, "'builtins.eval'"}));
   EXPECT_TRUE(throws_error_with(
       [] { load(proto(2) + global("subprocess", "Popen") + ".", smpl_pickle_policy()); },
-      {kWhere, "'subprocess.Popen'"}));
+      {kPickleWhere, "'subprocess.Popen'"}));
   // STACK_GLOBAL (protocol 4) is checked the same way.
   EXPECT_TRUE(throws_error_with(
       [] {
         load(proto(4) + short_binunicode("os") + short_binunicode("system") + kStackGlobal + ".",
              smpl_pickle_policy());
       },
-      {kWhere, "offset 14", "'os.system'"}));
+      {kPickleWhere, "offset 14", "'os.system'"}));
   EXPECT_EQ(repr_of(proto(4) + short_binunicode("chumpy.ch") + short_binunicode("Ch") +
                         kStackGlobal + ".",
                     smpl_pickle_policy()),
             "chumpy.ch.Ch");
   EXPECT_TRUE(throws_error_with([] { load(proto(4) + "NN" + kStackGlobal + "."); },
-                                {kWhere, "STACK_GLOBAL"}));
+                                {kPickleWhere, "STACK_GLOBAL"}));
 }
 
 TEST(PickleGlobals, WildcardCoversAModuleAndItsSubmodules) {
@@ -541,67 +538,67 @@ TEST(PickleGlobals, NoGlobalsAllowedByDefault) {
 
 TEST(PickleErrors, UnknownOpcodeNamesItsHex) {
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binint1(1) + byte(0xff) + "."); },
-                                {kWhere, "offset 4", "0xff"}));
-  EXPECT_TRUE(throws_error_with([] { load(op('N', byte(0x01))); }, {kWhere, "offset 1", "0x01"}));
+                                {kPickleWhere, "offset 4", "0xff"}));
+  EXPECT_TRUE(throws_error_with([] { load(op('N', byte(0x01))); }, {kPickleWhere, "offset 1", "0x01"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + byte(0x82) + byte(1) + "."); },
-                                {kWhere, "offset 2", "EXT"}));
-  EXPECT_TRUE(throws_error_with([] { load(proto(5) + "N."); }, {kWhere, "offset 0", "protocol 5"}));
+                                {kPickleWhere, "offset 2", "EXT"}));
+  EXPECT_TRUE(throws_error_with([] { load(proto(5) + "N."); }, {kPickleWhere, "offset 0", "protocol 5"}));
 }
 
 TEST(PickleErrors, TruncatedInput) {
-  EXPECT_TRUE(throws_error_with([] { load(""); }, {kWhere, "offset 0", "truncated"}));
+  EXPECT_TRUE(throws_error_with([] { load(""); }, {kPickleWhere, "offset 0", "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "J" + byte(1) + byte(2)); },
-                                {kWhere, "offset 2", "truncated"}));
+                                {kPickleWhere, "offset 2", "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binint1(1)); },
-                                {kWhere, "offset 4", "truncated"}));  // no STOP
-  EXPECT_TRUE(throws_error_with([] { load("I12"); }, {kWhere, "offset 0", "truncated"}));
-  EXPECT_TRUE(throws_error_with([] { load(byte(0x80)); }, {kWhere, "offset 0", "truncated"}));
-  EXPECT_TRUE(throws_error_with([] { load("cos\nsys"); }, {kWhere, "truncated"}));
+                                {kPickleWhere, "offset 4", "truncated"}));  // no STOP
+  EXPECT_TRUE(throws_error_with([] { load("I12"); }, {kPickleWhere, "offset 0", "truncated"}));
+  EXPECT_TRUE(throws_error_with([] { load(byte(0x80)); }, {kPickleWhere, "offset 0", "truncated"}));
+  EXPECT_TRUE(throws_error_with([] { load("cos\nsys"); }, {kPickleWhere, "truncated"}));
 }
 
 TEST(PickleErrors, StackUnderflow) {
-  EXPECT_TRUE(throws_error_with([] { load("0."); }, {kWhere, "offset 0", "stack underflow"}));
+  EXPECT_TRUE(throws_error_with([] { load("0."); }, {kPickleWhere, "offset 0", "stack underflow"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + kTuple1 + "."); },
-                                {kWhere, "offset 2", "stack underflow"}));
+                                {kPickleWhere, "offset 2", "stack underflow"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "N" + kTuple2 + "."); },
-                                {kWhere, "offset 3", "stack underflow"}));
+                                {kPickleWhere, "offset 3", "stack underflow"}));
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + "2."); }, {kWhere, "offset 2", "stack underflow"}));
+      throws_error_with([] { load(proto(2) + "2."); }, {kPickleWhere, "offset 2", "stack underflow"}));
   // Items below a MARK are out of reach until the mark is popped (as in Python's metastack).
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + "](a."); }, {kWhere, "offset 4", "stack underflow"}));
-  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "Ne."); }, {kWhere, "offset 3", "MARK"}));
-  EXPECT_TRUE(throws_error_with([] { load("t."); }, {kWhere, "offset 0", "MARK"}));
+      throws_error_with([] { load(proto(2) + "](a."); }, {kPickleWhere, "offset 4", "stack underflow"}));
+  EXPECT_TRUE(throws_error_with([] { load(proto(2) + "Ne."); }, {kPickleWhere, "offset 3", "MARK"}));
+  EXPECT_TRUE(throws_error_with([] { load("t."); }, {kPickleWhere, "offset 0", "MARK"}));
 }
 
 TEST(PickleErrors, StopNeedsExactlyOneItem) {
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binint1(1) + binint1(2) + "."); },
-                                {kWhere, "offset 6", "STOP with 2 stack items"}));
+                                {kPickleWhere, "offset 6", "STOP with 2 stack items"}));
   EXPECT_TRUE(
-      throws_error_with([] { load("."); }, {kWhere, "offset 0", "STOP with 0 stack items"}));
+      throws_error_with([] { load("."); }, {kPickleWhere, "offset 0", "STOP with 0 stack items"}));
 }
 
 TEST(PickleErrors, UndefinedMemoKey) {
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binget(5) + "."); },
-                                {kWhere, "offset 2", "memo key 5 is undefined"}));
+                                {kPickleWhere, "offset 2", "memo key 5 is undefined"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + long_binget(123456) + "."); },
-                                {kWhere, "memo key 123456"}));
-  EXPECT_TRUE(throws_error_with([] { load("g7\n."); }, {kWhere, "offset 0", "memo key 7"}));
+                                {kPickleWhere, "memo key 123456"}));
+  EXPECT_TRUE(throws_error_with([] { load("g7\n."); }, {kPickleWhere, "offset 0", "memo key 7"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binput(0) + "."); },
-                                {kWhere, "offset 2", "stack underflow"}));
+                                {kPickleWhere, "offset 2", "stack underflow"}));
 }
 
 TEST(PickleErrors, BuildOnANonObject) {
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + "}}b."); }, {kWhere, "offset 4", "BUILD on a dict"}));
+      throws_error_with([] { load(proto(2) + "}}b."); }, {kPickleWhere, "offset 4", "BUILD on a dict"}));
   EXPECT_TRUE(
-      throws_error_with([] { load(proto(2) + "]Nb."); }, {kWhere, "offset 4", "BUILD on a list"}));
+      throws_error_with([] { load(proto(2) + "]Nb."); }, {kPickleWhere, "offset 4", "BUILD on a list"}));
 }
 
 TEST(PickleErrors, PersistentIdsRefusedByDefault) {
-  EXPECT_TRUE(throws_error_with([] { load("Pmy-id\n."); }, {kWhere, "offset 0", "persistent id"}));
+  EXPECT_TRUE(throws_error_with([] { load("Pmy-id\n."); }, {kPickleWhere, "offset 0", "persistent id"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + binint1(1) + "Q."); },
-                                {kWhere, "offset 4", "persistent id"}));
+                                {kPickleWhere, "offset 4", "persistent id"}));
   UnpicklePolicy policy;
   policy.allow_persistent_ids = true;
   EXPECT_EQ(repr_of("Pmy-id\n.", policy), "persid('my-id')");
@@ -610,16 +607,16 @@ TEST(PickleErrors, PersistentIdsRefusedByDefault) {
 
 TEST(PickleErrors, IntegerWiderThan64Bits) {
   EXPECT_TRUE(throws_error_with([] { load("L99999999999999999999L\n."); },
-                                {kWhere, "offset 0", "wider than 64 bits"}));
+                                {kPickleWhere, "offset 0", "wider than 64 bits"}));
   EXPECT_TRUE(
-      throws_error_with([] { load("I9223372036854775808\n."); }, {kWhere, "offset 0", "64 bits"}));
+      throws_error_with([] { load("I9223372036854775808\n."); }, {kPickleWhere, "offset 0", "64 bits"}));
   EXPECT_TRUE(
       throws_error_with([] { load(proto(2) + byte(0x8a) + byte(9) + le(0, 8) + byte(1) + "."); },
-                        {kWhere, "offset 2", "wider than 64 bits"}));
+                        {kPickleWhere, "offset 2", "wider than 64 bits"}));
   EXPECT_TRUE(throws_error_with(
       [] { load(proto(2) + byte(0x8b) + le(16, 4) + std::string(16, '\x7f') + "."); },
-      {kWhere, "offset 2", "64 bits"}));
-  EXPECT_TRUE(throws_error_with([] { load("Iabc\n."); }, {kWhere, "offset 0", "integer"}));
+      {kPickleWhere, "offset 2", "64 bits"}));
+  EXPECT_TRUE(throws_error_with([] { load("Iabc\n."); }, {kPickleWhere, "offset 0", "integer"}));
 }
 
 // -- memory and robustness -----------------------------------------------------------------------
@@ -658,10 +655,10 @@ TEST(PickleRobustness, MillionNestedMarks) {
   }
   EXPECT_LT(seconds_since(start), 10.0);
   // Unclosed marks and an overfull stack are refused at STOP.
-  EXPECT_TRUE(throws_error_with([&] { load(std::string(kDepth, '(') + "N."); }, {kWhere}) ||
+  EXPECT_TRUE(throws_error_with([&] { load(std::string(kDepth, '(') + "N."); }, {kPickleWhere}) ||
               load(std::string(kDepth, '(') + "N.").size() == 1);
   EXPECT_TRUE(throws_error_with([&] { load(proto(2) + "N" + std::string(kDepth, '2') + "."); },
-                                {kWhere, "STOP"}));
+                                {kPickleWhere, "STOP"}));
 }
 
 TEST(PickleRobustness, ListAppendedToItself) {
@@ -687,26 +684,26 @@ TEST(PickleRobustness, MaxObjectsLimit) {
   for (int i = 0; i < 20; ++i)
     bytes += "N";
   bytes += "l.";
-  EXPECT_TRUE(throws_error_with([&] { load(bytes, policy); }, {kWhere, "more than 10 objects"}));
+  EXPECT_TRUE(throws_error_with([&] { load(bytes, policy); }, {kPickleWhere, "more than 10 objects"}));
   policy.max_objects = 100;
   EXPECT_EQ(load(bytes, policy).size(), 21u);
 }
 
 TEST(PickleRobustness, LengthsClaimingMoreThanTheInput) {
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "U" + byte(255) + "abc."); },
-                                {kWhere, "offset 2", "truncated"}));
+                                {kPickleWhere, "offset 2", "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "T" + le(1u << 31, 4) + "abc."); },
-                                {kWhere, "offset 2", "truncated"}));
+                                {kPickleWhere, "offset 2", "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "T" + le(0xFFFFFFFFu, 4) + "."); },
-                                {kWhere, "truncated"}));
+                                {kPickleWhere, "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + "X" + le(1u << 31, 4) + "."); },
-                                {kWhere, "truncated"}));
+                                {kPickleWhere, "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(4) + byte(0x8e) + le(1ull << 63, 8) + "."); },
-                                {kWhere, "truncated"}));
+                                {kPickleWhere, "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(4) + byte(0x8d) + le(~0ull, 8) + "."); },
-                                {kWhere, "truncated"}));
+                                {kPickleWhere, "truncated"}));
   EXPECT_TRUE(throws_error_with([] { load(proto(2) + byte(0x8b) + le(1u << 31, 4) + "."); },
-                                {kWhere, "truncated"}));
+                                {kPickleWhere, "truncated"}));
 }
 
 // The bytes and container slots held by a graph: what an attacker can make us allocate.

@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
 
 #include "smplsynth/ranges/table_file.hpp"
 #include "support/test_data.hpp"
@@ -11,7 +10,7 @@
 namespace smplsynth::ranges {
 namespace {
 
-constexpr double kDegree = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 
 TEST(RangeAnatomy, LimitsCoverKneesElbowsHipsShouldersAndSpine) {
   EXPECT_EQ(anatomical_limits().size(), 25u);

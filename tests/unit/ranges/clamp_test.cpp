@@ -10,11 +10,12 @@
 #include "smplsynth/body/rotation.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/ranges/sampler.hpp"
+#include "support/test_data.hpp"
 
 namespace smplsynth::ranges {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 using Pose = std::array<float, 72>;
 
 RangeTable table(Representation representation) {
@@ -24,7 +25,7 @@ RangeTable table(Representation representation) {
     t.listed[joint] = true;
     t.bounds[joint] = {x, y, z};
   };
-  const auto deg = [](double lo, double hi) { return Bound{lo * kDeg, hi * kDeg}; };
+  const auto deg = [](double lo, double hi) { return Bound{lo * kDegree, hi * kDegree}; };
   set(0, deg(-2, 2), deg(-2, 2), deg(-2, 2));
   set(1, deg(-90, 0), deg(0, 0), deg(0, 40));
   for (const int spine : {3, 6, 9})
@@ -103,13 +104,13 @@ TEST(Clamp, IsIdempotent) {
 TEST(Clamp, AxisAngleClampsEachComponentAndTiesTakeTheClampedMean) {
   const RangeTable t = table(Representation::kAxisAngle);
   Pose p{};
-  p[12] = static_cast<float>(120 * kDeg);  // left_knee.x: above 100°
+  p[12] = static_cast<float>(120 * kDegree);  // left_knee.x: above 100°
   p[13] = 0.25f;                           // left_knee.y: fixed at 0
-  p[9] = static_cast<float>(0.5 * kDeg);   // spine1.x: tie mean of 0.5, 0.5 and 5 is 2° → 1°
-  p[18] = static_cast<float>(0.5 * kDeg);
-  p[27] = static_cast<float>(5.0 * kDeg);
-  p[41] = static_cast<float>(10 * kDeg);  // left_collar.z with left_shoulder.z: mean 15°
-  p[50] = static_cast<float>(20 * kDeg);
+  p[9] = static_cast<float>(0.5 * kDegree);   // spine1.x: tie mean of 0.5, 0.5 and 5 is 2° → 1°
+  p[18] = static_cast<float>(0.5 * kDegree);
+  p[27] = static_cast<float>(5.0 * kDegree);
+  p[41] = static_cast<float>(10 * kDegree);  // left_collar.z with left_shoulder.z: mean 15°
+  p[50] = static_cast<float>(20 * kDegree);
   p[60] = 7.0f;  // left_wrist.x
   ClampStats stats;
   clamp_pose(t, p, stats);
@@ -117,15 +118,15 @@ TEST(Clamp, AxisAngleClampsEachComponentAndTiesTakeTheClampedMean) {
   EXPECT_EQ(p[13], 0.0f);
   for (const int c : {9, 18, 27})
     EXPECT_EQ(p[c], float_interval(t.bounds[3][0]).hi) << c;
-  EXPECT_NEAR(p[41], 15 * kDeg, 1e-6);
+  EXPECT_NEAR(p[41], 15 * kDegree, 1e-6);
   EXPECT_EQ(p[41], p[50]);
   EXPECT_EQ(p[60], float_interval(t.bounds[20][0]).hi);
   EXPECT_EQ(stats.poses, 1);
   EXPECT_EQ(stats.poses_changed, 1);
   EXPECT_EQ(stats.components_changed, 8);
-  EXPECT_NEAR(stats.max_change, 7.0 - 80 * kDeg, 1e-6);
+  EXPECT_NEAR(stats.max_change, 7.0 - 80 * kDegree, 1e-6);
   const double total =
-      20 * kDeg + 0.25 + 0.5 * kDeg * 2 + 4 * kDeg + 5 * kDeg * 2 + (7.0 - 80 * kDeg);
+      20 * kDegree + 0.25 + 0.5 * kDegree * 2 + 4 * kDegree + 5 * kDegree * 2 + (7.0 - 80 * kDegree);
   EXPECT_NEAR(stats.mean_change, total / 8, 1e-6);
 }
 
@@ -169,12 +170,12 @@ TEST(Clamp, EulerClampingPutsEveryJointInsideItsBox) {
   EXPECT_EQ(stats.poses_changed, 500);
   // A joint rotated 30° about y only, clamped to 20°, lands on 20° about y.
   RangeTable narrow = t;
-  narrow.bounds[4] = {Bound{0, 0}, Bound{-20 * kDeg, 20 * kDeg}, Bound{0, 0}};
+  narrow.bounds[4] = {Bound{0, 0}, Bound{-20 * kDegree, 20 * kDegree}, Bound{0, 0}};
   Pose p{};
-  p[13] = static_cast<float>(30 * kDeg);
+  p[13] = static_cast<float>(30 * kDegree);
   ClampStats one;
   clamp_pose(narrow, p, one);
-  EXPECT_NEAR(p[13], 20 * kDeg, 1e-6);
+  EXPECT_NEAR(p[13], 20 * kDegree, 1e-6);
   EXPECT_NEAR(p[12], 0.0, 1e-7);
   EXPECT_NEAR(p[14], 0.0, 1e-7);
 }
@@ -182,16 +183,16 @@ TEST(Clamp, EulerClampingPutsEveryJointInsideItsBox) {
 TEST(Clamp, EulerTiesShareOneAngle) {
   const RangeTable t = table(Representation::kEulerXyz);
   Pose p{};
-  p[41] = static_cast<float>(10 * kDeg);  // left_collar z
-  p[50] = static_cast<float>(20 * kDeg);  // left_shoulder z
+  p[41] = static_cast<float>(10 * kDegree);  // left_collar z
+  p[50] = static_cast<float>(20 * kDegree);  // left_shoulder z
   ClampStats stats;
   clamp_pose(t, p, stats);
   const Eigen::Vector3d collar =
       rotation_to_euler_xyz(body::rodrigues(Eigen::Vector3d(p[39], p[40], p[41])));
   const Eigen::Vector3d shoulder =
       rotation_to_euler_xyz(body::rodrigues(Eigen::Vector3d(p[48], p[49], p[50])));
-  EXPECT_NEAR(collar[2], 15 * kDeg, 1e-6);
-  EXPECT_NEAR(shoulder[2], 15 * kDeg, 1e-6);
+  EXPECT_NEAR(collar[2], 15 * kDegree, 1e-6);
+  EXPECT_NEAR(shoulder[2], 15 * kDegree, 1e-6);
   EXPECT_EQ(stats.components_changed, 2);
 }
 

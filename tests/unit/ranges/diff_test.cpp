@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
 #include <set>
 
 #include "smplsynth/ranges/table_file.hpp"
@@ -13,7 +12,7 @@ namespace smplsynth::ranges {
 namespace {
 
 using smplsynth::testing::data_path;
-constexpr double kDegree = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 
 RangeTable shipped(std::string_view name) {
   return load_table(data_path("../../ranges") / name);

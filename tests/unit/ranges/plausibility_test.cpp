@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <numbers>
 
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -14,7 +13,7 @@
 namespace smplsynth::ranges {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 
 const body::Model& default_model() {
   static const body::Model model = body::load_default_model();
@@ -22,7 +21,7 @@ const body::Model& default_model() {
 }
 
 Bound deg(double lo, double hi) {
-  return {lo * kDeg, hi * kDeg};
+  return {lo * kDegree, hi * kDegree};
 }
 
 // Table 5 of the NPT supplementary, as shipped (table_file_test checks it against the seed).

@@ -18,11 +18,11 @@
 namespace smplsynth::ranges {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 using Pose = std::array<float, 72>;
 
 Bound deg(double lo, double hi) {
-  return {lo * kDeg, hi * kDeg};
+  return {lo * kDegree, hi * kDegree};
 }
 
 // A table like the NPT generator's (DESIGN.md §5): some joints, a spine tie, a collar/shoulder
@@ -112,7 +112,7 @@ TEST(Sampler, SamplesStayWithinBoundsAndTiesAreEqual) {
             << tie.name;
   }
   // The fixed value that no float represents is the nearest float.
-  EXPECT_EQ(draw(sampler, 11, 0, 0)[33], static_cast<float>(0.3 * kDeg));
+  EXPECT_EQ(draw(sampler, 11, 0, 0)[33], static_cast<float>(0.3 * kDegree));
 }
 
 TEST(Sampler, TheSameKeyGivesTheSameValuesHoweverManyAreDrawn) {

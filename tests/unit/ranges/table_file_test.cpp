@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
 
 #include "smplsynth/core/error.hpp"
 #include "support/test_data.hpp"
@@ -15,7 +14,7 @@ using smplsynth::testing::data_path;
 using smplsynth::testing::throws_error_with;
 using Severity = Finding::Severity;
 
-constexpr double kDegree = std::numbers::pi / 180.0;
+using smplsynth::testing::kDegree;
 
 std::filesystem::path shipped(std::string_view name) {
   return data_path("../../ranges") / name;

@@ -14,6 +14,7 @@
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/transfer/metrics.hpp"
 #include "support/test_data.hpp"
+#include "support/weights_files.hpp"
 
 namespace smplsynth::transfer {
 namespace {
@@ -23,7 +24,7 @@ using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
 
-const NptWidths kSmall{{8, 16, 32}, {35, 17, 8}};
+using smplsynth::testing::kSmallWidths;
 
 void generate_small(const std::filesystem::path& dir, bool shuffle) {
   dataset::PlanRequest request;
@@ -77,8 +78,8 @@ TEST(CheckSplit, ReportsBaselinesAndAnOrderInvariantNetworkPasses) {
   generate_small(dir / "data", /*shuffle=*/false);
   const DatasetSplit split = open_dataset_split(dir / "data", "train");
   // The max-pool network is invariant exactly (its pose feature is a max over vertices).
-  NptNetwork network(random_npt_weights(kSmall, 3), NptVariant::kMaxPool);
-  NptNetwork baseline(random_npt_weights(kSmall, 4), NptVariant::kOriginal);
+  NptNetwork network(random_npt_weights(kSmallWidths, 3), NptVariant::kMaxPool);
+  NptNetwork baseline(random_npt_weights(kSmallWidths, 4), NptVariant::kOriginal);
   CheckOptions options;
   options.batch = 3;  // 7 triplets: a short last batch
   options.ranked = 2;
@@ -117,8 +118,8 @@ TEST(CheckSplit, CatchesANetworkThatAnswersInThePoseMeshOrder) {
   // Zero every path from the identity into the decoder (its xyz channels into decoder.conv1, and
   // the SPAdaIN γ/β convolutions' weights): the output at row k then depends only on pose
   // vertex k, i.e. it comes out in the pose mesh's vertex order.
-  NptWeights weights = random_npt_weights(kSmall, 9);
-  const int E3 = kSmall.encoder[2];
+  NptWeights weights = random_npt_weights(kSmallWidths, 9);
+  const int E3 = kSmallWidths.encoder[2];
   weights.decoder[0].weight.rightCols(weights.decoder[0].weight.cols() - E3).setZero();
   for (ResBlockWeights& block : weights.blocks)
     for (SpadainWeights* s : {&block.spadain1, &block.spadain2, &block.spadain_res}) {
@@ -141,7 +142,7 @@ TEST(CheckSplit, RefusesANegativeNoiseLevel) {
   ScratchDir dir;
   generate_small(dir / "data", false);
   const DatasetSplit split = open_dataset_split(dir / "data", "train");
-  NptNetwork network(random_npt_weights(kSmall, 3), NptVariant::kOriginal);
+  NptNetwork network(random_npt_weights(kSmallWidths, 3), NptVariant::kOriginal);
   CheckOptions options;
   options.noise_sigmas = {0.01, -0.01};
   EXPECT_TRUE(throws_error_with([&] { check_split(network, nullptr, split, options); },
@@ -152,7 +153,7 @@ TEST(TransferTriplet, GivesModelOrderMeshesForAShuffledDataset) {
   ScratchDir dir;
   generate_small(dir / "plain", false);
   generate_small(dir / "shuffled", true);
-  NptNetwork network(random_npt_weights(kSmall, 3), NptVariant::kMaxPool);
+  NptNetwork network(random_npt_weights(kSmallWidths, 3), NptVariant::kMaxPool);
   const TripletMeshes plain =
       transfer_triplet(network, open_dataset_split(dir / "plain", "train"), 4);
   const TripletMeshes shuffled =

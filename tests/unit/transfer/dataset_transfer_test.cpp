@@ -14,6 +14,7 @@
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/io/hdf5.hpp"
 #include "support/test_data.hpp"
+#include "support/weights_files.hpp"
 
 namespace smplsynth::transfer {
 namespace {
@@ -23,7 +24,7 @@ using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
 
-const NptWidths kSmall{{8, 16, 32}, {35, 17, 8}};
+using smplsynth::testing::kSmallWidths;
 
 dataset::Plan small_plan(bool shuffle) {
   dataset::PlanRequest request;
@@ -65,7 +66,7 @@ TEST(DatasetTransfer, AZeroNetworkPredictsTheIdentitysCentre) {
   ScratchDir dir;
   const dataset::Plan plan = small_plan(false);
   generate(plan, dir / "data");
-  NptWeights weights = random_npt_weights(kSmall, 3);
+  NptWeights weights = random_npt_weights(kSmallWidths, 3);
   weights.decoder[3].weight.setZero();  // conv4 → 0, so 2·tanh(0) = 0 before moving back
   weights.decoder[3].bias.setZero();
   const SplitTransferResult result =
@@ -101,7 +102,7 @@ TEST(DatasetTransfer, AZeroNetworkPredictsTheIdentitysCentre) {
     EXPECT_NEAR(pmd_values[n], expected_pmd, 1e-9 * expected_pmd) << n;
     mean += expected_pmd / 5;
     // The triplet is the plan's draw (dataset/plan.hpp).
-    const dataset::Triplet t = dataset::draw_triplet(plan, plan.split("train"), n);
+    const dataset::TripletDraw t = dataset::draw_triplet(plan, plan.split("train"), n);
     EXPECT_EQ(triplets[4 * n + 0], t.identity);
     EXPECT_EQ(triplets[4 * n + 1], t.identity_pose);
     EXPECT_EQ(triplets[4 * n + 2], t.pose_identity);
@@ -120,7 +121,7 @@ TEST(DatasetTransfer, ShuffledVerticesGiveTheSamePredictionsInModelOrder) {
   ScratchDir dir;
   generate(small_plan(false), dir / "plain");
   generate(small_plan(true), dir / "shuffled");
-  const NptWeights weights = random_npt_weights(kSmall, 5);
+  const NptWeights weights = random_npt_weights(kSmallWidths, 5);
   const SplitTransferResult plain =
       run_split(weights, NptVariant::kMaxPool, dir / "plain", dir / "plain.h5", 3);
   const SplitTransferResult shuffled =
@@ -151,7 +152,7 @@ TEST(DatasetTransfer, AFailureLeavesNoPredictionsFile) {
   // The output folder does not exist: creating the file fails before anything is written.
   EXPECT_TRUE(throws_error_with(
       [&] {
-        run_split(random_npt_weights(kSmall, 1), NptVariant::kOriginal, dir / "data",
+        run_split(random_npt_weights(kSmallWidths, 1), NptVariant::kOriginal, dir / "data",
                   dir / "missing" / "train.h5");
       },
       {"train.h5.partial"}));

@@ -1,0 +1,76 @@
+"""A split of a `smplsynth generate` dataset held in memory, and training batches of vertex subsets.
+
+NPT is pointwise apart from its instance norms, whose statistics are means over a mesh's
+vertices; a random subset of a mesh's vertices estimates them closely, so the network can learn on
+subsets and still run on whole meshes (evaluation always does). A training item then holds:
+
+  identity, target  the corners of K faces drawn at random from the identity's mesh (3K points,
+                    the same vertices in both, in the same order); the edge loss runs on those K
+                    faces, whose corners are all present by construction;
+  pose              3K vertices of the pose mesh drawn without replacement, in their own random
+                    order, so that nothing ties a pose point to an identity point.
+
+Every mesh is centred on the bounding box of the whole mesh, as the NPT loader centres it, before
+any subset is taken. Units are metres. Shapes: N triplets, V vertices, F faces, B items a batch.
+"""
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+import torch
+
+INDEX_FORMAT = "smplsynth-dataset-index"  # root attribute `format` of DIR/dataset.h5
+ROLES = ("identity", "pose", "target")
+
+
+def _centred(vertices):
+    """vertices (N, V, 3) -> the same, each mesh moved so that its bounding-box centre is 0."""
+    return vertices - (vertices.amin(dim=1, keepdim=True) + vertices.amax(dim=1, keepdim=True)) / 2
+
+
+def _model_order(stored, permutation):
+    """stored (N, V, 3) with stored vertex k = model vertex permutation[n, k] -> model order."""
+    inverse = np.argsort(permutation, axis=1)
+    return np.take_along_axis(stored, inverse[:, :, None], axis=1)
+
+
+class SplitInMemory:
+    """identity, pose, target: (N, V, 3) float32 tensors in the model's vertex order, each mesh
+    centred on its bounding box; faces: (F, 3) int64."""
+
+    def __init__(self, root, split):
+        path = Path(root) / "dataset.h5"
+        with h5py.File(path, "r") as f:
+            if f.attrs.get("format") != INDEX_FORMAT:
+                raise ValueError(f"{path}: not a smplsynth dataset index "
+                                 f"(root attribute format must be {INDEX_FORMAT!r})")
+            if split not in f:
+                raise ValueError(f"{path}: no split {split!r}; it has {sorted(k for k in f if k != 'faces')}")
+            self.faces = torch.from_numpy(f["faces"][()].astype(np.int64))
+            for role in ROLES:
+                group = f[f"{split}/{role}"]
+                stored = group["vertices"][()]
+                # The target is stored in the identity's order (it shares its permutation).
+                owner = f[f"{split}/{'identity' if role == 'target' else role}"]
+                if "permutation" in owner:
+                    stored = _model_order(stored, owner["permutation"][()])
+                setattr(self, role, _centred(torch.from_numpy(np.ascontiguousarray(stored, dtype=np.float32))))
+        self.path, self.split = path, split
+
+    def __len__(self):
+        return self.identity.shape[0]
+
+    def subset_batch(self, indices, faces_per_item, generator):
+        """indices: B triplet numbers -> dict of identity, target (B, 3K, 3), pose (B, 3K, 3) and
+        faces (B, K, 3) indexing identity's points, with K = faces_per_item; draws from generator."""
+        indices = torch.as_tensor(indices)
+        batch, points = indices.shape[0], 3 * faces_per_item
+        chosen = torch.randint(self.faces.shape[0], (batch, faces_per_item), generator=generator)
+        corners = self.faces[chosen].reshape(batch, points)                       # (B, 3K) vertex ids
+        rows = indices[:, None]
+        vertices = self.pose.shape[1]
+        pose_points = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :points]
+        local = torch.arange(points).reshape(1, faces_per_item, 3).expand(batch, -1, -1)
+        return {"identity": self.identity[rows, corners], "target": self.target[rows, corners],
+                "pose": self.pose[rows, pose_points], "faces": local}
