@@ -204,8 +204,15 @@ endif()
 if(SMPLSYNTH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(smplsynth_cli PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
-  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES COMPILE_DEFINITIONS SMPLSYNTH_MPI=1
-                              INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}")
+  # MPI's headers as system headers (their warnings are theirs), and only its C API: Open MPI's
+  # deprecated C++ bindings do not compile cleanly under -Wextra.
+  set(SMPLSYNTH_MPI_INCLUDES)
+  foreach(dir IN LISTS MPI_CXX_INCLUDE_DIRS)
+    list(APPEND SMPLSYNTH_MPI_INCLUDES -isystem ${dir})
+  endforeach()
+  set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES
+    COMPILE_DEFINITIONS "SMPLSYNTH_MPI=1;OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1"
+    COMPILE_OPTIONS "${SMPLSYNTH_MPI_INCLUDES}")
 endif()
 
 add_executable(smplsynth-cli src/cli/main.cpp)

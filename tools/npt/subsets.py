@@ -7,8 +7,9 @@ subsets and still run on whole meshes (evaluation always does). A training item 
   identity, target  the corners of K faces drawn at random from the identity's mesh (3K points,
                     the same vertices in both, in the same order); the edge loss runs on those K
                     faces, whose corners are all present by construction;
-  pose              3K vertices of the pose mesh drawn without replacement, in their own random
-                    order, so that nothing ties a pose point to an identity point.
+  pose              P vertices of the pose mesh drawn without replacement (P = 3K unless asked
+                    otherwise), in their own random order, so that nothing ties a pose point to an
+                    identity point.
 
 Every mesh is centred on the bounding box of the whole mesh, as the NPT loader centres it, before
 any subset is taken. Units are metres. Shapes: N triplets, V vertices, F faces, B items a batch.
@@ -61,16 +62,17 @@ class SplitInMemory:
     def __len__(self):
         return self.identity.shape[0]
 
-    def subset_batch(self, indices, faces_per_item, generator):
-        """indices: B triplet numbers -> dict of identity, target (B, 3K, 3), pose (B, 3K, 3) and
-        faces (B, K, 3) indexing identity's points, with K = faces_per_item; draws from generator."""
+    def subset_batch(self, indices, faces_per_item, generator, pose_points=0):
+        """indices: B triplet numbers -> dict of identity, target (B, 3K, 3), pose (B, P, 3) and
+        faces (B, K, 3) indexing identity's points, with K = faces_per_item and P = pose_points
+        (0: 3K); draws from generator."""
         indices = torch.as_tensor(indices)
         batch, points = indices.shape[0], 3 * faces_per_item
         chosen = torch.randint(self.faces.shape[0], (batch, faces_per_item), generator=generator)
         corners = self.faces[chosen].reshape(batch, points)                       # (B, 3K) vertex ids
         rows = indices[:, None]
         vertices = self.pose.shape[1]
-        pose_points = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :points]
+        pose_rows = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :pose_points or points]
         local = torch.arange(points).reshape(1, faces_per_item, 3).expand(batch, -1, -1)
         return {"identity": self.identity[rows, corners], "target": self.target[rows, corners],
-                "pose": self.pose[rows, pose_points], "faces": local}
+                "pose": self.pose[rows, pose_rows], "faces": local}

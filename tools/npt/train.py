@@ -17,7 +17,8 @@ How a step is computed (docs/weights.md measures each choice):
 
   --points N       train on N-point subsets of each mesh (subsets.py: the corners of N/3 random
                    faces of the identity, with the edge loss on those faces; N random pose
-                   vertices), the split held in memory. Evaluation is always on whole meshes.
+                   vertices, or --pose-points), the split held in memory. Evaluation is always
+                   on whole meshes.
                    0: whole meshes, streamed from the file through a DataLoader, shuffled as the
                    NPT loader does: the trainer as it was before subsets, and the baseline of
                    tools/bench/train_vs_baseline.sh.
@@ -144,9 +145,9 @@ class Trainer:
         self.out.mkdir(parents=True, exist_ok=True)
         if args.points:
             self.dataset = SplitInMemory(args.data, args.split)
-            if args.points > self.dataset.pose.shape[1]:
-                raise ValueError(f"--points {args.points}: the meshes of {self.dataset.path} have only "
-                                 f"{self.dataset.pose.shape[1]} vertices")
+            if max(args.points, args.pose_points) > self.dataset.pose.shape[1]:
+                raise ValueError(f"--points {args.points} / --pose-points {args.pose_points}: the meshes of "
+                                 f"{self.dataset.path} have only {self.dataset.pose.shape[1]} vertices")
         else:
             self.dataset = SmplsynthTriplets(args.data, args.split, shuffle_points=True)
         if len(self.dataset) < args.batch:
@@ -166,8 +167,8 @@ class Trainer:
         args = self.args
         return {"variant": args.variant, "widths": list(args.widths), "batch": args.batch, "lr": args.lr,
                 "edge_weight": args.edge_weight, "seed": args.seed, "split": args.split,
-                "points": args.points, "schedule": args.schedule, "warmup": args.warmup,
-                "max_steps": args.max_steps if args.schedule == "cosine" else 0}
+                "points": args.points, "pose_points": args.pose_points, "schedule": args.schedule,
+                "warmup": args.warmup, "max_steps": args.max_steps if args.schedule == "cosine" else 0}
 
     def load_state(self):
         path = self.out / "state.pt"
@@ -244,7 +245,7 @@ class Trainer:
             for offset, indices in enumerate(indices_per_batch[self.batch_in_epoch:]):
                 step = first_step + offset
                 generator = torch.Generator().manual_seed(self.args.seed * 1_000_003 + step)
-                yield self.dataset.subset_batch(indices, self.args.points // 3, generator)
+                yield self.dataset.subset_batch(indices, self.args.points // 3, generator, self.args.pose_points)
             return
         # A private generator: DataLoader draws a worker base seed from it per epoch, which
         # would otherwise move the global RNG (the vertex shuffles) differently on --resume.
@@ -271,7 +272,8 @@ class Trainer:
         deadline = time.monotonic() + args.minutes * 60 if args.minutes else None
         print(f"NPT {args.variant} {args.widths}: {parameter_count(self.model)} parameters, "
               f"{len(self.dataset)} triplets in {args.split!r}, device {self.device}, "
-              f"{f'{args.points}-point subsets' if args.points else 'whole meshes'}", flush=True)
+              f"{f'{args.points}-point subsets' if args.points else 'whole meshes'}"
+              f"{f' ({args.pose_points} of the pose mesh)' if args.pose_points else ''}", flush=True)
         self.rate = [0, 0.0]  # steps and seconds of this run, after its first (warm-up) step
         first_epoch = self.epoch
         while self.epoch < args.epochs:
@@ -336,6 +338,8 @@ def main():
     ap.add_argument("--edge-weight", type=float, default=0.0005)
     ap.add_argument("--points", type=int, default=510,
                     help="points per training mesh (a multiple of 3; 0: whole meshes)")
+    ap.add_argument("--pose-points", type=int, default=0,
+                    help="points of each training pose mesh (0: as many as --points)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--save-every", type=int, default=200, help="steps between saves (0: per epoch only)")
     ap.add_argument("--print-every", type=int, default=50, help="steps between progress lines (0: none)")
