@@ -44,6 +44,10 @@ if(SMPLSYNTH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   # target_clones (ifunc resolvers) run before the sanitizer runtime is ready.
   add_compile_definitions(SMPLSYNTH_NO_CLONES)
+  # GCC's manual: sanitizers raise the rate of false -Wmaybe-uninitialized warnings (here inside
+  # OpenMesh's PropertyT::push_back), and it advises against -Werror with them. The release build
+  # keeps the warning, and is the one CI builds with -Werror.
+  add_compile_options(-Wno-maybe-uninitialized)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

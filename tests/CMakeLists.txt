@@ -90,13 +90,14 @@ gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 add_test(NAME generated_dataset_h5py
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_generated_dataset.py
                  $<TARGET_FILE:smplsynth-cli> ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
-set_tests_properties(generated_dataset_h5py PROPERTIES TIMEOUT 300)
+set_tests_properties(generated_dataset_h5py PROPERTIES TIMEOUT 300 COST 200)
 
 # tools/npt/train.py: 2-step runs on a tiny dataset, resume, and `smplsynth check` on its checkpoint.
 add_test(NAME train_py_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_train.py
                  $<TARGET_FILE:smplsynth-cli>)
-set_tests_properties(train_py_smoke PROPERTIES TIMEOUT 300)
+# The longest tests start first (COST), so that none of them runs alone at the end of `ctest -j`.
+set_tests_properties(train_py_smoke PROPERTIES TIMEOUT 300 COST 1000)
 
 # examples/read_shard on a small shuffled dataset, through dataset.h5 and through one shard.
 set(SMPLSYNTH_EXAMPLE_DATA ${CMAKE_CURRENT_BINARY_DIR}/example_dataset)

@@ -2,7 +2,7 @@
 # smplsynth developer entry point: installs what is missing, builds, and runs.
 #
 #   tools/dev.sh demo     build, then run the tool on the built-in default body and show the results
-#   tools/dev.sh test     what CI runs: build release + MPI and ASan/UBSan (warnings are errors), run
+#   tools/dev.sh test     what CI runs: build release + MPI (warnings are errors) and ASan/UBSan, run
 #                         every test in both, the fuzz corpora replayed under ASan; prints stage times
 #   tools/dev.sh fuzz     build the libFuzzer targets and fuzz each for FUZZ_SECONDS (60) s
 #   tools/dev.sh bench    the benchmarks next to their peers (tools/bench/): lbs, generate, transfer,
@@ -102,18 +102,18 @@ run_demo() {
 }
 
 # Two builds cover what CI checks (docs/building.md): `ci` is the release build with MPI compiled in
-# (the command behaves as the plain one unless mpirun started it), so its tests are the release
-# tests plus those under mpirun; `ci-asan` runs the same tests, and the fuzz corpora through the
-# fuzz targets, under AddressSanitizer + UBSan. Both make a warning in our code an error.
+# (the command behaves as the plain one unless mpirun started it) and -Werror, so its tests are the
+# release tests plus those under mpirun; `asan` runs the same tests, and the fuzz corpora through
+# the fuzz targets, under AddressSanitizer + UBSan.
 run_tests() {
   install_packages "${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${MPI_PACKAGES[@]}"
   trap print_stages EXIT
   stage "build: release + MPI (ci)" build_preset ci
   log "tests (release + MPI: every test, generate under mpirun too)"
   stage "tests: release + MPI" ctest --preset ci -j "$JOBS"
-  stage "build: ASan + UBSan (ci-asan)" build_preset ci-asan
+  stage "build: ASan + UBSan (asan)" build_preset asan
   log "tests (AddressSanitizer + UBSan; the fuzz corpora replayed)"
-  stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset ci-asan -j "$JOBS"
+  stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset asan -j "$JOBS"
 }
 
 run_bench() {
