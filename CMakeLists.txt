@@ -19,8 +19,8 @@ option(SMPLSYNTH_WERROR "Make a warning in smplsynth's own code an error (CI doe
 option(SMPLSYNTH_UNITY "Compile the command and the tests as a few large units (docs/building.md)" ON)
 option(SMPLSYNTH_CCACHE "Compile through ccache when it is installed" ON)
 
-# ccache, with paths taken relative to the source tree: build folders of the same flags (release and
-# ci, say) then share every object, and so do two clones of the repository.
+# ccache, with paths taken relative to the source tree, so that clones of the repository (CI makes
+# a fresh one each run) and build folders of the same flags share their objects.
 if(SMPLSYNTH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(SMPLSYNTH_CCACHE_PROGRAM ccache)
   if(SMPLSYNTH_CCACHE_PROGRAM)
@@ -199,8 +199,7 @@ target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
 # of each file's 12 s: two units of 13 files compile 5x faster than the 26 files one by one.
 if(SMPLSYNTH_UNITY)
   set_target_properties(smplsynth_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 13)
-  # Alone in every build, so that the units are the same with and without MPI (and ccache serves
-  # the ci build's from the release build's).
+  # Alone in every build, so that the units are the same with and without MPI.
   set_source_files_properties(src/cli/mpi_job.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 # MPI stays behind src/cli/mpi_job.cpp, the one file that includes mpi.h: only it gets MPI's headers
@@ -227,14 +226,29 @@ target_link_libraries(smplsynth-cli PRIVATE smplsynth_cli)
 include(GNUInstallDirs)
 set(SMPLSYNTH_DEFAULT_BODY ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
 file(GLOB SMPLSYNTH_SYNTH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/body/synth/*)
-add_custom_command(
-  OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
-  COMMAND smplsynth-cli model synth --quiet --out ${SMPLSYNTH_DEFAULT_BODY}
-  DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/default_body.cpp
-          ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
-  COMMENT "Synthesising the default body"
-  VERBATIM)
+# A sanitizer build synthesises it 9x slower (97 s against 11 s); CI's gives it the release build's
+# file instead (SMPLSYNTH_DEFAULT_BODY_FROM), and its test DefaultBody.SynthesisIsDeterministic...
+# still synthesises the body under the sanitizers and compares the two bit for bit.
+set(SMPLSYNTH_DEFAULT_BODY_FROM "" CACHE FILEPATH
+    "Take the default body from this file (made by another build of the same sources) instead of synthesising it")
+if(SMPLSYNTH_DEFAULT_BODY_FROM)
+  add_custom_command(
+    OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
+    COMMAND ${CMAKE_COMMAND} -E copy ${SMPLSYNTH_DEFAULT_BODY_FROM} ${SMPLSYNTH_DEFAULT_BODY}
+    DEPENDS ${SMPLSYNTH_DEFAULT_BODY_FROM}
+    COMMENT "Copying the default body from ${SMPLSYNTH_DEFAULT_BODY_FROM}"
+    VERBATIM)
+else()
+  add_custom_command(
+    OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
+    COMMAND smplsynth-cli model synth --quiet --out ${SMPLSYNTH_DEFAULT_BODY}
+    DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/default_body.cpp
+            ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
+    COMMENT "Synthesising the default body"
+    VERBATIM)
+endif()
 # The shipped range tables, beside the executable as they are once installed.
 file(GLOB SMPLSYNTH_RANGE_TABLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/ranges/*.toml)
 set(SMPLSYNTH_BUILT_TABLES)

@@ -46,11 +46,13 @@ install_packages() {
     "${missing[@]}" >/dev/null
 }
 
-# build_preset CONFIGURE [BUILD]: configure with one preset, build with another (default the same).
+# build_preset CONFIGURE [BUILD [CMAKE_ARG...]]: configure with one preset (and the arguments),
+# build with another (default the same).
 build_preset() {
   local preset=$1 build=${2:-$1}
+  shift $(($# < 2 ? $# : 2))
   log "building ($build)"
-  cmake --preset "$preset" >/dev/null
+  cmake --preset "$preset" "$@" >/dev/null
   cmake --build --preset "$build" -j "$JOBS"
 }
 
@@ -111,7 +113,9 @@ run_tests() {
   stage "build: release + MPI (ci)" build_preset ci
   log "tests (release + MPI: every test, generate under mpirun too)"
   stage "tests: release + MPI" ctest --preset ci -j "$JOBS"
-  stage "build: ASan + UBSan (asan)" build_preset asan
+  # The sanitizer build takes the default body the ci build made (CMakeLists.txt says why).
+  stage "build: ASan + UBSan (asan)" build_preset asan asan \
+    -DSMPLSYNTH_DEFAULT_BODY_FROM="$PWD/build/ci/share/smplsynth/default_body.npz"
   log "tests (AddressSanitizer + UBSan; the fuzz corpora replayed)"
   stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset asan -j "$JOBS"
 }

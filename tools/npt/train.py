@@ -339,7 +339,7 @@ def main():
     ap.add_argument("--points", type=int, default=510,
                     help="points per training mesh (a multiple of 3; 0: whole meshes)")
     ap.add_argument("--pose-points", type=int, default=0,
-                    help="points of each training pose mesh (0: as many as --points)")
+                    help="maxpool: points of each training pose mesh (0: as many as --points)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--save-every", type=int, default=200, help="steps between saves (0: per epoch only)")
     ap.add_argument("--print-every", type=int, default=50, help="steps between progress lines (0: none)")
@@ -356,6 +356,9 @@ def main():
     args = ap.parse_args()
     if args.points % 3:
         ap.error(f"--points {args.points}: expected a multiple of 3 (the corners of whole faces)")
+    if args.pose_points and args.variant == "original":
+        ap.error("--pose-points: the original variant pairs pose point k with identity point k, so both "
+                 "meshes need the same count; it is for --variant maxpool")
     if args.schedule == "cosine" and not args.max_steps:
         ap.error("--schedule cosine decays to 0 at --max-steps: give --max-steps")
     if args.threads:
