@@ -24,9 +24,12 @@ option(SMPLSYNTH_CCACHE "Compile through ccache when it is installed" ON)
 if(SMPLSYNTH_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(SMPLSYNTH_CCACHE_PROGRAM ccache)
   if(SMPLSYNTH_CCACHE_PROGRAM)
+    # With -g, ccache also hashes the working directory, because the objects' debug information
+    # names it; relative names (-fdebug-prefix-map) make that unnecessary (CCACHE_NOHASHDIR).
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
         CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-        ${SMPLSYNTH_CCACHE_PROGRAM})
+        CCACHE_NOHASHDIR=1 ${SMPLSYNTH_CCACHE_PROGRAM})
+    add_compile_options(-fdebug-prefix-map=${PROJECT_SOURCE_DIR}=.)
   endif()
 endif()
 
