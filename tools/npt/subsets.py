@@ -25,7 +25,7 @@ INDEX_FORMAT = "smplsynth-dataset-index"  # root attribute `format` of DIR/datas
 ROLES = ("identity", "pose", "target")
 
 
-def _centred(vertices):
+def centred(vertices):
     """vertices (N, V, 3) -> the same, each mesh moved so that its bounding-box centre is 0."""
     return vertices - (vertices.amin(dim=1, keepdim=True) + vertices.amax(dim=1, keepdim=True)) / 2
 
@@ -56,7 +56,7 @@ class SplitInMemory:
                 owner = f[f"{split}/{'identity' if role == 'target' else role}"]
                 if "permutation" in owner:
                     stored = _model_order(stored, owner["permutation"][()])
-                setattr(self, role, _centred(torch.from_numpy(np.ascontiguousarray(stored, dtype=np.float32))))
+                setattr(self, role, centred(torch.from_numpy(np.ascontiguousarray(stored, dtype=np.float32))))
         self.path, self.split = path, split
 
     def __len__(self):

@@ -61,7 +61,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent.parent / "examples"))
 from npt_model import NPT, parameter_count  # noqa: E402
-from subsets import SplitInMemory  # noqa: E402
+from subsets import SplitInMemory, centred  # noqa: E402
 from torch_dataset import SmplsynthTriplets  # noqa: E402
 
 STATE_FORMAT = "smplsynth-npt-train-state-2"
@@ -91,11 +91,6 @@ def npt_loss(pred, target, identity, faces, edge_weight):
     mse = torch.mean((pred - target) ** 2)
     edge = edge_loss(pred, identity, faces)
     return mse + edge_weight * edge, mse, edge
-
-
-def centred(vertices):
-    """vertices (B, V, 3) -> the same, each mesh moved so that its bounding-box centre is 0."""
-    return vertices - (vertices.amin(dim=1, keepdim=True) + vertices.amax(dim=1, keepdim=True)) / 2
 
 
 def pmd(pred, target):
