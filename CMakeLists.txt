@@ -71,101 +71,79 @@ find_package(nlohmann_json 3.11 REQUIRED)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3.1)
 find_package(embree 3.13 REQUIRED CONFIG)
 
-# --- the library ------------------------------------------------------------------------------
-add_library(smplsynth STATIC
-  src/core/data_files.cpp
-  src/core/error.cpp
-  src/core/progress.cpp
-  src/core/random.cpp
-  src/core/serial_worker.cpp
-  src/core/sha256.cpp
-  src/core/suggest.cpp
-  src/core/threading.cpp
-  src/core/utf8.cpp
-  src/core/version.cpp
-  src/io/file.cpp
-  src/io/hdf5.cpp
-  src/io/exr_file.cpp
-  src/io/mesh_file.cpp
-  src/io/ndarray.cpp
-  src/io/npy.cpp
-  src/io/obj_text.cpp
-  src/io/npz.cpp
-  src/io/numpy_pickle.cpp
-  src/io/pickle.cpp
-  src/io/state_dict.cpp
-  src/io/torch_checkpoint.cpp
-  src/io/zip_archive.cpp
-  src/body/blend_basis.cpp
-  src/body/checked_mesh.cpp
-  src/body/default_body.cpp
-  src/body/forward.cpp
-  src/body/mesh_topology.cpp
-  src/body/model.cpp
-  src/body/model_file.cpp
-  src/body/random_model.cpp
-  src/body/rotation.cpp
-  src/body/self_intersection.cpp
-  src/body/skinning.cpp
-  src/body/synth/body_plan.cpp
-  src/body/synth/isosurface.cpp
-  src/body/synth/remesh.cpp
-  src/body/synth/rig.cpp
-  src/ranges/anatomy.cpp
-  src/ranges/clamp.cpp
-  src/ranges/diff.cpp
-  src/ranges/plausibility.cpp
-  src/ranges/sampler.cpp
-  src/ranges/shipped.cpp
-  src/ranges/table_file.cpp
-  src/dataset/assemble.cpp
-  src/dataset/generate.cpp
-  src/dataset/generate_pieces.cpp
-  src/dataset/index_file.cpp
-  src/dataset/manifest.cpp
-  src/dataset/obj_tree.cpp
-  src/dataset/piece_records.cpp
-  src/dataset/plan.cpp
-  src/dataset/samples.cpp
-  src/dataset/schema.cpp
-  src/dataset/shard_range.cpp
-  src/dataset/shard_reader.cpp
-  src/dataset/shard_writer.cpp
-  src/dataset/triplet.cpp
-  src/dataset/verify.cpp
-  src/transfer/check.cpp
-  src/transfer/check_report.cpp
-  src/transfer/dataset_transfer.cpp
-  src/transfer/metrics.cpp
-  src/transfer/norm_passes.cpp
-  src/transfer/npt_network.cpp
-  src/transfer/npt_weights.cpp
-  src/transfer/packed_gemm.cpp
-  src/transfer/triplet_block.cpp
-  src/transfer/weights_file.cpp
-  src/render/camera.cpp
-  src/render/embree_scene.cpp
-  src/render/layout.cpp
-  src/render/pass_file.cpp
-  src/render/passes.cpp
-  src/render/png.cpp
-  src/render/rasterizer.cpp
-  src/render/shade.cpp
-  src/render/transfer_sheet.cpp
-  src/render/vertex_colours.cpp
-  src/render/vertex_normals.cpp
-)
+# --- the library: one target per module, each linking only the modules below it -----------------
+# docs/design.md draws the layers. A module's public headers are include/smplsynth/<module>/; the
+# build gives each module an include root of its own (build/module-headers/<module>/smplsynth/
+# <module>, a link to that folder), and a target sees only the roots of the modules it links, so
+# an include of a module above or beside it fails to compile (tests/layering checks that). Private
+# headers sit beside their sources and are included by a path relative to the including file.
+function(smplsynth_module name)
+  cmake_parse_arguments(PARSE_ARGV 1 MODULE "" "" "SOURCES;BELOW;PUBLIC;PRIVATE")
+  set(root ${PROJECT_BINARY_DIR}/module-headers/${name})
+  file(MAKE_DIRECTORY ${root}/smplsynth)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/smplsynth/${name} ${root}/smplsynth/${name} SYMBOLIC)
+  add_library(smplsynth_${name} STATIC ${MODULE_SOURCES})
+  list(TRANSFORM MODULE_BELOW PREPEND smplsynth_)
+  target_include_directories(smplsynth_${name} PUBLIC ${root})
+  target_link_libraries(smplsynth_${name} PUBLIC ${MODULE_BELOW} ${MODULE_PUBLIC} PRIVATE ${MODULE_PRIVATE})
+endfunction()
+
+smplsynth_module(core
+  SOURCES src/core/data_files.cpp src/core/error.cpp src/core/progress.cpp src/core/random.cpp
+          src/core/serial_worker.cpp src/core/sha256.cpp src/core/suggest.cpp
+          src/core/threading.cpp src/core/utf8.cpp src/core/version.cpp
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE OpenSSL::Crypto)
+smplsynth_module(io BELOW core
+  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/exr_file.cpp src/io/mesh_file.cpp
+          src/io/ndarray.cpp src/io/npy.cpp src/io/obj_text.cpp src/io/npz.cpp
+          src/io/numpy_pickle.cpp src/io/pickle.cpp src/io/state_dict.cpp
+          src/io/torch_checkpoint.cpp src/io/zip_archive.cpp
+  PRIVATE PkgConfig::LIBZIP PkgConfig::HDF5 OpenMeshCore PkgConfig::OPENEXR)
+smplsynth_module(body BELOW io core
+  SOURCES src/body/blend_basis.cpp src/body/checked_mesh.cpp src/body/default_body.cpp
+          src/body/forward.cpp src/body/mesh_topology.cpp src/body/model.cpp
+          src/body/model_file.cpp src/body/random_model.cpp src/body/rotation.cpp
+          src/body/self_intersection.cpp src/body/skinning.cpp src/body/vertex_normals.cpp
+          src/body/vertex_parts.cpp src/body/synth/body_plan.cpp src/body/synth/isosurface.cpp
+          src/body/synth/remesh.cpp src/body/synth/rig.cpp
+  PRIVATE OpenMeshCore OpenMeshTools)
+smplsynth_module(ranges BELOW body core
+  SOURCES src/ranges/anatomy.cpp src/ranges/clamp.cpp src/ranges/diff.cpp
+          src/ranges/plausibility.cpp src/ranges/sampler.cpp src/ranges/shipped.cpp
+          src/ranges/table_file.cpp
+  PRIVATE tomlplusplus::tomlplusplus)
+smplsynth_module(dataset BELOW ranges body io core
+  SOURCES src/dataset/assemble.cpp src/dataset/generate.cpp src/dataset/generate_pieces.cpp
+          src/dataset/index_file.cpp src/dataset/manifest.cpp src/dataset/obj_tree.cpp
+          src/dataset/piece_records.cpp src/dataset/plan.cpp src/dataset/samples.cpp
+          src/dataset/schema.cpp src/dataset/shard_range.cpp src/dataset/shard_reader.cpp
+          src/dataset/shard_writer.cpp src/dataset/triplet.cpp src/dataset/verify.cpp
+  PRIVATE nlohmann_json::nlohmann_json)
+smplsynth_module(transfer BELOW dataset body io core
+  SOURCES src/transfer/check.cpp src/transfer/check_report.cpp src/transfer/dataset_transfer.cpp
+          src/transfer/metrics.cpp src/transfer/norm_passes.cpp src/transfer/npt_network.cpp
+          src/transfer/npt_weights.cpp src/transfer/packed_gemm.cpp src/transfer/weights_file.cpp
+  PRIVATE nlohmann_json::nlohmann_json)
+smplsynth_module(render BELOW body io core
+  SOURCES src/render/camera.cpp src/render/embree_scene.cpp src/render/layout.cpp
+          src/render/pass_file.cpp src/render/passes.cpp src/render/png.cpp
+          src/render/rasterizer.cpp src/render/shade.cpp src/render/transfer_sheet.cpp
+          src/render/vertex_colours.cpp
+  PRIVATE PNG::PNG embree)
+set(SMPLSYNTH_MODULES core io body ranges dataset transfer render)
+# Everything, for the examples, the tools and the tests.
+add_library(smplsynth INTERFACE)
+target_link_libraries(smplsynth INTERFACE smplsynth_transfer smplsynth_render)
+
 # The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
 # vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/skinning.cpp src/transfer/norm_passes.cpp
                             src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
-# The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   SMPLSYNTH_VERSION="${PROJECT_VERSION}")
+# The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.
 set_source_files_properties(src/ranges/sampler.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
-target_include_directories(smplsynth PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(smplsynth PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBZIP OpenSSL::Crypto OpenMeshCore OpenMeshTools PNG::PNG tomlplusplus::tomlplusplus PkgConfig::HDF5
-  nlohmann_json::nlohmann_json PkgConfig::OPENEXR embree)
 
 # --- the command ------------------------------------------------------------------------------
 add_library(smplsynth_cli STATIC
@@ -196,8 +174,8 @@ add_library(smplsynth_cli STATIC
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp
 )
-target_include_directories(smplsynth_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(smplsynth_cli PUBLIC smplsynth CLI11::CLI11)
+target_link_libraries(smplsynth_cli PUBLIC smplsynth_transfer smplsynth_render CLI11::CLI11
+                      PRIVATE nlohmann_json::nlohmann_json)
 # Every subcommand file instantiates much the same CLI11 templates, and optimising those took most
 # of each file's 12 s: two units of 13 files compile 5x faster than the 26 files one by one.
 if(SMPLSYNTH_UNITY)
@@ -281,6 +259,7 @@ endif()
 if(SMPLSYNTH_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(tests/layering)
   add_subdirectory(tools/pictures)
 endif()
 # The libFuzzer targets (SMPLSYNTH_FUZZ), or with the tests their corpus replays.

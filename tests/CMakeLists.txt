@@ -6,9 +6,11 @@ add_library(smplsynth_npt_table5 STATIC support/npt_table5.cpp)
 target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
-add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp
+add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
   support/weights_files.cpp)
-target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The tests may look inside a module: its private headers are found from src/.
+target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(smplsynth_test_support PUBLIC
   SMPLSYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(smplsynth_test_support PUBLIC smplsynth smplsynth_npt_table5 GTest::gtest)
@@ -34,6 +36,7 @@ add_executable(smplsynth_tests
   unit/body/checked_mesh_test.cpp
   unit/body/mesh_topology_test.cpp
   unit/body/self_intersection_test.cpp
+  unit/body/vertex_parts_test.cpp
   unit/ranges/anatomy_test.cpp
   unit/ranges/clamp_test.cpp
   unit/ranges/diff_test.cpp
@@ -43,6 +46,7 @@ add_executable(smplsynth_tests
   unit/dataset/manifest_test.cpp
   unit/dataset/plan_test.cpp
   unit/dataset/shard_range_test.cpp
+  unit/dataset/triplet_test.cpp
   unit/transfer/check_test.cpp
   unit/transfer/dataset_transfer_test.cpp
   unit/transfer/metrics_test.cpp

@@ -1,6 +1,6 @@
 #include "blend_basis.hpp"
 
-#include "kernel_clones.hpp"
+#include "smplsynth/core/kernel_clones.hpp"
 
 namespace smplsynth::body::detail {
 namespace {

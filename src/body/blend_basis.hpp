@@ -7,8 +7,8 @@
 
 #include <cstddef>
 
-#include "aligned_buffer.hpp"
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/aligned_buffer.hpp"
 
 namespace smplsynth::body::detail {
 

@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
-#include "aligned_buffer.hpp"
 #include "model_data.hpp"
 #include "smplsynth/body/rotation.hpp"
+#include "smplsynth/core/aligned_buffer.hpp"
 #include "smplsynth/core/error.hpp"
 
 namespace smplsynth::body {
@@ -26,12 +26,12 @@ constexpr int kDeltaEntries = detail::SkinningWeights::kDeltaEntries;
 struct ForwardPass::Workspace {
   Model model;
   int capacity = 0;                   // bodies the buffers below hold
-  detail::AlignedFloats betas;        // B×K: betas padded with zeros to K
-  detail::AlignedFloats shaped;       // B×N': v_shaped, N' = padded 3V
-  detail::AlignedFloats feature;      // B×P: pose feature (R_j − I), j ≥ 1
-  detail::AlignedFloats posed;        // B×N': v_posed (unused without pose blend)
-  detail::AlignedFloats delta;        // B × 12 × delta stride: A_j − I, entry-major
-  detail::AlignedFloats translation;  // B×3
+  AlignedFloats betas;                // B×K: betas padded with zeros to K
+  AlignedFloats shaped;               // B×N': v_shaped, N' = padded 3V
+  AlignedFloats feature;              // B×P: pose feature (R_j − I), j ≥ 1
+  AlignedFloats posed;                // B×N': v_posed (unused without pose blend)
+  AlignedFloats delta;                // B × 12 × delta stride: A_j − I, entry-major
+  AlignedFloats translation;          // B×3
   std::vector<Eigen::Vector3d> rest;  // B×J: rest joints
   std::vector<Rigid> chain;           // B×J: world transforms G_j
 

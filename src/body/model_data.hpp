@@ -3,10 +3,10 @@
 
 #include <string>
 
-#include "aligned_buffer.hpp"
 #include "blend_basis.hpp"
 #include "skinning.hpp"
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/aligned_buffer.hpp"
 
 namespace smplsynth::body::detail {
 

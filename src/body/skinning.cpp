@@ -4,7 +4,7 @@
 #include <array>
 #include <cstring>
 
-#include "kernel_clones.hpp"
+#include "smplsynth/core/kernel_clones.hpp"
 
 namespace smplsynth::body::detail {
 namespace {

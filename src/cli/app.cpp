@@ -1,8 +1,8 @@
-#include "cli/app.hpp"
+#include "app.hpp"
 
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/core/version.hpp"

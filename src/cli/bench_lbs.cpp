@@ -5,7 +5,7 @@
 #include <optional>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/body/random_model.hpp"
@@ -23,8 +23,8 @@ struct BenchLbsOptions {
 };
 
 // Random parameters like a sampler's: betas in ±2, joint angles in ±0.5 rad.
-void fill_parameters(std::uint64_t round, body::RowMatrixXf& betas, body::RowMatrixXf& pose,
-                     body::RowMatrixXf& transl) {
+void fill_parameters(std::uint64_t round, RowMatrixXf& betas, RowMatrixXf& pose,
+                     RowMatrixXf& transl) {
   RandomStream random(round, "bench-lbs", 0);
   for (Eigen::Index i = 0; i < betas.size(); ++i)
     betas.data()[i] = float(random.uniform(-2, 2));
@@ -39,7 +39,7 @@ void run_bench_lbs(const BenchLbsOptions& options, Output& output) {
   const body::Model model =
       options.model.empty() ? body::make_random_model() : body::load_model(options.model);
   const int B = options.batch;
-  body::RowMatrixXf betas(B, model.shape_count()), pose(B, 3 * model.joint_count()), transl(B, 3);
+  RowMatrixXf betas(B, model.shape_count()), pose(B, 3 * model.joint_count()), transl(B, 3);
   body::ForwardPass pass(model);
   body::BodyBatch out;
 

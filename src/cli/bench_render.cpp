@@ -8,10 +8,11 @@
 #include <ostream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
+#include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/render/passes.hpp"
@@ -28,7 +29,7 @@ struct BenchRenderOptions {
 };
 
 // A body with bent knees, hips and elbows, so that it occludes itself as a sample does.
-body::RowMatrixXf bench_body(const body::Model& model) {
+RowMatrixXf bench_body(const body::Model& model) {
   Eigen::VectorXf pose = Eigen::VectorXf::Zero(3 * model.joint_count());
   pose(3 * 1 + 0) = -0.6f;   // left hip forward
   pose(3 * 4 + 0) = 0.9f;    // left knee
@@ -43,7 +44,7 @@ void run_bench_render(const BenchRenderOptions& options, Output& output) {
       options.model.empty() ? body::load_default_model() : body::load_model(options.model);
   const render::Method method = *render::parse_method(options.method);
   const render::SceneObject object{bench_body(model), model.arrays().faces,
-                                   render::vertex_parts(model.arrays().weights), 0};
+                                   body::vertex_parts(model.arrays().weights), 0};
   const render::Camera camera =
       render::fit_camera(render::View::kFront, object.vertices, options.size, options.size);
 

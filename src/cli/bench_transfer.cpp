@@ -8,7 +8,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -29,8 +29,8 @@ struct BenchTransferOptions {
 };
 
 // B point sets of V vertices in a body-sized box (0.6 × 1.7 × 0.3 m), as B×3V.
-body::RowMatrixXf random_meshes(int B, int V, std::uint64_t seed) {
-  body::RowMatrixXf m(B, 3 * V);
+RowMatrixXf random_meshes(int B, int V, std::uint64_t seed) {
+  RowMatrixXf m(B, 3 * V);
   const float half[3] = {0.3f, 0.85f, 0.15f};
   for (int b = 0; b < B; ++b) {
     RandomStream random(seed, "bench-transfer", static_cast<std::uint64_t>(b));
@@ -69,12 +69,12 @@ void run_bench_transfer(const BenchTransferOptions& options, Output& output) {
   o << "threads:    " << thread_count() << "\n";
 
   using Clock = std::chrono::steady_clock;
-  body::RowMatrixXf out;
+  RowMatrixXf out;
   double seconds_per_pair_batch1 = 0.0;
   std::ostringstream machine;
   machine << std::fixed << std::setprecision(4);
   for (const int B : options.batches) {
-    const body::RowMatrixXf identity = random_meshes(B, V, 1), pose = random_meshes(B, Vp, 2);
+    const RowMatrixXf identity = random_meshes(B, V, 1), pose = random_meshes(B, Vp, 2);
     network.run(identity, pose, out);  // warm-up: first touch of the buffers
     double timed = 0.0;
     int calls = 0;

@@ -1,4 +1,4 @@
-#include "cli/body_params.hpp"
+#include "body_params.hpp"
 
 #include <vector>
 
@@ -10,8 +10,8 @@ namespace smplsynth::cli {
 namespace {
 
 // A (K, columns) parameter array from P.npz as a float matrix.
-body::RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
-                                 const std::string& key, std::int64_t rows, std::int64_t columns) {
+RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
+                           const std::string& key, std::int64_t rows, std::int64_t columns) {
   const std::string where = file + ": " + key;
   const io::NdArray& array = arrays.at(key);
   if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
@@ -23,7 +23,7 @@ body::RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string&
                     (columns < 0 ? std::string("B") : std::to_string(columns)) + "), got " +
                     array.shape_string());
   const std::vector<float> values = io::to_c_order<float>(array, where);
-  return Eigen::Map<const body::RowMatrixXf>(values.data(), array.shape[0], array.shape[1]);
+  return Eigen::Map<const RowMatrixXf>(values.data(), array.shape[0], array.shape[1]);
 }
 
 }  // namespace
@@ -33,21 +33,21 @@ BodyParams read_body_params(const std::string& path, const body::Model& model) {
   for (const char* key : {"betas", "pose"})
     if (!params.contains(key)) fail(path, std::string("missing key '") + key + "'");
 
-  const body::RowMatrixXf pose = read_parameter(params, path, "pose", -1, 3 * model.joint_count());
+  const RowMatrixXf pose = read_parameter(params, path, "pose", -1, 3 * model.joint_count());
   const std::int64_t K = pose.rows();
-  const body::RowMatrixXf betas = read_parameter(params, path, "betas", K, -1);
+  const RowMatrixXf betas = read_parameter(params, path, "betas", K, -1);
   if (betas.cols() > model.shape_count())
     fail(path + ": betas", "has " + std::to_string(betas.cols()) + " components, the model only " +
                                std::to_string(model.shape_count()));
-  const body::RowMatrixXf transl = params.contains("transl")
-                                       ? read_parameter(params, path, "transl", K, 3)
-                                       : body::RowMatrixXf::Zero(K, 3);
+  const RowMatrixXf transl = params.contains("transl")
+                                 ? read_parameter(params, path, "transl", K, 3)
+                                 : RowMatrixXf::Zero(K, 3);
 
   return {betas, pose, transl};
 }
 
-std::vector<body::RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params) {
-  std::vector<body::RowMatrixXf> bodies;
+std::vector<RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params) {
+  std::vector<RowMatrixXf> bodies;
   for (Eigen::Index k = 0; k < params.pose.rows(); ++k) {
     bodies.push_back(body::forward_body(model, params.betas.row(k).transpose(),
                                         params.pose.row(k).transpose(),

@@ -9,9 +9,9 @@
 namespace smplsynth::cli {
 
 struct BodyParams {
-  body::RowMatrixXf betas;   // K×B, B ≤ the model's shape count
-  body::RowMatrixXf pose;    // K×3J, radians
-  body::RowMatrixXf transl;  // K×3, metres (zeros when the file has none)
+  RowMatrixXf betas;   // K×B, B ≤ the model's shape count
+  RowMatrixXf pose;    // K×3J, radians
+  RowMatrixXf transl;  // K×3, metres (zeros when the file has none)
 };
 
 // Reads `path` for `model`. Error naming the file and key for a missing key, a dtype other than
@@ -19,6 +19,6 @@ struct BodyParams {
 BodyParams read_body_params(const std::string& path, const body::Model& model);
 
 // The K bodies' vertices (each V×3, metres) posed by the forward pass, in K order.
-std::vector<body::RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params);
+std::vector<RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params);
 
 }  // namespace smplsynth::cli

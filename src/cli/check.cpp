@@ -10,7 +10,7 @@
 #include <ostream>
 #include <sstream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
@@ -50,7 +50,7 @@ transfer::CheckedNetwork describe(const std::string& weights, const transfer::Np
 
 // The best and the worst `pairs` triplets of every split, rerun for their meshes.
 void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& network,
-                 const std::vector<transfer::DatasetSplit>& splits,
+                 const std::vector<dataset::DatasetSplit>& splits,
                  const std::vector<transfer::SplitCheck>& checks, int pairs) {
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
@@ -67,8 +67,8 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
     }
   }
   const std::vector<std::int32_t> faces = splits.front().reader.faces();
-  const body::FaceMatrix face_matrix = Eigen::Map<const body::FaceMatrix>(
-      faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);
+  const FaceMatrix face_matrix =
+      Eigen::Map<const FaceMatrix>(faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);
   render::write_transfer_sheet(path, rows, face_matrix);
 }
 
@@ -85,9 +85,9 @@ void run_check(const CheckCliOptions& options, Output& output) {
   const auto start = std::chrono::steady_clock::now();
   set_thread_count(options.threads);
   // 1. Everything named is opened and checked before any work is done.
-  std::vector<transfer::DatasetSplit> splits;
+  std::vector<dataset::DatasetSplit> splits;
   for (const std::string& name : options.splits)
-    splits.push_back(transfer::open_dataset_split(options.data, name));
+    splits.push_back(dataset::open_dataset_split(options.data, name));
   transfer::NptNetwork network(transfer::load_npt_weights(options.weights),
                                *transfer::parse_npt_variant(options.variant));
   std::unique_ptr<transfer::NptNetwork> maxpool;
@@ -108,7 +108,7 @@ void run_check(const CheckCliOptions& options, Output& output) {
   for (const double cm : options.noise_cm)
     check_options.noise_sigmas.push_back(cm / 100.0);
   std::int64_t total = 0;
-  for (const transfer::DatasetSplit& split : splits)
+  for (const dataset::DatasetSplit& split : splits)
     total += split.reader.num_samples();
   Progress progress(output.err, !options.quiet && !options.json && stderr_is_terminal(), "triplets",
                     total);
@@ -117,7 +117,7 @@ void run_check(const CheckCliOptions& options, Output& output) {
   report.dataset = options.data;
   report.network = describe(options.weights, network);
   if (maxpool) report.baselines.push_back(describe(options.maxpool_weights, *maxpool));
-  for (const transfer::DatasetSplit& split : splits)
+  for (const dataset::DatasetSplit& split : splits)
     report.splits.push_back(transfer::check_split(network, maxpool.get(), split, check_options));
   progress.finish();
 

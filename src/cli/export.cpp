@@ -6,14 +6,15 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
-#include "cli/mesh_inputs.hpp"
+#include "commands.hpp"
+#include "mesh_inputs.hpp"
+#include "smplsynth/body/vertex_normals.hpp"
+#include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/mesh_file.hpp"
 #include "smplsynth/render/passes.hpp"
 #include "smplsynth/render/vertex_colours.hpp"
-#include "smplsynth/render/vertex_normals.hpp"
 #include "smplsynth/transfer/npt_network.hpp"
 #include "smplsynth/transfer/weights_file.hpp"
 
@@ -45,7 +46,7 @@ io::VertexAttributes attributes_of(const ExportOptions& options, const NamedMesh
                                    io::ExportFormat format) {
   io::VertexAttributes attributes;
   if (format != io::ExportFormat::kStl)
-    attributes.normals = render::vertex_normals(mesh.vertices, mesh.faces).cast<float>();
+    attributes.normals = body::vertex_normals(mesh.vertices, mesh.faces).cast<float>();
   if (options.color == "parts") {
     if (!mesh.model_topology)
       fail(mesh.name, "--color parts: needs the model's topology (" +
@@ -77,7 +78,7 @@ void run_export(const ExportOptions& options, Output& output) {
   std::filesystem::create_directories(options.out, error);
   if (error) fail(options.out, "cannot create the output folder (" + error.message() + ")");
 
-  const std::vector<std::int32_t> parts = render::vertex_parts(model.arrays().weights);
+  const std::vector<std::int32_t> parts = body::vertex_parts(model.arrays().weights);
   for (const NamedMesh& mesh : meshes) {
     const std::filesystem::path path =
         std::filesystem::path(options.out) / (mesh.name + "." + format_name);

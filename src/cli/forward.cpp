@@ -5,8 +5,8 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/body_params.hpp"
-#include "cli/commands.hpp"
+#include "body_params.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
@@ -46,7 +46,7 @@ void run_forward(const ForwardOptions& options, Output& output) {
     std::copy_n(batch.joints.data(), batch.joints.size(), joints.data() + first * J * 3);
   }
 
-  const body::FaceMatrix& f = model.arrays().faces;
+  const FaceMatrix& f = model.arrays().faces;
   io::NpzArrays result;
   result["vertices"] = io::make_ndarray<float>(vertices, {K, V, 3});
   result["joints"] = io::make_ndarray<float>(joints, {K, J, 3});

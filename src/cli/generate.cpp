@@ -8,18 +8,19 @@
 #include <ostream>
 #include <sstream>
 
-#include "cli/commands.hpp"
-#include "cli/mesh_inputs.hpp"
-#include "cli/mpi_job.hpp"
-#include "cli/scene_views.hpp"
+#include "commands.hpp"
+#include "mesh_inputs.hpp"
+#include "mpi_job.hpp"
+#include "scene_views.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
+#include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/dataset/shard_writer.hpp"
-#include "smplsynth/transfer/dataset_transfer.hpp"
+#include "smplsynth/dataset/triplet.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -137,7 +138,7 @@ std::int64_t samples_made_here(const dataset::Plan& plan,
 // side) as DIR/renders/SPLIT/SPLIT-00000K-VIEW.exr, after the dataset is complete.
 void render_dataset(const GenerateCliOptions& options, const dataset::Plan& plan,
                     const body::Model& model, const Views& views, Output& output) {
-  const std::vector<std::int32_t> part = render::vertex_parts(model.arrays().weights);
+  const std::vector<std::int32_t> part = body::vertex_parts(model.arrays().weights);
   std::int64_t total = 0;
   for (const dataset::SplitPlan& split : plan.splits)
     total += split.triplets * std::int64_t(views.names.size());
@@ -145,13 +146,13 @@ void render_dataset(const GenerateCliOptions& options, const dataset::Plan& plan
                     total);
   for (const dataset::SplitPlan& split_plan : plan.splits) {
     if (split_plan.triplets == 0) continue;
-    const transfer::DatasetSplit split = transfer::open_dataset_split(options.out, split_plan.name);
+    const dataset::DatasetSplit split = dataset::open_dataset_split(options.out, split_plan.name);
     const std::filesystem::path dir = std::filesystem::path(options.out) / "renders" / split.name;
     std::error_code error;
     std::filesystem::create_directories(dir, error);
     if (error) fail(dir.string(), "cannot create the renders folder (" + error.message() + ")");
     for (std::int64_t row = 0; row < split.reader.num_samples(); ++row) {
-      const std::vector<NamedMesh> meshes = triplet_meshes(split.reader, split.name, row, model);
+      const std::vector<NamedMesh> meshes = triplet_meshes(split, row, model);
       const std::string name = meshes.front().name.substr(0, meshes.front().name.rfind('-'));
       render_views(views, meshes, part, dir, name, false);
       progress.advance(std::int64_t(views.names.size()));

@@ -1,6 +1,6 @@
 #include <iostream>
 
-#include "cli/app.hpp"
+#include "app.hpp"
 
 int main(int argc, char** argv) {
   std::ios::sync_with_stdio(false);

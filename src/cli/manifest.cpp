@@ -3,7 +3,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/dataset/assemble.hpp"
 
 namespace smplsynth::cli {

@@ -1,9 +1,9 @@
-#include "cli/mesh_inputs.hpp"
+#include "mesh_inputs.hpp"
 
 #include <cstdio>
 #include <filesystem>
 
-#include "cli/body_params.hpp"
+#include "body_params.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -13,7 +13,6 @@
 #include "smplsynth/ranges/sampler.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "smplsynth/ranges/table_file.hpp"
-#include "smplsynth/transfer/dataset_transfer.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -27,13 +26,13 @@ std::string numbered(const std::string& prefix, std::int64_t index) {
 std::vector<NamedMesh> from_meshes(const MeshInputOptions& options, const body::Model& model) {
   if (options.split.empty() || options.index < 0)
     fail("--from", "also needs --split S and --index K (the sample's row in the split)");
-  const transfer::DatasetSplit split = transfer::open_dataset_split(options.from, options.split);
-  return triplet_meshes(split.reader, split.name, options.index, model);
+  const dataset::DatasetSplit split = dataset::open_dataset_split(options.from, options.split);
+  return triplet_meshes(split, options.index, model);
 }
 
 std::vector<NamedMesh> named_bodies(const std::string& stem, const body::Model& model,
                                     const BodyParams& params) {
-  const std::vector<body::RowMatrixXf> bodies = pose_bodies(model, params);
+  const std::vector<RowMatrixXf> bodies = pose_bodies(model, params);
   std::vector<NamedMesh> meshes;
   for (std::size_t k = 0; k < bodies.size(); ++k)
     meshes.push_back({numbered(stem, std::int64_t(k)), bodies[k], model.arrays().faces, true});
@@ -49,8 +48,7 @@ std::vector<NamedMesh> sampled_meshes(const MeshInputOptions& options, const bod
   if (B > model.shape_count())
     fail(options.ranges, "draws " + std::to_string(B) + " betas, the model has only " +
                              std::to_string(model.shape_count()));
-  BodyParams params{body::RowMatrixXf(N, B), body::RowMatrixXf(N, 72),
-                    body::RowMatrixXf::Zero(N, 3)};
+  BodyParams params{RowMatrixXf(N, B), RowMatrixXf(N, 72), RowMatrixXf::Zero(N, 3)};
   for (std::int64_t k = 0; k < N; ++k) {
     sampler.betas(options.seed, 0, std::uint64_t(k),
                   std::span<float>(params.betas.row(k).data(), std::size_t(B)));
@@ -75,12 +73,12 @@ std::vector<NamedMesh> file_meshes(const MeshInputOptions& options, const body::
 
 }  // namespace
 
-std::vector<NamedMesh> triplet_meshes(const dataset::ShardReader& reader, const std::string& split,
-                                      std::int64_t index, const body::Model& model) {
-  const dataset::Triplet triplet = dataset::read_triplet(reader, index);
+std::vector<NamedMesh> triplet_meshes(const dataset::DatasetSplit& split, std::int64_t index,
+                                      const body::Model& model) {
+  const dataset::Triplet triplet = dataset::read_triplet(split, index);
   const bool model_topology =
       triplet.identity.rows() == model.vertex_count() && triplet.faces == model.arrays().faces;
-  const std::string stem = numbered(split, index);
+  const std::string stem = numbered(split.name, index);
   std::vector<NamedMesh> meshes;
   for (const auto& [role, vertices] :
        {std::pair{"identity", &triplet.identity}, std::pair{"pose", &triplet.pose},

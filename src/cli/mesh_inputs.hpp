@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "smplsynth/body/model.hpp"
-#include "smplsynth/dataset/shard_reader.hpp"
+#include "smplsynth/dataset/triplet.hpp"
 
 namespace smplsynth::cli {
 
@@ -28,8 +28,8 @@ struct MeshInputOptions {
 // One mesh to write or draw, with the name its output files start with.
 struct NamedMesh {
   std::string name;  // e.g. "train-000012-identity", "params-000000", "sample-000003", "scan"
-  body::RowMatrixXf vertices;   // V×3, metres
-  body::FaceMatrix faces;       // F×3
+  RowMatrixXf vertices;         // V×3, metres
+  FaceMatrix faces;             // F×3
   bool model_topology = false;  // V equals the model's and the faces are the model's, so the
                                 // model's skinning weights give its body parts
 };
@@ -47,8 +47,8 @@ std::vector<NamedMesh> load_input_meshes(const MeshInputOptions& options, const 
 
 // A dataset triplet's identity, pose and target (model vertex order), named
 // SPLIT-00000K-identity, -pose, -target.
-std::vector<NamedMesh> triplet_meshes(const dataset::ShardReader& reader, const std::string& split,
-                                      std::int64_t index, const body::Model& model);
+std::vector<NamedMesh> triplet_meshes(const dataset::DatasetSplit& split, std::int64_t index,
+                                      const body::Model& model);
 
 // The model the options name.
 body::Model load_input_model(const MeshInputOptions& options);

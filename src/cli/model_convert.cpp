@@ -2,7 +2,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/model_file.hpp"
 
 namespace smplsynth::cli {

@@ -1,4 +1,4 @@
-#include "cli/mpi_job.hpp"
+#include "mpi_job.hpp"
 
 #include <cstdlib>
 #include <string>

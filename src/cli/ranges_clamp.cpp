@@ -6,7 +6,7 @@
 #include <ostream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/npz.hpp"
 #include "smplsynth/ranges/clamp.hpp"

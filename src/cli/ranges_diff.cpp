@@ -3,7 +3,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/diff.hpp"
 #include "smplsynth/ranges/table_file.hpp"

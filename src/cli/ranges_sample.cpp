@@ -4,7 +4,7 @@
 #include <ostream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/npz.hpp"

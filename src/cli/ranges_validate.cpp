@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"

@@ -6,9 +6,10 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
-#include "cli/mesh_inputs.hpp"
-#include "cli/scene_views.hpp"
+#include "commands.hpp"
+#include "mesh_inputs.hpp"
+#include "scene_views.hpp"
+#include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/exr_file.hpp"
@@ -68,7 +69,7 @@ void run_render(const RenderOptions& options, Output& output) {
   if (error) fail(options.out, "cannot create the output folder (" + error.message() + ")");
 
   const std::vector<std::filesystem::path> written =
-      render_views(views, meshes, render::vertex_parts(model.arrays().weights), options.out,
+      render_views(views, meshes, body::vertex_parts(model.arrays().weights), options.out,
                    scene_name(options, meshes), true);
   if (!options.quiet)
     for (std::size_t view = 0; view < written.size(); ++view)

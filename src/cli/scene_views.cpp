@@ -1,4 +1,4 @@
-#include "cli/scene_views.hpp"
+#include "scene_views.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -26,11 +26,11 @@ std::vector<render::SceneObject> scene_objects(const std::vector<NamedMesh>& mes
 }
 
 // Every object's vertices stacked (ΣV×3), for fitting one camera to all of them.
-body::RowMatrixXf all_vertices(const std::vector<render::SceneObject>& objects) {
+RowMatrixXf all_vertices(const std::vector<render::SceneObject>& objects) {
   Eigen::Index rows = 0;
   for (const auto& object : objects)
     rows += object.vertices.rows();
-  body::RowMatrixXf all(rows, 3);
+  RowMatrixXf all(rows, 3);
   rows = 0;
   for (const auto& object : objects) {
     all.middleRows(rows, object.vertices.rows()) = object.vertices;
@@ -41,7 +41,7 @@ body::RowMatrixXf all_vertices(const std::vector<render::SceneObject>& objects) 
 
 render::Camera fit_view(const Views& views, const Eigen::Matrix3d& rotation,
                         const std::vector<render::SceneObject>& objects) {
-  const body::RowMatrixXf all = all_vertices(objects);
+  const RowMatrixXf all = all_vertices(objects);
   if (views.projection == render::Projection::kPinhole)
     return render::fit_pinhole_camera(rotation, all, views.width, views.height, views.fov);
   return render::fit_camera(rotation, all, views.width, views.height);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/mesh_inputs.hpp"
+#include "mesh_inputs.hpp"
 #include "smplsynth/body/model.hpp"
 #include "smplsynth/render/camera.hpp"
 #include "smplsynth/render/passes.hpp"

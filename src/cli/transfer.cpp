@@ -6,7 +6,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
@@ -69,7 +69,7 @@ void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network
 
 void transfer_dataset(const TransferOptions& options, transfer::NptNetwork& network,
                       Output& output) {
-  const transfer::DatasetSplit split = transfer::open_dataset_split(options.from, options.split);
+  const dataset::DatasetSplit split = dataset::open_dataset_split(options.from, options.split);
   // The dataset folder holds only what generate and verify know; predictions go elsewhere.
   std::error_code error;
   if (std::filesystem::equivalent(options.from, options.out, error))

@@ -4,7 +4,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"

@@ -3,7 +3,7 @@
 #include <memory>
 #include <ostream>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/transfer/weights_file.hpp"

@@ -6,7 +6,7 @@
 #include <ostream>
 #include <vector>
 
-#include "cli/commands.hpp"
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/io/hdf5.hpp"

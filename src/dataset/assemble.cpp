@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <optional>
 
-#include "dataset/piece_records.hpp"
+#include "piece_records.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/dataset/index_file.hpp"

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "dataset/generate_steps.hpp"
-#include "dataset/piece_records.hpp"
+#include "generate_steps.hpp"
+#include "piece_records.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/serial_worker.hpp"
 #include "smplsynth/core/sha256.hpp"

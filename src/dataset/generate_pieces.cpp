@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "dataset/generate_steps.hpp"
-#include "dataset/piece_records.hpp"
+#include "generate_steps.hpp"
+#include "piece_records.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/dataset/assemble.hpp"
 #include "smplsynth/dataset/schema.hpp"

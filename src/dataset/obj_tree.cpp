@@ -106,7 +106,7 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
   const std::string face_lines = io::obj_face_lines(faces);
   body::ForwardPass pass(model);
   body::BodyBatch bodies;
-  body::RowMatrixXf betas, poses;
+  RowMatrixXf betas, poses;
   for (std::size_t first = 0; first < todo.size(); first += kBatch) {
     if (stop && stop->load()) {
       result.interrupted = true;
@@ -120,7 +120,7 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
       betas.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.identity_betas(i).data(), B);
       poses.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.pose_parameters(p).data(), 72);
     }
-    pass.run(betas, poses, body::RowMatrixXf(0, 3), bodies);
+    pass.run(betas, poses, RowMatrixXf(0, 3), bodies);
     std::int64_t bytes = 0;
     std::string failure;
 #pragma omp parallel for schedule(dynamic) reduction(+ : bytes)

@@ -1,4 +1,4 @@
-#include "dataset/piece_records.hpp"
+#include "piece_records.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -13,10 +13,10 @@ struct SampleMaker::State {
   const Plan& plan;
   body::ForwardPass pass;
   int V, J, B;
-  body::RowMatrixXf betas;  // I×B: every identity's betas
-  body::RowMatrixXf poses;  // P×3J: every pose
+  RowMatrixXf betas;  // I×B: every identity's betas
+  RowMatrixXf poses;  // P×3J: every pose
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
-  body::RowMatrixXf batch_betas, batch_poses;
+  RowMatrixXf batch_betas, batch_poses;
   body::BodyBatch bodies;
   std::vector<TripletDraw> triplets;
 };
@@ -93,7 +93,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
     }
   }
   // 2. The forward pass of all of them at once.
-  s.pass.run(s.batch_betas, s.batch_poses, body::RowMatrixXf(0, 3), s.bodies);
+  s.pass.run(s.batch_betas, s.batch_poses, RowMatrixXf(0, 3), s.bodies);
 
   // 3. Store each mesh: parameters, then vertices noised (pose mesh) and permuted.
   for (const Role role : kRoles) {

@@ -65,7 +65,7 @@ struct ShardWriter::State {
 };
 
 ShardWriter::ShardWriter(const std::filesystem::path& path, const Plan& plan, const ShardSpan& span,
-                         const SampleMaker& maker, const body::FaceMatrix& faces)
+                         const SampleMaker& maker, const FaceMatrix& faces)
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.path = path;

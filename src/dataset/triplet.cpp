@@ -4,47 +4,119 @@
 #include <vector>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/dataset/plan.hpp"
+#include "smplsynth/io/ndarray.hpp"
 
 namespace smplsynth::dataset {
 namespace {
 
-// Mesh `role` of sample `row`, V×3 in model order.
-body::RowMatrixXf model_order_mesh(const ShardReader& reader, Role role, Role permutation_role,
-                                   std::int64_t row) {
-  const std::int64_t V = reader.vertex_count();
-  const std::vector<float> stored = reader.vertices(role, row);
-  const Eigen::Map<const body::RowMatrixXf> stored_rows(stored.data(), V, 3);
-  if (!reader.has(permutation_role, "permutation")) return stored_rows;
+template <class T>
+using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-  const std::vector<std::int32_t> permutation = io::to_c_order<std::int32_t>(
-      reader.read(permutation_role, "permutation", row, 1), reader.path().string());
-  body::RowMatrixXf model(V, 3);
-  for (std::int64_t k = 0; k < V; ++k) {
-    const std::int32_t m = permutation[std::size_t(k)];
-    if (m < 0 || m >= V)
-      fail(reader.path().string(), std::string(role_name(permutation_role)) +
-                                       "/permutation: sample " + std::to_string(row) +
-                                       " names vertex " + std::to_string(m) + ", expected [0, " +
-                                       std::to_string(V) + ")");
-    model.row(m) = stored_rows.row(k);
-  }
-  return model;
+// Rows [first, first + count) of <role>/<name> as a count×(row size) matrix of T.
+template <class T>
+RowMatrix<T> read_block(const DatasetSplit& split, Role role, std::string_view name,
+                        std::int64_t first, std::int64_t count) {
+  const io::NdArray array = split.reader.read(role, name, first, count);
+  std::vector<T> values =
+      io::to_c_order<T>(array, split.reader.path().string() + ": " + split.name + "/" +
+                                   std::string(role_name(role)) + "/" + std::string(name));
+  const auto cols = static_cast<Eigen::Index>(values.size() / static_cast<std::size_t>(count));
+  return Eigen::Map<RowMatrix<T>>(values.data(), count, cols);
+}
+
+// A 1×3V row of a block as the V×3 mesh it holds.
+RowMatrixXf as_mesh(const RowMatrixXf& row) {
+  return Eigen::Map<const RowMatrixXf>(row.data(), row.cols() / 3, 3);
+}
+
+// Sample `row`'s mesh of `role` (1×3V, stored order) in model order, by `permutation_role`'s
+// permutation when the split has one.
+RowMatrixXf in_model_order(const DatasetSplit& split, const RowMatrixXf& stored,
+                           Role permutation_role, std::int64_t row) {
+  if (!split.reader.has(permutation_role, "permutation")) return as_mesh(stored);
+  RowMatrixXf model;
+  scatter_vertices(stored, read_permutation(split, permutation_role, row, 1), model);
+  return as_mesh(model);
 }
 
 }  // namespace
 
-Triplet read_triplet(const ShardReader& reader, std::int64_t row) {
-  if (row < 0 || row >= reader.num_samples())
-    fail(reader.path().string(), "sample " + std::to_string(row) +
-                                     " does not exist; expected [0, " +
-                                     std::to_string(reader.num_samples()) + ")");
+DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_view split) {
+  const std::filesystem::path index = dir / kIndexName;
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(index, error))
+    fail(dir.string(), "no " + std::string(kIndexName) +
+                           ": expected a complete dataset made by `smplsynth generate` with "
+                           "--layout h5");
+  // The plan knows every split (and says "did you mean"); the index only those with triplets.
+  ShardReader top(index);
+  const Plan plan = plan_from_json(top.plan_json(), index.string());
+  std::int64_t triplets = 0;
+  try {
+    triplets = plan.split(split).triplets;
+  } catch (const Error& e) {
+    fail(index.string(), e.what());  // "dir/dataset.h5: tarin: unknown split (...)"
+  }
+  if (triplets == 0 || !top.root().has(split))
+    fail(index.string(), "split '" + std::string(split) + "' has no triplets");
+  return {dir, std::string(split), ShardReader(index, split)};
+}
+
+TripletBlock read_triplets(const DatasetSplit& split, std::int64_t first, std::int64_t count) {
+  TripletBlock block;
+  block.identity = read_block<float>(split, Role::kIdentity, "vertices", first, count);
+  block.pose = read_block<float>(split, Role::kPose, "vertices", first, count);
+  block.target = read_block<float>(split, Role::kTarget, "vertices", first, count);
+  block.triplet.resize(count, 4);
+  block.triplet << read_block<std::int32_t>(split, Role::kIdentity, "index", first, count),
+      read_block<std::int32_t>(split, Role::kPose, "index", first, count);
+  return block;
+}
+
+IndexBlock read_permutation(const DatasetSplit& split, Role role, std::int64_t first,
+                            std::int64_t count) {
+  IndexBlock permutation = read_block<std::int32_t>(split, role, "permutation", first, count);
+  const Eigen::Index V = permutation.cols();
+  for (Eigen::Index b = 0; b < permutation.rows(); ++b)
+    for (Eigen::Index k = 0; k < V; ++k)
+      if (permutation(b, k) < 0 || permutation(b, k) >= V)
+        fail(split.reader.path().string(),
+             split.name + "/" + std::string(role_name(role)) + "/permutation: sample " +
+                 std::to_string(first + b) + " names vertex " + std::to_string(permutation(b, k)) +
+                 ", expected [0, " + std::to_string(V) + ")");
+  return permutation;
+}
+
+void gather_vertices(const RowMatrixXf& meshes, const IndexBlock& order, RowMatrixXf& out) {
+  SMPLSYNTH_CHECK(order.rows() == meshes.rows() && 3 * order.cols() == meshes.cols());
+  out.resize(meshes.rows(), meshes.cols());
+  for (Eigen::Index b = 0; b < meshes.rows(); ++b)
+    for (Eigen::Index k = 0; k < order.cols(); ++k)
+      out.block<1, 3>(b, 3 * k) = meshes.block<1, 3>(b, 3 * order(b, k));
+}
+
+void scatter_vertices(const RowMatrixXf& meshes, const IndexBlock& order, RowMatrixXf& out) {
+  SMPLSYNTH_CHECK(order.rows() == meshes.rows() && 3 * order.cols() == meshes.cols());
+  out.resize(meshes.rows(), meshes.cols());
+  for (Eigen::Index b = 0; b < meshes.rows(); ++b)
+    for (Eigen::Index k = 0; k < order.cols(); ++k)
+      out.block<1, 3>(b, 3 * order(b, k)) = meshes.block<1, 3>(b, 3 * k);
+}
+
+Triplet read_triplet(const DatasetSplit& split, std::int64_t row) {
+  const std::int64_t N = split.reader.num_samples();
+  if (row < 0 || row >= N)
+    fail(split.reader.path().string(), "sample " + std::to_string(row) +
+                                           " does not exist; expected [0, " + std::to_string(N) +
+                                           ")");
+  const TripletBlock block = read_triplets(split, row, 1);
   Triplet triplet;
-  triplet.identity = model_order_mesh(reader, Role::kIdentity, Role::kIdentity, row);
-  triplet.pose = model_order_mesh(reader, Role::kPose, Role::kPose, row);
-  triplet.target = model_order_mesh(reader, Role::kTarget, Role::kIdentity, row);
-  const std::vector<std::int32_t> faces = reader.faces();
-  triplet.faces =
-      Eigen::Map<const body::FaceMatrix>(faces.data(), Eigen::Index(faces.size() / 3), 3);
+  triplet.identity = in_model_order(split, block.identity, Role::kIdentity, row);
+  triplet.pose = in_model_order(split, block.pose, Role::kPose, row);
+  triplet.target = in_model_order(split, block.target, Role::kIdentity, row);
+  const std::vector<std::int32_t> faces = split.reader.faces();
+  triplet.faces = Eigen::Map<const FaceMatrix>(faces.data(), Eigen::Index(faces.size() / 3), 3);
   return triplet;
 }
 

@@ -128,7 +128,7 @@ class Checker {
   }
 
   void check_faces(const std::string& file, const std::vector<std::int32_t>& faces) {
-    const body::FaceMatrix& f = model_.arrays().faces;
+    const FaceMatrix& f = model_.arrays().faces;
     if (faces.size() != static_cast<std::size_t>(f.size()) ||
         !std::equal(faces.begin(), faces.end(), f.data()))
       problem(file, "faces: differ from the model's");

@@ -26,7 +26,7 @@ std::vector<int> face_parts(const body::Model& model) {
   std::vector<int> vertex_part(static_cast<std::size_t>(V), 0);
   for (Eigen::Index v = 0; v < V; ++v) {
     float best = -std::numeric_limits<float>::infinity();
-    for (body::SparseRowMatrixXf::InnerIterator it(arrays.weights, v); it; ++it)
+    for (SparseRowMatrixXf::InnerIterator it(arrays.weights, v); it; ++it)
       if (it.value() > best || (it.value() == best && it.col() < vertex_part[v])) {
         best = it.value();
         vertex_part[v] = static_cast<int>(it.col());
@@ -74,7 +74,7 @@ PlausibilityReport check_plausibility(const RangeTable& table, const body::Model
 
   // 2. The poses.
   const Sampler sampler(table);
-  body::RowMatrixXf poses(samples, 3 * kJoints);
+  RowMatrixXf poses(samples, 3 * kJoints);
   for (int k = 0; k < samples; ++k)
     sampler.pose(seed, 0, static_cast<std::uint64_t>(k),
                  std::span<float, 72>(poses.row(k).data(), 72));
@@ -93,15 +93,15 @@ PlausibilityReport check_plausibility(const RangeTable& table, const body::Model
   std::vector<char> intersecting(static_cast<std::size_t>(samples), 0);
   body::ForwardPass pass(model);
   body::BodyBatch batch;
-  const body::RowMatrixXf betas = body::RowMatrixXf::Zero(kChunk, 1);
-  const body::FaceMatrix& faces = model.arrays().faces;
+  const RowMatrixXf betas = RowMatrixXf::Zero(kChunk, 1);
+  const FaceMatrix& faces = model.arrays().faces;
   const int V = model.vertex_count();
   for (int first = 0; first < samples; first += kChunk) {
     const int count = std::min(kChunk, samples - first);
-    pass.run(betas.topRows(count), poses.middleRows(first, count), body::RowMatrixXf(0, 3), batch);
+    pass.run(betas.topRows(count), poses.middleRows(first, count), RowMatrixXf(0, 3), batch);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int i = 0; i < count; ++i) {
-      const Eigen::Map<const body::RowMatrixXf> vertices(batch.vertices.row(i).data(), V, 3);
+      const Eigen::Map<const RowMatrixXf> vertices(batch.vertices.row(i).data(), V, 3);
       const float pelvis_y = batch.joints(i, 1);
       lowest[first + i] = static_cast<double>(vertices.col(1).minCoeff()) - pelvis_y;
       const body::SelfIntersectionReport found =

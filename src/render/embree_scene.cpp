@@ -1,4 +1,4 @@
-#include "render/embree_scene.hpp"
+#include "embree_scene.hpp"
 
 #include <embree3/rtcore.h>
 
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "smplsynth/body/vertex_normals.hpp"
 #include "smplsynth/core/error.hpp"
-#include "smplsynth/render/vertex_normals.hpp"
 
 namespace smplsynth::render::detail {
 namespace {
@@ -114,7 +114,7 @@ void cast_rays(const Camera& camera, std::span<const SceneObject> objects, Frame
   for (std::size_t i = 0; i < objects.size(); ++i) {
     attach_object(device, scene, objects[i], unsigned(i));
     shading.push_back(
-        {(vertex_normals(objects[i].vertices, objects[i].faces) * camera.rotation.transpose())
+        {(body::vertex_normals(objects[i].vertices, objects[i].faces) * camera.rotation.transpose())
              .cast<float>()});
   }
   rtcCommitScene(scene.get());

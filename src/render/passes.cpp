@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "render/embree_scene.hpp"
+#include "embree_scene.hpp"
 #include "smplsynth/core/error.hpp"
 
 namespace smplsynth::render {
@@ -56,22 +56,6 @@ std::optional<Method> parse_method(std::string_view name) {
   for (Method method : {Method::kRaster, Method::kEmbree})
     if (to_string(method) == name) return method;
   return std::nullopt;
-}
-
-std::vector<std::int32_t> vertex_parts(const body::SparseRowMatrixXf& weights) {
-  std::vector<std::int32_t> part(std::size_t(weights.rows()), 0);
-  for (Eigen::Index v = 0; v < weights.outerSize(); ++v) {
-    float best = 0.0f;
-    bool found = false;
-    // Inner indices run in increasing joint order, so a strict > keeps the lowest of a tie.
-    for (body::SparseRowMatrixXf::InnerIterator it(weights, v); it; ++it)
-      if (!found || it.value() > best) {
-        best = it.value();
-        part[std::size_t(v)] = std::int32_t(it.col());
-        found = true;
-      }
-  }
-  return part;
 }
 
 Passes render_passes(const Camera& camera, std::span<const SceneObject> objects, Method method) {

@@ -7,8 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "smplsynth/body/vertex_normals.hpp"
 #include "smplsynth/core/error.hpp"
-#include "smplsynth/render/vertex_normals.hpp"
 
 namespace smplsynth::render {
 namespace {
@@ -220,7 +220,7 @@ void rasterize(const Camera& camera, const Eigen::Ref<const RowMatrixXf>& vertic
   for (Eigen::Index v = 0; v < V; ++v)
     screen[v] = to_screen(camera, vertices.row(v).cast<double>().transpose());
   const Eigen::MatrixX3f normals =
-      (vertex_normals(vertices, faces) * camera.rotation.transpose()).cast<float>();
+      (body::vertex_normals(vertices, faces) * camera.rotation.transpose()).cast<float>();
 
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     FaceInput in;

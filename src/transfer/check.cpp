@@ -8,12 +8,16 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/dataset/triplet.hpp"
-#include "triplet_block.hpp"
+#include "smplsynth/transfer/metrics.hpp"
 
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
+using dataset::DatasetSplit;
+using dataset::gather_vertices;
+using dataset::IndexBlock;
+using dataset::scatter_vertices;
+using dataset::TripletBlock;
 
 // Value at fraction q ∈ [0, 1] of sorted values: linear interpolation between the ranks
 // (numpy.percentile's default).
@@ -209,7 +213,7 @@ TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,
                      model_order);
     predicted.swap(model_order);
   }
-  dataset::Triplet triplet = dataset::read_triplet(split.reader, sample);
+  dataset::Triplet triplet = dataset::read_triplet(split, sample);
   const auto V = static_cast<Eigen::Index>(triplet.identity.rows());
   return {std::move(triplet.identity), std::move(triplet.pose),
           Eigen::Map<const RowMatrixXf>(predicted.data(), V, 3), std::move(triplet.target)};

@@ -8,14 +8,16 @@
 #include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/hdf5.hpp"
-#include "triplet_block.hpp"
+#include "smplsynth/transfer/metrics.hpp"
 
 namespace smplsynth::transfer {
 namespace {
 
 namespace h5 = io::hdf5;
-using body::RowMatrixXf;
+using dataset::DatasetSplit;
 using dataset::Role;
+using dataset::scatter_vertices;
+using dataset::TripletBlock;
 
 void write_attributes(h5::Group& root, const DatasetSplit& split, const NptNetwork& network,
                       const SplitTransferRequest& request, std::int64_t N) {
@@ -33,27 +35,6 @@ void write_attributes(h5::Group& root, const DatasetSplit& split, const NptNetwo
 }
 
 }  // namespace
-
-DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_view split) {
-  const std::filesystem::path index = dir / dataset::kIndexName;
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(index, error))
-    fail(dir.string(), "no " + std::string(dataset::kIndexName) +
-                           ": expected a complete dataset made by `smplsynth generate` with "
-                           "--layout h5");
-  // The plan knows every split (and says "did you mean"); the index only those with triplets.
-  dataset::ShardReader top(index);
-  const dataset::Plan plan = dataset::plan_from_json(top.plan_json(), index.string());
-  std::int64_t triplets = 0;
-  try {
-    triplets = plan.split(split).triplets;
-  } catch (const Error& e) {
-    fail(index.string(), e.what());  // "dir/dataset.h5: tarin: unknown split (...)"
-  }
-  if (triplets == 0 || !top.root().has(split))
-    fail(index.string(), "split '" + std::string(split) + "' has no triplets");
-  return {dir, std::string(split), dataset::ShardReader(index, split)};
-}
 
 SplitTransferResult transfer_split(NptNetwork& network, const DatasetSplit& split,
                                    const SplitTransferRequest& request) {

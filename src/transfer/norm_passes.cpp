@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "body/kernel_clones.hpp"
+#include "smplsynth/core/kernel_clones.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {

@@ -12,8 +12,6 @@
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
-using detail::AlignedFloats;
 using detail::IdentityRows;
 using detail::Modulation;
 using detail::PackedMatrix;

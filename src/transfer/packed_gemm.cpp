@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstring>
 
-#include "body/kernel_clones.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/kernel_clones.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {

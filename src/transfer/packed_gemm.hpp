@@ -13,11 +13,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "body/aligned_buffer.hpp"
+#include "smplsynth/core/aligned_buffer.hpp"
 
 namespace smplsynth::transfer::detail {
-
-using body::detail::AlignedFloats;
 
 inline constexpr int kRows = 8;            // output channels per kernel tile
 inline constexpr int kColumns = 48;        // vertices per kernel tile (3 × 16 lanes)

@@ -14,7 +14,6 @@
 namespace smplsynth::cli {
 namespace {
 
-using body::RowMatrixXf;
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 

@@ -37,8 +37,10 @@ set(SMPLSYNTH_FUZZ_FLAGS -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
 
 # Instrument the library; anything that links it (the fuzzers, and the CLI, which the default
 # build target also builds) gets the sanitizer runtimes, which also define the coverage hooks.
-target_compile_options(smplsynth PRIVATE
-  -fsanitize=fuzzer-no-link,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
+foreach(module IN LISTS SMPLSYNTH_MODULES)
+  target_compile_options(smplsynth_${module} PRIVATE
+    -fsanitize=fuzzer-no-link,${SMPLSYNTH_FUZZ_SANITIZERS} ${SMPLSYNTH_FUZZ_FLAGS})
+endforeach()
 target_link_options(smplsynth INTERFACE -fsanitize=${SMPLSYNTH_FUZZ_SANITIZERS})
 
 foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)

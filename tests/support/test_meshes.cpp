@@ -18,8 +18,8 @@ Eigen::Vector3d corner(const Mesh& mesh, Eigen::Index f, int k) {
 
 Mesh make_mesh(const std::vector<Eigen::Vector3d>& points,
                const std::vector<std::array<int, 3>>& triangles) {
-  Mesh mesh{body::RowMatrixXf(static_cast<Eigen::Index>(points.size()), 3),
-            body::FaceMatrix(static_cast<Eigen::Index>(triangles.size()), 3)};
+  Mesh mesh{RowMatrixXf(static_cast<Eigen::Index>(points.size()), 3),
+            FaceMatrix(static_cast<Eigen::Index>(triangles.size()), 3)};
   for (std::size_t v = 0; v < points.size(); ++v)
     mesh.vertices.row(v) = points[v].cast<float>().transpose();
   for (std::size_t f = 0; f < triangles.size(); ++f)
@@ -28,8 +28,8 @@ Mesh make_mesh(const std::vector<Eigen::Vector3d>& points,
 }
 
 Mesh combine(const Mesh& a, const Mesh& b) {
-  Mesh mesh{body::RowMatrixXf(a.vertices.rows() + b.vertices.rows(), 3),
-            body::FaceMatrix(a.faces.rows() + b.faces.rows(), 3)};
+  Mesh mesh{RowMatrixXf(a.vertices.rows() + b.vertices.rows(), 3),
+            FaceMatrix(a.faces.rows() + b.faces.rows(), 3)};
   mesh.vertices << a.vertices, b.vertices;
   mesh.faces << a.faces, (b.faces.array() + static_cast<int>(a.vertices.rows())).matrix();
   return mesh;

@@ -13,8 +13,8 @@ namespace smplsynth::testing {
 
 // A mesh in the library's layout: what analyse_topology, rasterize etc. take.
 struct Mesh {
-  body::RowMatrixXf vertices;  // V×3, metres
-  body::FaceMatrix faces;      // F×3, indices into vertices
+  RowMatrixXf vertices;  // V×3, metres
+  FaceMatrix faces;      // F×3, indices into vertices
 };
 
 // The mesh with these points (V = points.size()) and triangles (F = triangles.size()), in the

@@ -20,7 +20,7 @@
 
 namespace {
 
-using smplsynth::body::RowMatrixXf;
+using smplsynth::RowMatrixXf;
 namespace render = smplsynth::render;
 
 // Each body's vertices, shifted along the camera's right so the bodies stand side by side.

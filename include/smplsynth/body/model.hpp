@@ -1,19 +1,15 @@
 // An SMPL-family body model: template, blend shapes, joint regressor, skinning weights, skeleton.
 #pragma once
 
-#include <Eigen/Core>
-#include <Eigen/SparseCore>
 #include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
-namespace smplsynth::body {
+#include "smplsynth/core/matrix.hpp"
 
-using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using SparseRowMatrixXf = Eigen::SparseMatrix<float, Eigen::RowMajor, int>;
-using FaceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+namespace smplsynth::body {
 
 // SMPL's 24 joints (DESIGN.md §4): names and parents (−1 for the root, the pelvis).
 std::span<const std::string> smpl_joint_names();

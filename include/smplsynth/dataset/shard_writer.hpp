@@ -28,7 +28,7 @@ class ShardWriter {
   // Creates `path`.partial with the schema (attributes, faces, empty datasets) for `span`.
   // maker gives the sizes (V, J, B); faces are the model's.
   ShardWriter(const std::filesystem::path& path, const Plan& plan, const ShardSpan& span,
-              const SampleMaker& maker, const body::FaceMatrix& faces);
+              const SampleMaker& maker, const FaceMatrix& faces);
   ~ShardWriter();  // removes the .partial file unless commit() succeeded
   ShardWriter(const ShardWriter&) = delete;
   ShardWriter& operator=(const ShardWriter&) = delete;

@@ -23,9 +23,6 @@
 
 namespace smplsynth::render {
 
-using body::FaceMatrix;
-using body::RowMatrixXf;
-
 // Where the camera stands, in the body's terms. Each view's axes (camera ← world):
 //   kFront  from +z looking along −z: right = +x (the body's left shows on the image's right, as
 //           in a photograph of someone facing you), up = +y.

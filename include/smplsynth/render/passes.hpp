@@ -19,8 +19,8 @@ namespace smplsynth::render {
 struct SceneObject {
   RowMatrixXf vertices;                   // V×3 world positions, metres
   FaceMatrix faces;                       // F×3 vertex indices in [0, V)
-  std::vector<std::int32_t> vertex_part;  // V body-part indices (vertex_parts()), or empty: the
-                                          // part pass shows −1 on this object
+  std::vector<std::int32_t> vertex_part;  // V body-part indices (body::vertex_parts()), or empty:
+                                          // the part pass shows −1 on this object
   int id = 0;                             // its value in the object pass, ≥ 0
 };
 
@@ -38,12 +38,6 @@ struct Passes {
   std::vector<std::int32_t> vertex;  // index, in its object's mesh, of the visible face's corner
                                      // nearest (in 3D) to the surface point seen; −1 background
 };
-
-// The body part of each vertex: the joint with the largest skinning weight (ties: the lowest
-// joint index; a vertex without weights: joint 0).
-//   weights  V×J skinning weights (the model's `weights`, J = 24), sparse rows
-// Returns V indices in [0, J).
-std::vector<std::int32_t> vertex_parts(const body::SparseRowMatrixXf& weights);
 
 // The passes of `objects` seen by `camera`:
 // 1. the visible surface per pixel (rasterize(), or Embree ray casting), each object drawn with

@@ -12,7 +12,7 @@ namespace smplsynth::render {
 using VertexColours = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // Each vertex in its body part's colour (part_palette(), shade.hpp):
-//   part  V body-part indices in [0, 24) (vertex_parts(), passes.hpp)
+//   part  V body-part indices in [0, 24) (body::vertex_parts())
 // Throws Error for an index outside [0, 24).
 VertexColours part_colours(std::span<const std::int32_t> part);
 

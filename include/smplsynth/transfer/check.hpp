@@ -94,14 +94,15 @@ struct SplitCheck {
 // Runs `network` (and `baseline`, when not null) on every triplet of `split`. Each triplet's
 // inputs are as stored; a dataset stored shuffled is scored in its stored order (identity and
 // target share it). Error when noise_sigmas holds a negative or non-finite value.
-SplitCheck check_split(NptNetwork& network, NptNetwork* baseline, const DatasetSplit& split,
-                       const CheckOptions& options);
+SplitCheck check_split(NptNetwork& network, NptNetwork* baseline,
+                       const dataset::DatasetSplit& split, const CheckOptions& options);
 
 // One triplet's meshes with the network's answer, for pictures: V×3 each, metres, in model vertex
 // order (a shuffled dataset's permutations undone), so that the split's faces fit all four.
 struct TripletMeshes {
-  body::RowMatrixXf identity, pose, prediction, target;
+  RowMatrixXf identity, pose, prediction, target;
 };
-TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split, std::int64_t sample);
+TripletMeshes transfer_triplet(NptNetwork& network, const dataset::DatasetSplit& split,
+                               std::int64_t sample);
 
 }  // namespace smplsynth::transfer

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "smplsynth/dataset/shard_reader.hpp"
+#include "smplsynth/dataset/triplet.hpp"
 #include "smplsynth/transfer/npt_network.hpp"
 
 namespace smplsynth::transfer {
@@ -16,19 +16,6 @@ namespace smplsynth::transfer {
 // The root attributes that mark a predictions file (docs/transfer.md).
 inline constexpr std::string_view kPredictionsFormat = "smplsynth-transfer-predictions";
 inline constexpr std::int64_t kPredictionsFormatVersion = 1;
-
-// One split of a generated dataset, open for reading.
-struct DatasetSplit {
-  std::filesystem::path dir;  // the dataset folder, as given
-  std::string name;           // "train", "test-seen", ...
-  dataset::ShardReader reader;
-};
-
-// Split `split` of the dataset in folder `dir`, read through its index dir/dataset.h5. Error
-// naming the folder when it has no dataset.h5 (not generated, still being generated, or an
-// npt-obj tree), naming the split and the known ones when the dataset has no such split, and
-// saying so when the split has no triplets.
-DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_view split);
 
 struct SplitTransferRequest {
   std::filesystem::path out;  // the predictions file to write (an .h5 name)
@@ -55,7 +42,7 @@ struct SplitTransferResult {
 //   triplet  (N,4) int32:             identity, identity's pose, pose mesh's identity, pose
 // Atomic: the file appears complete or not at all. Reads and writes `batch` triplets at a time,
 // so memory does not grow with N.
-SplitTransferResult transfer_split(NptNetwork& network, const DatasetSplit& split,
+SplitTransferResult transfer_split(NptNetwork& network, const dataset::DatasetSplit& split,
                                    const SplitTransferRequest& request);
 
 }  // namespace smplsynth::transfer

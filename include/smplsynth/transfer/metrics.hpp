@@ -2,8 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
-#include "smplsynth/body/model.hpp"
+#include "smplsynth/core/matrix.hpp"
 
 namespace smplsynth::transfer {
 
@@ -13,7 +14,11 @@ namespace smplsynth::transfer {
 //   target:     V×3, metres (the ground truth, the same vertex order)
 // Returns m², accumulated in double; papers print it ×10⁴ (seed Table 4: NPT 1.1 seen poses).
 // Error when the shapes differ or V = 0.
-double pmd(const Eigen::Ref<const body::RowMatrixXf>& prediction,
-           const Eigen::Ref<const body::RowMatrixXf>& target);
+double pmd(const Eigen::Ref<const RowMatrixXf>& prediction,
+           const Eigen::Ref<const RowMatrixXf>& target);
+
+// pmd of every row: prediction and target are B×3V blocks of meshes (rows of (x,y,z) triples) in
+// the same vertex order, metres → B values, m².
+std::vector<double> pmd_per_row(const RowMatrixXf& prediction, const RowMatrixXf& target);
 
 }  // namespace smplsynth::transfer

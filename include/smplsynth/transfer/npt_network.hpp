@@ -56,12 +56,12 @@ class NptNetwork {
   //   pose:     B×3Vp, metres; the pose meshes, likewise (Vp = V for kOriginal)
   //   out:      resized to B×3V, metres; the identity in the pose, identity vertex order
   // Errors: non-finite coordinates, empty meshes, V ≠ Vp for kOriginal (names both counts).
-  void run(const Eigen::Ref<const body::RowMatrixXf>& identity,
-           const Eigen::Ref<const body::RowMatrixXf>& pose, body::RowMatrixXf& out);
+  void run(const Eigen::Ref<const RowMatrixXf>& identity, const Eigen::Ref<const RowMatrixXf>& pose,
+           RowMatrixXf& out);
 
   // One pair: identity V×3 and pose Vp×3, metres → V×3, metres.
-  body::RowMatrixXf transfer(const Eigen::Ref<const body::RowMatrixXf>& identity,
-                             const Eigen::Ref<const body::RowMatrixXf>& pose);
+  RowMatrixXf transfer(const Eigen::Ref<const RowMatrixXf>& identity,
+                       const Eigen::Ref<const RowMatrixXf>& pose);
 
  private:
   struct Impl;

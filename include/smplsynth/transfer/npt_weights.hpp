@@ -23,7 +23,7 @@ namespace smplsynth::transfer {
 
 // A 1×1 convolution: y_v = weight · x_v + bias for every vertex v.
 struct Conv1x1 {
-  body::RowMatrixXf weight;  // Cout×Cin
+  RowMatrixXf weight;        // Cout×Cin
   Eigen::VectorXf bias;      // Cout
 };
 

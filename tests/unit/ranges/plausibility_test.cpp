@@ -8,20 +8,18 @@
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/ranges/table_file.hpp"
+#include "support/range_bounds.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::ranges {
 namespace {
 
+using smplsynth::testing::degrees;
 using smplsynth::testing::kDegree;
 
 const body::Model& default_model() {
   static const body::Model model = body::load_default_model();
   return model;
-}
-
-Bound deg(double lo, double hi) {
-  return {lo * kDegree, hi * kDegree};
 }
 
 // Table 5 of the NPT supplementary, as shipped (table_file_test checks it against the seed).
@@ -76,8 +74,8 @@ TEST(Plausibility, TheRestPoseStandsAndDoesNotIntersect) {
 TEST(Plausibility, CrossedLegsIntersect) {
   RangeTable crossed;
   crossed.listed[1] = crossed.listed[2] = true;
-  crossed.bounds[1][2] = deg(-30, -25);  // left leg swings towards the right
-  crossed.bounds[2][2] = deg(25, 30);    // and the right leg towards the left
+  crossed.bounds[1][2] = degrees(-30, -25);  // left leg swings towards the right
+  crossed.bounds[2][2] = degrees(25, 30);    // and the right leg towards the left
   const PlausibilityReport report = check_plausibility(crossed, default_model(), 4, 1);
   EXPECT_EQ(report.self_intersecting, 4);
   EXPECT_EQ(report.intersecting_examples, (std::vector<int>{0, 1, 2, 3}));
@@ -89,7 +87,7 @@ TEST(Plausibility, AParentAndItsChildMayTouch) {
   // ankles reach the thighs, which counts.
   RangeTable bent;
   bent.listed[4] = bent.listed[5] = true;
-  bent.bounds[4][0] = bent.bounds[5][0] = deg(149, 151);
+  bent.bounds[4][0] = bent.bounds[5][0] = degrees(149, 151);
   const PlausibilityReport report = check_plausibility(bent, default_model(), 2, 1);
   EXPECT_EQ(report.self_intersecting, 0);
   EXPECT_GT(report.lowest_mean, -0.9);  // the feet are lifted

@@ -13,17 +13,15 @@
 #include "smplsynth/body/rotation.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/ranges/clamp.hpp"
+#include "support/range_bounds.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::ranges {
 namespace {
 
+using smplsynth::testing::degrees;
 using smplsynth::testing::kDegree;
 using Pose = std::array<float, 72>;
-
-Bound deg(double lo, double hi) {
-  return {lo * kDegree, hi * kDegree};
-}
 
 // A table like the NPT generator's (DESIGN.md §5): some joints, a spine tie, a collar/shoulder
 // tie, feet fixed, betas uniform in [−4, 4).
@@ -34,17 +32,18 @@ RangeTable npt_like_table() {
     t.listed[joint] = true;
     t.bounds[joint] = {x, y, z};
   };
-  set(0, deg(-2, 2), deg(-2, 2), deg(-2, 2));   // pelvis
-  set(1, deg(-90, 0), deg(0, 0), deg(0, 40));   // left_hip
-  set(2, deg(-90, 0), deg(0, 0), deg(-40, 0));  // right_hip
+  set(0, degrees(-2, 2), degrees(-2, 2), degrees(-2, 2));   // pelvis
+  set(1, degrees(-90, 0), degrees(0, 0), degrees(0, 40));   // left_hip
+  set(2, degrees(-90, 0), degrees(0, 0), degrees(-40, 0));  // right_hip
   for (const int spine : {3, 6, 9})
-    set(spine, deg(-1, 1), deg(-1, 1), deg(-1, 1));
-  set(4, deg(0, 100), deg(0, 0), deg(0, 0));       // left_knee
-  set(10, deg(0, 0), deg(0, 0), deg(0, 0));        // left_foot, fixed
-  set(11, deg(0.3, 0.3), deg(0, 0), deg(0, 0));    // right_foot, fixed at a non-float value
-  set(13, deg(0, 0), deg(-30, 30), deg(-30, 30));  // left_collar
-  set(16, deg(0, 0), deg(-30, 30), deg(-30, 30));  // left_shoulder
-  set(18, deg(0, 0), deg(-60, 0), deg(0, 0));      // left_elbow
+    set(spine, degrees(-1, 1), degrees(-1, 1), degrees(-1, 1));
+  set(4, degrees(0, 100), degrees(0, 0), degrees(0, 0));  // left_knee
+  set(10, degrees(0, 0), degrees(0, 0), degrees(0, 0));   // left_foot, fixed
+  set(11, degrees(0.3, 0.3), degrees(0, 0),
+      degrees(0, 0));  // right_foot, fixed at a non-float value
+  set(13, degrees(0, 0), degrees(-30, 30), degrees(-30, 30));  // left_collar
+  set(16, degrees(0, 0), degrees(-30, 30), degrees(-30, 30));  // left_shoulder
+  set(18, degrees(0, 0), degrees(-60, 0), degrees(0, 0));      // left_elbow
   Tie spine{"spine", {}};
   for (const int j : {3, 6, 9})
     for (int a = 0; a < 3; ++a)
@@ -58,7 +57,8 @@ RangeTable npt_like_table() {
 RangeTable euler_table() {
   RangeTable t = npt_like_table();
   t.representation = Representation::kEulerXyz;
-  t.bounds[20] = {deg(-80, 80), deg(-85, 85), deg(-170, 170)};  // left_wrist: large angles
+  t.bounds[20] = {degrees(-80, 80), degrees(-85, 85),
+                  degrees(-170, 170)};  // left_wrist: large angles
   t.listed[20] = true;
   return t;
 }
@@ -163,7 +163,7 @@ TEST(Sampler, ResultsDoNotDependOnTheThreadCount) {
 
 TEST(Sampler, ChangingOneJointsBoundLeavesTheOthersAlone) {
   RangeTable changed = npt_like_table();
-  changed.bounds[4][0] = deg(0, 10);  // left_knee
+  changed.bounds[4][0] = degrees(0, 10);  // left_knee
   const Pose a = draw(Sampler(npt_like_table()), 3, 0, 17), b = draw(Sampler(changed), 3, 0, 17);
   for (int c = 0; c < 72; ++c)
     if (c / 3 != 4) {

@@ -268,16 +268,6 @@ TEST(RenderPasses, ObjectPassTellsTwoMeshesApart) {
   EXPECT_EQ(back.object[std::size_t(centre_left + kSide / 2)], 2.0f);
 }
 
-TEST(RenderPasses, VertexPartsAreTheArgmaxOfTheWeights) {
-  body::SparseRowMatrixXf weights(3, 24);
-  weights.insert(0, 5) = 0.7f;
-  weights.insert(0, 9) = 0.3f;
-  weights.insert(1, 2) = 0.5f;
-  weights.insert(1, 23) = 0.5f;  // a tie: the lower joint
-  weights.makeCompressed();
-  EXPECT_EQ(vertex_parts(weights), (std::vector<std::int32_t>{5, 2, 0}));
-}
-
 TEST(RenderPasses, RejectsPartsOfTheWrongSizeAndSharedIds) {
   SceneObject sphere = scene_object(icosphere(1));
   const Camera camera = fit_camera(View::kFront, sphere.vertices, 16, 16);

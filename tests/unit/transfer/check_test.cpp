@@ -14,12 +14,14 @@
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/transfer/metrics.hpp"
 #include "support/test_data.hpp"
+#include "support/tiny_datasets.hpp"
 #include "support/weights_files.hpp"
 
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
+using dataset::DatasetSplit;
+using dataset::open_dataset_split;
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
@@ -27,18 +29,9 @@ using smplsynth::testing::throws_error_with;
 using smplsynth::testing::kSmallWidths;
 
 void generate_small(const std::filesystem::path& dir, bool shuffle) {
-  dataset::PlanRequest request;
-  request.identities = 3;
-  request.poses = 4;
-  request.triplets = 7;
-  request.shard_size = 3;
-  request.seed = 5;
-  request.shuffle_vertices = shuffle;
-  dataset::Plan plan = dataset::make_plan(request);
-  plan.model_sha256 = sha256_file(data_path("tiny_model.npz"));
-  dataset::GenerateOptions options;
-  options.out = dir;
-  dataset::generate_dataset(plan, body::load_model(data_path("tiny_model.npz")), options);
+  smplsynth::testing::generate_tiny(
+      smplsynth::testing::tiny_plan({.triplets = 7, .shard_size = 3, .shuffle_vertices = shuffle}),
+      dir);
 }
 
 std::vector<ScoredTriplet> scores_of(const std::vector<double>& values) {

@@ -14,12 +14,14 @@
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/io/hdf5.hpp"
 #include "support/test_data.hpp"
+#include "support/tiny_datasets.hpp"
 #include "support/weights_files.hpp"
 
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
+using dataset::DatasetSplit;
+using dataset::open_dataset_split;
 using smplsynth::testing::data_path;
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
@@ -27,23 +29,10 @@ using smplsynth::testing::throws_error_with;
 using smplsynth::testing::kSmallWidths;
 
 dataset::Plan small_plan(bool shuffle) {
-  dataset::PlanRequest request;
-  request.identities = 3;
-  request.poses = 4;
-  request.triplets = 5;
-  request.shard_size = 2;  // three shards: the index joins them
-  request.seed = 11;
-  request.shuffle_vertices = shuffle;
-  dataset::Plan plan = dataset::make_plan(request);
-  plan.model_sha256 = sha256_file(data_path("tiny_model.npz"));
-  return plan;
+  return smplsynth::testing::tiny_plan({.seed = 11, .shuffle_vertices = shuffle});
 }
 
-void generate(const dataset::Plan& plan, const std::filesystem::path& dir) {
-  dataset::GenerateOptions options;
-  options.out = dir;
-  dataset::generate_dataset(plan, body::load_model(data_path("tiny_model.npz")), options);
-}
+using smplsynth::testing::generate_tiny;
 
 // Rows of a dataset in a file, as doubles.
 std::vector<double> read_all(const std::filesystem::path& file, std::string_view name) {
@@ -65,7 +54,7 @@ SplitTransferResult run_split(const NptWeights& weights, NptVariant variant,
 TEST(DatasetTransfer, AZeroNetworkPredictsTheIdentitysCentre) {
   ScratchDir dir;
   const dataset::Plan plan = small_plan(false);
-  generate(plan, dir / "data");
+  generate_tiny(plan, dir / "data");
   NptWeights weights = random_npt_weights(kSmallWidths, 3);
   weights.decoder[3].weight.setZero();  // conv4 → 0, so 2·tanh(0) = 0 before moving back
   weights.decoder[3].bias.setZero();
@@ -119,8 +108,8 @@ TEST(DatasetTransfer, AZeroNetworkPredictsTheIdentitysCentre) {
 
 TEST(DatasetTransfer, ShuffledVerticesGiveTheSamePredictionsInModelOrder) {
   ScratchDir dir;
-  generate(small_plan(false), dir / "plain");
-  generate(small_plan(true), dir / "shuffled");
+  generate_tiny(small_plan(false), dir / "plain");
+  generate_tiny(small_plan(true), dir / "shuffled");
   const NptWeights weights = random_npt_weights(kSmallWidths, 5);
   const SplitTransferResult plain =
       run_split(weights, NptVariant::kMaxPool, dir / "plain", dir / "plain.h5", 3);
@@ -137,18 +126,9 @@ TEST(DatasetTransfer, ShuffledVerticesGiveTheSamePredictionsInModelOrder) {
   EXPECT_NEAR(plain.pmd_mean, shuffled.pmd_mean, 1e-4 * plain.pmd_mean);
 }
 
-TEST(DatasetTransfer, BadFoldersAndSplitsAreNamed) {
-  ScratchDir dir;
-  EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir.path(), "train"); },
-                                {dir.path().string(), "no dataset.h5", "--layout h5"}));
-  generate(small_plan(false), dir / "data");
-  EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir / "data", "trian"); },
-                                {"dataset.h5", "trian", "unknown split", "train"}));
-}
-
 TEST(DatasetTransfer, AFailureLeavesNoPredictionsFile) {
   ScratchDir dir;
-  generate(small_plan(false), dir / "data");
+  generate_tiny(small_plan(false), dir / "data");
   // The output folder does not exist: creating the file fails before anything is written.
   EXPECT_TRUE(throws_error_with(
       [&] {

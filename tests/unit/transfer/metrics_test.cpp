@@ -9,7 +9,6 @@
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
 using smplsynth::testing::throws_error_with;
 
 RowMatrixXf rows(std::initializer_list<std::initializer_list<float>> values) {

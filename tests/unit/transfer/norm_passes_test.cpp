@@ -7,13 +7,11 @@
 #include <cmath>
 #include <vector>
 
-#include "body/aligned_buffer.hpp"
+#include "smplsynth/core/aligned_buffer.hpp"
 #include "smplsynth/core/random.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {
-
-using body::detail::AlignedFloats;
 
 constexpr int kN = 333;  // not a multiple of 16
 constexpr std::ptrdiff_t kLd = 336;

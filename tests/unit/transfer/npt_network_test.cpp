@@ -19,7 +19,6 @@
 namespace smplsynth::transfer {
 namespace {
 
-using body::RowMatrixXf;
 using smplsynth::testing::data_path;
 using smplsynth::testing::throws_error_with;
 

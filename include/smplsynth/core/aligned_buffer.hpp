@@ -6,7 +6,7 @@
 #include <cstring>
 #include <memory>
 
-namespace smplsynth::body::detail {
+namespace smplsynth {
 
 inline constexpr std::size_t kAlignment = 64;
 
@@ -49,4 +49,4 @@ class AlignedFloats {
   std::size_t capacity_ = 0;
 };
 
-}  // namespace smplsynth::body::detail
+}  // namespace smplsynth

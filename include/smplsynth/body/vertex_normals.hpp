@@ -1,11 +1,12 @@
-// Smooth per-vertex normals of a triangle mesh, shared by the render backends and mesh export.
+// Smooth per-vertex normals of a triangle mesh: body geometry, used by the render backends and mesh
+// export.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "smplsynth/body/model.hpp"
 
-namespace smplsynth::render {
+namespace smplsynth::body {
 
 // Area-weighted vertex normals: each vertex's normalised sum over its faces of
 // (b − a) × (c − a), twice the face's area times its unit normal (accumulated in double):
@@ -13,7 +14,7 @@ namespace smplsynth::render {
 //   faces     F×3 indices in [0, V), counter-clockwise seen from outside = outward
 // Returns V×3 unit vectors (world axes); 0 where the sum vanishes (unreferenced vertices, faces
 // that cancel). Indices are not checked (callers check them once).
-Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const body::RowMatrixXf>& vertices,
-                                const body::FaceMatrix& faces);
+Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const RowMatrixXf>& vertices,
+                                const FaceMatrix& faces);
 
-}  // namespace smplsynth::render
+}  // namespace smplsynth::body

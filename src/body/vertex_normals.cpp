@@ -1,11 +1,11 @@
-#include "smplsynth/render/vertex_normals.hpp"
+#include "smplsynth/body/vertex_normals.hpp"
 
 #include <Eigen/Geometry>
 
-namespace smplsynth::render {
+namespace smplsynth::body {
 
-Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const body::RowMatrixXf>& vertices,
-                                const body::FaceMatrix& faces) {
+Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const RowMatrixXf>& vertices,
+                                const FaceMatrix& faces) {
   Eigen::MatrixX3d normals = Eigen::MatrixX3d::Zero(vertices.rows(), 3);
   for (Eigen::Index f = 0; f < faces.rows(); ++f) {
     const Eigen::Vector3d a = vertices.row(faces(f, 0)).cast<double>();
@@ -20,4 +20,4 @@ Eigen::MatrixX3d vertex_normals(const Eigen::Ref<const body::RowMatrixXf>& verti
   return normals;
 }
 
-}  // namespace smplsynth::render
+}  // namespace smplsynth::body

@@ -1,0 +1,16 @@
+// The matrix types every module passes meshes and bases in: row-major, so that row v of a V×3
+// matrix is vertex v's (x, y, z), the layout of the model files, HDF5 datasets and NumPy arrays.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstdint>
+
+namespace smplsynth {
+
+using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using SparseRowMatrixXf = Eigen::SparseMatrix<float, Eigen::RowMajor, int>;
+// F×3 0-based vertex indices, one triangle a row.
+using FaceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+}  // namespace smplsynth

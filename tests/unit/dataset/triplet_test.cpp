@@ -1,0 +1,73 @@
+// Tests for smplsynth/dataset/triplet.hpp on small datasets of the tiny model. Independent checks:
+// a shuffled dataset and an unshuffled one of the same plan hold the same bodies, so reading a
+// triplet in model order must give the same meshes from both; and gather and scatter by the same
+// order are inverses.
+#include "smplsynth/dataset/triplet.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/test_data.hpp"
+#include "support/tiny_datasets.hpp"
+
+namespace smplsynth::dataset {
+namespace {
+
+using smplsynth::testing::generate_tiny;
+using smplsynth::testing::tiny_plan;
+using smplsynth::testing::ScratchDir;
+using smplsynth::testing::throws_error_with;
+
+void generate_small(bool shuffle, const std::filesystem::path& dir) {
+  generate_tiny(tiny_plan({.shuffle_vertices = shuffle}), dir);
+}
+
+TEST(DatasetTriplet, BadFoldersAndSplitsAreNamed) {
+  ScratchDir dir;
+  EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir.path(), "train"); },
+                                {dir.path().string(), "no dataset.h5", "--layout h5"}));
+  generate_small(false, dir / "data");
+  EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir / "data", "trian"); },
+                                {"dataset.h5", "trian", "unknown split", "train"}));
+  const DatasetSplit split = open_dataset_split(dir / "data", "train");
+  EXPECT_TRUE(throws_error_with([&] { read_triplet(split, 5); },
+                                {"dataset.h5", "sample 5 does not exist", "[0, 5)"}));
+}
+
+TEST(DatasetTriplet, ShuffledAndPlainDatasetsReadAsTheSameTriplets) {
+  ScratchDir dir;
+  generate_small(false, dir / "plain");
+  generate_small(true, dir / "shuffled");
+  const DatasetSplit plain = open_dataset_split(dir / "plain", "train");
+  const DatasetSplit shuffled = open_dataset_split(dir / "shuffled", "train");
+  ASSERT_TRUE(shuffled.reader.has(Role::kIdentity, "permutation"));
+  for (std::int64_t row = 0; row < plain.reader.num_samples(); ++row) {
+    const Triplet a = read_triplet(plain, row), b = read_triplet(shuffled, row);
+    EXPECT_EQ(a.identity, b.identity) << row;
+    EXPECT_EQ(a.pose, b.pose) << row;
+    EXPECT_EQ(a.target, b.target) << row;
+    EXPECT_EQ(a.faces, b.faces) << row;
+    // Stored, the shuffled identity differs from model order but holds the same vertices.
+    const TripletBlock stored = read_triplets(shuffled, row, 1);
+    RowMatrixXf model;
+    scatter_vertices(stored.identity, read_permutation(shuffled, Role::kIdentity, row, 1), model);
+    EXPECT_EQ(Eigen::Map<const RowMatrixXf>(model.data(), a.identity.rows(), 3), a.identity);
+    EXPECT_NE(stored.identity, read_triplets(plain, row, 1).identity);
+  }
+}
+
+TEST(DatasetTriplet, GatherAndScatterAreInverses) {
+  RowMatrixXf meshes(2, 9);
+  meshes << 0, 1, 2, 3, 4, 5, 6, 7, 8,  //
+      10, 11, 12, 13, 14, 15, 16, 17, 18;
+  IndexBlock order(2, 3);
+  order << 2, 0, 1,  //
+      1, 2, 0;
+  RowMatrixXf gathered, back;
+  gather_vertices(meshes, order, gathered);
+  EXPECT_EQ(gathered.row(0), (Eigen::RowVectorXf(9) << 6, 7, 8, 0, 1, 2, 3, 4, 5).finished());
+  scatter_vertices(gathered, order, back);
+  EXPECT_EQ(back, meshes);
+}
+
+}  // namespace
+}  // namespace smplsynth::dataset
