@@ -79,6 +79,20 @@ def test_subsets(data):
     check(same, "identity and target subsets are the same vertices")
     check(real, "subset faces are faces of the mesh")
 
+    # --aligned 1: every pose point is the identity point's model vertex, in the pose mesh.
+    aligned = split.subset_batch([0, 3], 50, torch.Generator().manual_seed(0), aligned=1.0)
+    matches = True
+    for b, row in enumerate([0, 3]):
+        ids = [(split.identity[row] == p).all(dim=1).nonzero()[0, 0].item() for p in aligned["identity"][b]]
+        matches &= torch.equal(split.pose[row][ids], aligned["pose"][b])
+    check(matches, "aligned items pair pose point k with identity point k's vertex")
+    mixed = split.subset_batch(list(range(len(split))) * 8, 50, torch.Generator().manual_seed(1), aligned=0.5)
+    ids = [[(split.identity[row] == p).all(dim=1).nonzero()[0, 0].item() for p in mixed["identity"][b][:3]]
+           for b, row in enumerate(list(range(len(split))) * 8)]
+    same_count = sum(torch.equal(split.pose[row][ids[b]], mixed["pose"][b][:3])
+                     for b, row in enumerate(list(range(len(split))) * 8))
+    check(4 <= same_count <= 28, f"--aligned 0.5 aligns about half the items ({same_count} of 32)")
+
 
 def test_learns(data, tmp):
     train_run(data, tmp / "learn", "--epochs", "1000", "--max-steps", "200", "--lr", "2e-3",
@@ -116,6 +130,8 @@ def main():
             split = torch.load(tmp / f"split{name}" / "model.pt")
             check(full.keys() == split.keys() and all(torch.equal(full[k], split[k]) for k in full),
                   f"an interrupted and resumed run ends with the same weights ({' '.join(how)})")
+        train_run(data, tmp / "init", "--epochs", "1", "--aligned", "0.5", "--init", tmp / "a" / "model.pt")
+        check((tmp / "init" / "model.pt").exists(), "--aligned and --init train")
         train_run(data, tmp / "full", "--epochs", "2", "--eval-every", "2", "--eval-splits", "train")
         with open(tmp / "full" / "eval.csv") as f:
             rows = list(csv.DictReader(f))

@@ -9,7 +9,14 @@ subsets and still run on whole meshes (evaluation always does). A training item 
                     faces, whose corners are all present by construction;
   pose              P vertices of the pose mesh drawn without replacement (P = 3K unless asked
                     otherwise), in their own random order, so that nothing ties a pose point to an
-                    identity point.
+                    identity point; or, for a fraction of the items (`aligned`), the identity's
+                    3K vertex ids in the identity's order: pose point k is then the same model
+                    vertex as identity point k, as in a test pair stored in the model's order.
+
+Why both pairings: the original network pairs pose point k with identity point k, and the
+instance-norm statistics of their sum depend on whether the two are the same body vertex. A
+network trained only on unrelated pairs scored PMD x 1e4 of 358 on `--preset npt`'s test pairs
+(stored in model order) and 68 on the same pairs with the pose mesh shuffled (docs/weights.md).
 
 Every mesh is centred on the bounding box of the whole mesh, as the NPT loader centres it, before
 any subset is taken. Units are metres. Shapes: N triplets, V vertices, F faces, B items a batch.
@@ -62,10 +69,11 @@ class SplitInMemory:
     def __len__(self):
         return self.identity.shape[0]
 
-    def subset_batch(self, indices, faces_per_item, generator, pose_points=0):
+    def subset_batch(self, indices, faces_per_item, generator, pose_points=0, aligned=0.0):
         """indices: B triplet numbers -> dict of identity, target (B, 3K, 3), pose (B, P, 3) and
         faces (B, K, 3) indexing identity's points, with K = faces_per_item and P = pose_points
-        (0: 3K); draws from generator."""
+        (0: 3K); each item's pose points are the identity's vertex ids with probability `aligned`
+        (which needs P = 3K); draws from generator."""
         indices = torch.as_tensor(indices)
         batch, points = indices.shape[0], 3 * faces_per_item
         chosen = torch.randint(self.faces.shape[0], (batch, faces_per_item), generator=generator)
@@ -73,6 +81,11 @@ class SplitInMemory:
         rows = indices[:, None]
         vertices = self.pose.shape[1]
         pose_rows = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :pose_points or points]
+        if aligned:
+            if pose_points and pose_points != points:
+                raise ValueError(f"aligned pose points need as many pose points as identity points ({points})")
+            same = torch.rand(batch, generator=generator) < aligned
+            pose_rows = torch.where(same[:, None], corners, pose_rows)
         local = torch.arange(points).reshape(1, faces_per_item, 3).expand(batch, -1, -1)
         return {"identity": self.identity[rows, corners], "target": self.target[rows, corners],
                 "pose": self.pose[rows, pose_rows], "faces": local}

@@ -19,6 +19,9 @@ How a step is computed (docs/weights.md measures each choice):
                    faces of the identity, with the edge loss on those faces; N random pose
                    vertices, or --pose-points), the split held in memory. Evaluation is always
                    on whole meshes.
+  --aligned F      the fraction of items whose pose points are the identity's vertices in the
+                   identity's order, as `smplsynth check` presents test pairs stored in the
+                   model's order (subsets.py says why both pairings are needed).
                    0: whole meshes, streamed from the file through a DataLoader, shuffled as the
                    NPT loader does: the trainer as it was before subsets, and the baseline of
                    tools/bench/train_vs_baseline.sh.
@@ -153,6 +156,8 @@ class Trainer:
         torch.manual_seed(args.seed)
         self.model = NPT(args.widths, maxpool=args.variant == "maxpool").to(self.device)
         self.model.apply(init_weights)
+        if args.init:
+            self.model.load_state_dict(torch.load(args.init, map_location=self.device))
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=args.lr)
         self.epoch, self.batch_in_epoch, self.steps, self.seconds = 0, 0, 0, 0.0
         if args.resume:
@@ -162,7 +167,8 @@ class Trainer:
         args = self.args
         return {"variant": args.variant, "widths": list(args.widths), "batch": args.batch, "lr": args.lr,
                 "edge_weight": args.edge_weight, "seed": args.seed, "split": args.split,
-                "points": args.points, "pose_points": args.pose_points, "schedule": args.schedule,
+                "points": args.points, "pose_points": args.pose_points, "aligned": args.aligned,
+                "init": args.init, "schedule": args.schedule,
                 "warmup": args.warmup, "max_steps": args.max_steps if args.schedule == "cosine" else 0}
 
     def load_state(self):
@@ -172,6 +178,8 @@ class Trainer:
         state = torch.load(path, map_location=self.device)
         if state.get("format") != STATE_FORMAT:
             raise ValueError(f"{path}: not a train.py state of this version (format {state.get('format')!r})")
+        # Settings added since a state was written take their defaults.
+        state["settings"] = {"aligned": 0.0, "init": None, **state["settings"]}
         if state["settings"] != self.settings():
             raise ValueError(f"{path}: was trained with {state['settings']}, "
                              f"but this run asks for {self.settings()}")
@@ -240,7 +248,8 @@ class Trainer:
             for offset, indices in enumerate(indices_per_batch[self.batch_in_epoch:]):
                 step = first_step + offset
                 generator = torch.Generator().manual_seed(self.args.seed * 1_000_003 + step)
-                yield self.dataset.subset_batch(indices, self.args.points // 3, generator, self.args.pose_points)
+                yield self.dataset.subset_batch(indices, self.args.points // 3, generator,
+                                                self.args.pose_points, self.args.aligned)
             return
         # A private generator: DataLoader draws a worker base seed from it per epoch, which
         # would otherwise move the global RNG (the vertex shuffles) differently on --resume.
@@ -335,6 +344,9 @@ def main():
                     help="points per training mesh (a multiple of 3; 0: whole meshes)")
     ap.add_argument("--pose-points", type=int, default=0,
                     help="maxpool: points of each training pose mesh (0: as many as --points)")
+    ap.add_argument("--aligned", type=float, default=0.0,
+                    help="fraction of items whose pose points are the identity's, in its order (--points N)")
+    ap.add_argument("--init", help="start from these weights (a model.pt) instead of N(0, 0.02)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--save-every", type=int, default=200, help="steps between saves (0: per epoch only)")
     ap.add_argument("--print-every", type=int, default=50, help="steps between progress lines (0: none)")
@@ -354,6 +366,8 @@ def main():
     if args.pose_points and args.variant == "original":
         ap.error("--pose-points: the original variant pairs pose point k with identity point k, so both "
                  "meshes need the same count; it is for --variant maxpool")
+    if not 0 <= args.aligned <= 1 or args.aligned and not args.points:
+        ap.error(f"--aligned {args.aligned}: expected a fraction in [0, 1], with --points N")
     if args.schedule == "cosine" and not args.max_steps:
         ap.error("--schedule cosine decays to 0 at --max-steps: give --max-steps")
     if args.threads:
