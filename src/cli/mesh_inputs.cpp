@@ -43,18 +43,13 @@ std::vector<NamedMesh> named_bodies(const std::string& stem, const body::Model& 
 std::vector<NamedMesh> sampled_meshes(const MeshInputOptions& options, const body::Model& model) {
   if (options.count < 1)
     fail("--count", "expected at least 1, got " + std::to_string(options.count));
-  const ranges::Sampler sampler(ranges::load_table(ranges::resolve_table_path(options.ranges)));
-  const std::int64_t N = options.count, B = sampler.table().betas.count;
-  if (B > model.shape_count())
-    fail(options.ranges, "draws " + std::to_string(B) + " betas, the model has only " +
+  const ranges::Sampler sampler(ranges::load_table(options.ranges));
+  const std::int64_t N = options.count, K = sampler.table().betas.count;
+  if (K > model.shape_count())
+    fail(options.ranges, "draws " + std::to_string(K) + " betas, the model has only " +
                              std::to_string(model.shape_count()));
-  BodyParams params{RowMatrixXf(N, B), RowMatrixXf(N, 72), RowMatrixXf::Zero(N, 3)};
-  for (std::int64_t k = 0; k < N; ++k) {
-    sampler.betas(options.seed, 0, std::uint64_t(k),
-                  std::span<float>(params.betas.row(k).data(), std::size_t(B)));
-    sampler.pose(options.seed, 0, std::uint64_t(k),
-                 std::span<float, 72>(params.pose.row(k).data(), 72));
-  }
+  ranges::SampledBodies drawn = ranges::sample_bodies(sampler, options.seed, 0, N);
+  BodyParams params{std::move(drawn.betas), std::move(drawn.pose), RowMatrixXf::Zero(N, 3)};
   return named_bodies("sample", model, params);
 }
 

@@ -60,7 +60,7 @@ void setup_ranges_clamp(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesClampOptions>();
   CLI::App* command = ranges.add_subcommand(
       "clamp", "Clamp the poses of an npz (pose (N,72) axis-angle radians) into a table");
-  command->add_option("--ranges", options->ranges, "pose-range table (TOML)")->required();
+  command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
   command->add_option("--in", options->in, "input npz with pose (N,72) float32 or float64")
       ->required();
   command

@@ -31,8 +31,8 @@ void setup_ranges_diff(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesDiffOptions>();
   CLI::App* command =
       ranges.add_subcommand("diff", "Show how two pose-range tables differ (bounds in degrees)");
-  command->add_option("a", options->a, "the first table (TOML)")->required();
-  command->add_option("b", options->b, "the second table (TOML)")->required();
+  command->add_option("a", options->a, "the first table: a TOML file or a shipped table's name")->required();
+  command->add_option("b", options->b, "the second table, likewise")->required();
   command->add_flag("--exit-code", options->exit_code,
                     "exit 1 when the tables differ (like git diff --exit-code)");
   command->callback([options, &output] { run_ranges_diff(*options, output); });

@@ -29,19 +29,14 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
     fail("--count", "expected at least 1, got " + std::to_string(options.count));
   set_thread_count(options.threads);
   const ranges::Sampler sampler(ranges::load_table(options.ranges));
-  const std::int64_t N = options.count, B = sampler.table().betas.count;
-  std::vector<float> betas(static_cast<std::size_t>(N * B)), pose(static_cast<std::size_t>(N * 72));
-  // Draw k depends only on (seed, stream, k): the loop's schedule does not change the output.
-#pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < N; ++k) {
-    sampler.betas(options.seed, options.stream, static_cast<std::uint64_t>(k),
-                  std::span<float>(betas.data() + k * B, static_cast<std::size_t>(B)));
-    sampler.pose(options.seed, options.stream, static_cast<std::uint64_t>(k),
-                 std::span<float, 72>(pose.data() + k * 72, 72));
-  }
+  const ranges::SampledBodies bodies =
+      ranges::sample_bodies(sampler, options.seed, options.stream, options.count);
+  const std::int64_t N = options.count, K = bodies.betas.cols();
   io::NpzArrays result;
-  result["betas"] = io::make_ndarray<float>(betas, {N, B});
-  result["pose"] = io::make_ndarray<float>(pose, {N, 72});
+  result["betas"] = io::make_ndarray<float>(
+      std::span<const float>(bodies.betas.data(), std::size_t(bodies.betas.size())), {N, K});
+  result["pose"] = io::make_ndarray<float>(
+      std::span<const float>(bodies.pose.data(), std::size_t(bodies.pose.size())), {N, 72});
   io::write_npz(options.out, result);
   if (!options.quiet)
     output.out << "sampled " << N << " poses and shapes from '" << sampler.table().name
@@ -54,15 +49,15 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
 void setup_ranges_sample(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesSampleOptions>();
   CLI::App* command = ranges.add_subcommand(
-      "sample", "Draw betas (N,B) and pose (N,72) from a pose-range table into an npz");
-  command->add_option("--ranges", options->ranges, "pose-range table (TOML)")->required();
+      "sample", "Draw betas (N,K) and pose (N,72) from a pose-range table into an npz");
+  command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
   command->add_option("--count", options->count, "N: how many (betas, pose) pairs")->required();
   command->add_option("--seed", options->seed, "seed of the counter-based streams")->required();
-  command->add_option("--stream", options->stream, "K: independent stream of the same seed")
+  command->add_option("--stream", options->stream, "independent stream of the same seed")
       ->capture_default_str();
   command
       ->add_option("--out", options->out,
-                   "output npz: betas (N,B) float32, pose (N,72) float32 axis-angle radians")
+                   "output npz: betas (N,K) float32, pose (N,72) float32 axis-angle radians")
       ->required();
   command->add_option("--threads", options->threads, "threads (0 = all cores)")
       ->capture_default_str();

@@ -118,7 +118,7 @@ void setup_ranges_validate(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesValidateOptions>();
   CLI::App* command = ranges.add_subcommand(
       "validate", "Check pose-range tables (docs/ranges.md) and print their per-joint bounds");
-  command->add_option("files", options->files, "pose-range tables (TOML)")->required();
+  command->add_option("files", options->files, "pose-range tables: TOML files or shipped tables' names (npt-code, ...)")->required();
   command->add_flag("--strict", options->strict,
                     "treat warnings (hard and anatomical limits) as errors");
   command->add_option("--model", options->model,

@@ -169,4 +169,19 @@ void Sampler::betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
   }
 }
 
+SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uint64_t stream,
+                            std::int64_t N) {
+  SMPLSYNTH_CHECK(N >= 0);
+  const std::int64_t K = sampler.table().betas.count;
+  SampledBodies bodies{RowMatrixXf(N, K), RowMatrixXf(N, 72)};
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < N; ++k) {
+    sampler.betas(seed, stream, std::uint64_t(k),
+                  std::span<float>(bodies.betas.row(k).data(), std::size_t(K)));
+    sampler.pose(seed, stream, std::uint64_t(k),
+                 std::span<float, 72>(bodies.pose.row(k).data(), 72));
+  }
+  return bodies;
+}
+
 }  // namespace smplsynth::ranges

@@ -14,6 +14,7 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/ranges/anatomy.hpp"
+#include "smplsynth/ranges/shipped.hpp"
 
 namespace smplsynth::ranges {
 namespace {
@@ -536,19 +537,30 @@ Validation validate_table_text(std::string_view toml_text, std::string_view sour
   return Validator(source_name).run(toml_text);
 }
 
-Validation validate_table_file(const std::filesystem::path& path) {
-  const auto unreadable = [&](std::string why) {
+Validation validate_table_file(const std::filesystem::path& table) {
+  const auto unreadable = [](std::string where, std::string why) {
     Validation v;
-    v.findings.push_back({Finding::Severity::kError, path.string(), std::move(why)});
+    v.findings.push_back({Finding::Severity::kError, std::move(where), std::move(why)});
     return v;
   };
+  std::filesystem::path path;
+  try {
+    path = resolve_table_path(table.string());
+  } catch (const Error& e) {
+    // "NAME: no such file, and no shipped table of that name (...); did you mean ...?"
+    std::string why = e.what();
+    const std::string where = table.string() + ": ";
+    if (why.starts_with(where)) why.erase(0, where.size());
+    return unreadable(table.string(), why);
+  }
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return unreadable("no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) return unreadable("not a regular file");
+  if (!std::filesystem::exists(path, ec)) return unreadable(path.string(), "no such file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    return unreadable(path.string(), "not a regular file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) return unreadable("cannot open the file");
+  if (!in) return unreadable(path.string(), "cannot open the file");
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) return unreadable("cannot read the file");
+  if (in.bad()) return unreadable(path.string(), "cannot read the file");
   Validation v = validate_table_text(text, path.string());
   if (v.table) v.table->source = path;
   return v;
@@ -564,8 +576,8 @@ RangeTable table_or_throw(Validation v) {
 }
 }  // namespace
 
-RangeTable load_table(const std::filesystem::path& path) {
-  return table_or_throw(validate_table_file(path));
+RangeTable load_table(const std::filesystem::path& table) {
+  return table_or_throw(validate_table_file(table));
 }
 
 RangeTable parse_table(std::string_view toml_text, std::string_view source_name) {

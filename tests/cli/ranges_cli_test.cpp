@@ -33,6 +33,41 @@ TEST(RangesCli, ValidateAcceptsTheShippedTablesAndPrintsThePerJointTable) {
   EXPECT_TRUE(contains(r.out, "  betas: 10, uniform [-4, 4)"));
 }
 
+// Every command that reads a table takes a shipped table's name as well as a path: the name reads
+// the same bytes as the file under ranges/.
+TEST(RangesCli, EveryCommandTakesTheShippedTablesByName) {
+  const Result by_name = smplsynth({"ranges", "validate", "npt-code"});
+  ASSERT_EQ(by_name.status, 0) << by_name.err;
+  const Result by_path = smplsynth({"ranges", "validate", shipped("npt-code.toml")});
+  std::string renamed = by_path.out;
+  for (std::size_t at; (at = renamed.find(shipped("npt-code.toml"))) != std::string::npos;)
+    renamed.replace(at, shipped("npt-code.toml").size(), "npt-code");
+  EXPECT_EQ(by_name.out, renamed);
+  EXPECT_TRUE(contains(by_name.out, "npt-code: valid (0 errors, 0 warnings)")) << by_name.out;
+  const Result diff = smplsynth({"ranges", "diff", "npt-paper", "npt-code"});
+  EXPECT_EQ(diff.status, 0) << diff.err;
+  EXPECT_TRUE(contains(diff.out, "left_wrist.x        [-10, 10] -> [-20, 20]")) << diff.out;
+
+  smplsynth::testing::ScratchDir dir;
+  const std::string a = (dir / "a.npz").string(), b = (dir / "b.npz").string();
+  ASSERT_EQ(smplsynth({"ranges", "sample", "--ranges", "npt-code", "--count", "3", "--seed", "1",
+                       "--out", a, "--quiet"})
+                .status,
+            0);
+  ASSERT_EQ(smplsynth({"ranges", "sample", "--ranges", shipped("npt-code.toml"), "--count", "3",
+                       "--seed", "1", "--out", b, "--quiet"})
+                .status,
+            0);
+  EXPECT_EQ(smplsynth::testing::read_text(a), smplsynth::testing::read_text(b));
+
+  const Result misspelt = smplsynth({"ranges", "sample", "--ranges", "npt-cod", "--count", "1",
+                                     "--seed", "1", "--out", (dir / "c.npz").string()});
+  EXPECT_NE(misspelt.status, 0);
+  EXPECT_TRUE(contains(misspelt.err, "no shipped table of that name")) << misspelt.err;
+  EXPECT_TRUE(contains(misspelt.err, "did you mean 'npt-code'?")) << misspelt.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.npz"));
+}
+
 TEST(RangesCli, ValidateSaysWhichJointsAreNotListed) {
   const Result r = smplsynth({"ranges", "validate", bad("valid_radians.toml")});
   ASSERT_EQ(r.status, 0) << r.err;

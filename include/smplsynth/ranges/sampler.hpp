@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "smplsynth/core/matrix.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::ranges {
@@ -58,6 +59,16 @@ class Sampler {
   std::array<int, 72> tie_of_{};
   std::vector<int> tie_slot_;
 };
+
+// Draws 0..N−1 of (seed, stream), in parallel (each draw depends only on its counter):
+//   betas  N×K, K = the table's betas.count
+//   pose   N×72, axis-angle radians
+struct SampledBodies {
+  RowMatrixXf betas;
+  RowMatrixXf pose;
+};
+SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uint64_t stream,
+                            std::int64_t N);
 
 // Intrinsic XYZ Euler angles (a, b, c), radians, to the axis-angle vector ω (|ω| ≤ π) of
 // R = Rx(a)·Ry(b)·Rz(c). Robust near 0 and π (via Shepperd's quaternion; ω = 2·atan2(|v|, w)·v/|v|,

@@ -31,18 +31,19 @@ struct Validation {
   int count(Finding::Severity severity) const;
 };
 
-// Reads and checks `path`, collecting every finding rather than stopping at the first: TOML
+// Reads and checks `table` — a path, or the name of a shipped table such as npt-code (shipped.hpp:
+// resolve_table_path), so that every command that reads a table takes both — collecting every finding rather than stopping at the first: TOML
 // syntax (toml++'s message at its line:column), duplicate keys, unknown keys and joint names
 // ("did you mean left_elbow?"), malformed bounds, lo > hi, ties, betas, hard and anatomical
 // limits. A file that cannot be read is one error naming the file.
-Validation validate_table_file(const std::filesystem::path& path);
+Validation validate_table_file(const std::filesystem::path& table);
 
 // The same on text in memory; `source_name` stands for the file in messages.
 Validation validate_table_text(std::string_view toml_text, std::string_view source_name);
 
-// The table in `path`; throws Error with the first error ("file:line:column: message").
-// Warnings are ignored.
-RangeTable load_table(const std::filesystem::path& path);
+// The table `table` (a path or a shipped name, as above); throws Error with the first error
+// ("file:line:column: message"). Warnings are ignored.
+RangeTable load_table(const std::filesystem::path& table);
 
 // The table in `toml_text` (for tests and fuzzing); throws Error like load_table.
 RangeTable parse_table(std::string_view toml_text, std::string_view source_name);
