@@ -67,6 +67,7 @@ add_executable(smplsynth_tests
   cli/generate_crash_test.cpp
   cli/generate_test.cpp
   cli/job_array_test.cpp
+  cli/json_summary_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
   cli/render_cli_test.cpp
@@ -80,7 +81,7 @@ if(SMPLSYNTH_UNITY)
   set_target_properties(smplsynth_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
 target_compile_definitions(smplsynth_tests PRIVATE SMPLSYNTH_BINARY="$<TARGET_FILE:smplsynth-cli>")
-target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR)
+target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
 # Reading colours back instantiates OpenMesh's PropertyT<Vec3uc>::push_back, for which GCC 12
 # reports a false -Wmaybe-uninitialized inside OpenMesh's and libstdc++'s headers (it is
 # OpenMesh's code inlined here, so -isystem does not hide it). The file compiles on its own.

@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "named_option.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
@@ -50,12 +51,12 @@ class ScratchFolder {
 
 void run_bench_generate(const BenchGenerateOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const bool h5 = options.layout == "h5";
+  const dataset::Layout layout = dataset::parse_layout(options.layout, "--layout");
+  const bool h5 = layout == dataset::Layout::kH5;
   const std::int64_t count = options.count > 0 ? options.count : (h5 ? 4000 : 2000);
   dataset::PlanRequest request;
-  request.layout = h5 ? dataset::Layout::kH5 : dataset::Layout::kNptObj;
-  request.compression =
-      options.compression == "gzip" ? dataset::Compression::kGzip : dataset::Compression::kNone;
+  request.layout = layout;
+  request.compression = dataset::parse_compression(options.compression, "--compression");
   if (h5) {
     request.triplets = count;
   } else {
@@ -110,7 +111,7 @@ void setup_bench_generate(CLI::App& bench, Output& output) {
       "generate", "Dataset generation throughput on the default body, files synced to disk");
   command->add_option("--layout", options->layout, "h5 (triplets/s) or npt-obj (meshes/s)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"h5", "npt-obj"}));
+      ->check(one_of(dataset::kLayoutNames));
   command
       ->add_option("--count", options->count,
                    "triplets (h5, default 4000) or meshes (npt-obj, default 2000)")
@@ -122,7 +123,7 @@ void setup_bench_generate(CLI::App& bench, Output& output) {
   command->add_option("--model", options->model, "SMPL model file (default: the built-in body)");
   command->add_option("--compression", options->compression, "none or gzip")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "gzip"}));
+      ->check(one_of(dataset::kCompressionNames));
   command->callback([options, &output] { run_bench_generate(*options, output); });
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "named_option.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -42,7 +43,7 @@ void run_bench_render(const BenchRenderOptions& options, Output& output) {
   set_thread_count(options.threads);
   const body::Model model =
       options.model.empty() ? body::load_default_model() : body::load_model(options.model);
-  const render::Method method = *render::parse_method(options.method);
+  const render::Method method = render::parse_method(options.method, "--method");
   const render::SceneObject object{bench_body(model), model.arrays().faces,
                                    body::vertex_parts(model.arrays().weights), 0};
   const render::Camera camera =
@@ -89,7 +90,7 @@ void setup_bench_render(CLI::App& bench, Output& output) {
       ->check(CLI::Range(1, 1 << 14));
   command->add_option("--method", options->method, "raster or embree")
       ->capture_default_str()
-      ->check(CLI::IsMember({"raster", "embree"}));
+      ->check(one_of(render::kMethodNames));
   command->add_option("--threads", options->threads, "threads (0 = all cores)")
       ->capture_default_str();
   command->add_option("--seconds", options->seconds, "how long to measure")

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "named_option.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -50,7 +51,7 @@ double peak_rss_mb() {
 
 void run_bench_transfer(const BenchTransferOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const transfer::NptVariant variant = *transfer::parse_npt_variant(options.variant);
+  const transfer::NptVariant variant = transfer::parse_npt_variant(options.variant, "--variant");
   const bool random_weights = options.weights.empty();
   const transfer::NptWeights weights = random_weights
                                            ? transfer::random_npt_weights(transfer::NptWidths{}, 1)
@@ -108,7 +109,7 @@ void setup_bench_transfer(CLI::App& bench, Output& output) {
                       "NPT weights file instead of random full-width weights");
   command->add_option("--variant", options->variant, "original or maxpool")
       ->capture_default_str()
-      ->check(CLI::IsMember({"original", "maxpool"}));
+      ->check(one_of(transfer::kNptVariantNames));
   command->add_option("--vertices", options->vertices, "identity vertices per pair")
       ->capture_default_str()
       ->check(CLI::Range(1, 1 << 22));

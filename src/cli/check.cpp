@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "named_option.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
 #include "smplsynth/core/sha256.hpp"
@@ -89,7 +90,7 @@ void run_check(const CheckCliOptions& options, Output& output) {
   for (const std::string& name : options.splits)
     splits.push_back(dataset::open_dataset_split(options.data, name));
   transfer::NptNetwork network(transfer::load_npt_weights(options.weights),
-                               *transfer::parse_npt_variant(options.variant));
+                               transfer::parse_npt_variant(options.variant, "--variant"));
   std::unique_ptr<transfer::NptNetwork> maxpool;
   if (!options.maxpool_weights.empty())
     maxpool = std::make_unique<transfer::NptNetwork>(
@@ -160,7 +161,7 @@ void setup_check(CLI::App& app, Output& output) {
       ->required();
   command->add_option("--variant", options->variant, "network variant of --weights")
       ->capture_default_str()
-      ->check(CLI::IsMember({"original", "maxpool"}));
+      ->check(one_of(transfer::kNptVariantNames));
   command->add_option("--maxpool-weights", options->maxpool_weights,
                       "weights of the max-pool variant (seed C.2), run as a baseline on the same "
                       "triplets");

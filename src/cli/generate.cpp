@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "json_summary.hpp"
+#include "named_option.hpp"
 #include "mesh_inputs.hpp"
 #include "mpi_job.hpp"
 #include "scene_views.hpp"
@@ -74,11 +76,10 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.triplets = options.triplets;
   request.shard_size = options.shard_size;
   request.seed = options.seed;
-  request.layout = options.layout == "h5" ? dataset::Layout::kH5 : dataset::Layout::kNptObj;
+  request.layout = dataset::parse_layout(options.layout, "--layout");
   request.shuffle_vertices = options.shuffle_vertices;
   request.pose_noise = options.pose_noise;
-  request.compression =
-      options.compression == "gzip" ? dataset::Compression::kGzip : dataset::Compression::kNone;
+  request.compression = dataset::parse_compression(options.compression, "--compression");
   dataset::Plan plan = dataset::make_plan(request);
   plan.model_name = options.model;
   return plan;
@@ -91,13 +92,17 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
   const double rate = seconds > 0 ? static_cast<double>(result.written) / seconds : 0.0;
   const double mb = static_cast<double>(result.bytes) / 1e6;
   if (options.json) {
-    output.out << std::setprecision(6) << "{\"out\": \"" << options.out << "\", \"layout\": \""
-               << options.layout << "\", \"unit\": \"" << unit << "\", \"total\": " << result.total
-               << ", \"written\": " << result.written << ", \"kept\": " << result.kept
-               << ", \"bytes\": " << result.bytes << ", \"seconds\": " << seconds
-               << ", \"per_second\": " << rate
-               << ", \"mb_per_second\": " << (seconds > 0 ? mb / seconds : 0.0)
-               << ", \"complete\": " << (result.interrupted ? "false" : "true") << "}\n";
+    print_json(output.out, {{"out", options.out},
+                            {"layout", options.layout},
+                            {"unit", unit},
+                            {"total", result.total},
+                            {"written", result.written},
+                            {"kept", result.kept},
+                            {"bytes", result.bytes},
+                            {"seconds", seconds},
+                            {"per_second", rate},
+                            {"mb_per_second", seconds > 0 ? mb / seconds : 0.0},
+                            {"complete", !result.interrupted}});
   } else if (!options.quiet) {
     output.out << std::fixed << std::setprecision(1) << options.out << ": " << result.written << " "
                << unit << " written";
@@ -238,7 +243,7 @@ void setup_generate(CLI::App& app, Output& output) {
       ->capture_default_str();
   command->add_option("--layout", options->layout, "h5 (shards) or npt-obj (id{i}_{p}.obj files)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"h5", "npt-obj"}));
+      ->check(one_of(dataset::kLayoutNames));
   command->add_flag("--shuffle-vertices", options->shuffle_vertices,
                     "store each mesh in a random vertex order, with its permutation");
   command
@@ -247,7 +252,7 @@ void setup_generate(CLI::App& app, Output& output) {
       ->capture_default_str();
   command->add_option("--compression", options->compression, "none or gzip (shuffle + deflate)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"none", "gzip"}));
+      ->check(one_of(dataset::kCompressionNames));
   command
       ->add_option("--shard-range", options->shard_range,
                    "write only some shards, for job arrays (docs/scale-out.md): A:B (shards A to "

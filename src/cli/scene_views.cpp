@@ -1,9 +1,11 @@
 #include "scene_views.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "named_option.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/render/layout.hpp"
 #include "smplsynth/render/pass_file.hpp"
@@ -65,7 +67,7 @@ void add_view_options(CLI::App& command, ViewOptions& options, const std::string
       ->capture_default_str();
   command.add_option(p + "projection", options.projection, "orthographic or pinhole")
       ->capture_default_str()
-      ->check(CLI::IsMember({"orthographic", "pinhole"}));
+      ->check(one_of(render::kProjectionNames));
   command.add_option(p + "fov", options.fov, "pinhole: vertical field of view, degrees")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 179.0));
@@ -73,7 +75,7 @@ void add_view_options(CLI::App& command, ViewOptions& options, const std::string
   command
       .add_option(p + "method", options.method, "raster (CPU rasterizer) or embree (ray casting)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"raster", "embree"}));
+      ->check(one_of(render::kMethodNames));
 }
 
 Views parse_views(const ViewOptions& options, const std::string& prefix) {
@@ -88,20 +90,24 @@ Views parse_views(const ViewOptions& options, const std::string& prefix) {
                                      "], e.g. 512x512, got '" + options.size + "'");
   views.width = width;
   views.height = height;
-  views.projection = options.projection == "pinhole" ? render::Projection::kPinhole
-                                                     : render::Projection::kOrthographic;
+  views.projection = render::parse_projection(options.projection, "--" + prefix + "projection");
   views.fov = options.fov * kRadiansPerDegree;
-  views.method = *render::parse_method(options.method);
+  views.method = render::parse_method(options.method, "--" + prefix + "method");
   std::stringstream list(options.cameras);
   for (std::string camera; std::getline(list, camera, ',');) {
-    if (camera != "custom" && !render::parse_view(camera))
-      fail("--" + prefix + "camera",
-           "unknown view '" + camera + "'; expected front, side, back, top or custom");
+    // "custom" is the orbit of --azimuth and --elevation; any other name is a render::View.
+    if (camera == "custom") {
+      views.rotations.push_back(render::orbit_rotation(options.azimuth * kRadiansPerDegree,
+                                                       options.elevation * kRadiansPerDegree));
+    } else {
+      std::vector<std::string> known;
+      for (const auto& named : render::kViewNames) known.emplace_back(named.name);
+      known.emplace_back("custom");
+      const auto view = std::find(known.begin(), known.end() - 1, camera);
+      if (view == known.end() - 1) fail_unknown_name("--" + prefix + "camera", camera, known);
+      views.rotations.push_back(render::view_rotation(render::kViewNames[view - known.begin()].value));
+    }
     views.names.push_back(camera);
-    views.rotations.push_back(camera == "custom"
-                                  ? render::orbit_rotation(options.azimuth * kRadiansPerDegree,
-                                                           options.elevation * kRadiansPerDegree)
-                                  : render::view_rotation(*render::parse_view(camera)));
   }
   if (views.names.empty())
     fail("--" + prefix + "camera", "expected at least one view, got '" + options.cameras + "'");

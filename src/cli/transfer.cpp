@@ -7,6 +7,9 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "named_option.hpp"
+#include "json_summary.hpp"
+#include "named_option.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/progress.hpp"
@@ -55,9 +58,11 @@ void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network
 
   const double seconds = seconds_since(start);
   if (options.json) {
-    output.out << "{\"out\": \"" << options.out << "\", \"vertices\": " << identity.vertices.rows()
-               << ", \"faces\": " << identity.faces.rows() << ", \"variant\": \"" << options.variant
-               << "\", \"seconds\": " << seconds << "}\n";
+    print_json(output.out, {{"out", options.out},
+                            {"vertices", identity.vertices.rows()},
+                            {"faces", identity.faces.rows()},
+                            {"variant", options.variant},
+                            {"seconds", seconds}});
   } else if (!options.quiet) {
     output.out << "transferred " << options.pose << " (" << pose.vertices.rows()
                << " vertices) onto " << options.identity << " (" << identity.vertices.rows()
@@ -91,9 +96,11 @@ void transfer_dataset(const TransferOptions& options, transfer::NptNetwork& netw
 
   const double seconds = progress.elapsed_seconds();
   if (options.json) {
-    output.out << std::setprecision(9) << "{\"out\": \"" << file.string() << "\", \"split\": \""
-               << split.name << "\", \"triplets\": " << result.triplets
-               << ", \"pmd_mean\": " << result.pmd_mean << ", \"seconds\": " << seconds << "}\n";
+    print_json(output.out, {{"out", file.string()},
+                            {"split", split.name},
+                            {"triplets", result.triplets},
+                            {"pmd_mean", result.pmd_mean},
+                            {"seconds", seconds}});
   } else if (!options.quiet) {
     output.out << split.name << ": " << result.triplets << " triplets, mean PMD "
                << std::setprecision(4) << result.pmd_mean * 1e4 << " ×10⁻⁴ m²; wrote "
@@ -106,7 +113,7 @@ void transfer_dataset(const TransferOptions& options, transfer::NptNetwork& netw
 
 void run_transfer(const TransferOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const transfer::NptVariant variant = *transfer::parse_npt_variant(options.variant);
+  const transfer::NptVariant variant = transfer::parse_npt_variant(options.variant, "--variant");
   const bool dataset_mode = !options.from.empty();
   // Names are checked before any work is done.
   if (!dataset_mode) {
@@ -131,7 +138,7 @@ void setup_transfer(CLI::App& app, Output& output) {
       "pair or a generated dataset's split (docs/transfer.md)");
   command->add_option("--variant", options->variant, "network variant: original or maxpool")
       ->capture_default_str()
-      ->check(CLI::IsMember({"original", "maxpool"}));
+      ->check(one_of(transfer::kNptVariantNames));
   command
       ->add_option("--weights", options->weights,
                    "NPT weights: a PyTorch checkpoint (torch.save(state_dict), legacy or zip) or "

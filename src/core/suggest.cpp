@@ -4,6 +4,8 @@
 #include <numeric>
 #include <vector>
 
+#include "smplsynth/core/named_values.hpp"
+
 namespace smplsynth {
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
@@ -35,6 +37,16 @@ std::optional<std::string> closest_match(std::string_view word,
     }
   }
   return best;
+}
+
+void fail_unknown_name(std::string_view field, std::string_view name,
+                       std::span<const std::string> known) {
+  std::string message = "unknown value '" + std::string(name) + "'; expected ";
+  for (std::size_t i = 0; i < known.size(); ++i)
+    message.append(i == 0 ? "" : i + 1 == known.size() ? " or " : ", ").append(known[i]);
+  if (const auto close = closest_match(name, known))
+    message.append("; did you mean '").append(*close).append("'?");
+  fail(field, message);
 }
 
 }  // namespace smplsynth

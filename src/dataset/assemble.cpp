@@ -56,8 +56,9 @@ AssembleResult assemble_dataset(const fs::path& dir) {
   if (!recorded)
     fail(dir.string(), "holds neither manifest.json nor " + std::string(kPiecesFolder) +
                            "/ records: expected the folder of a generate --shard-range job");
-  if (recorded->layout != "h5")
-    fail(dir.string(), "layout " + recorded->layout + ": only the h5 layout is made in pieces");
+  if (recorded->layout != Layout::kH5)
+    fail(dir.string(), "layout " + std::string(to_string(recorded->layout)) +
+                           ": only the h5 layout is made in pieces");
   const Plan plan = plan_from_json(recorded->plan_json, dir.string());
   const std::vector<ShardSpan> spans = plan_shards(plan);
   Manifest manifest = *recorded;

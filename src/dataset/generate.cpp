@@ -62,12 +62,12 @@ bool is_empty_folder(const fs::path& dir) {
 
 }  // namespace
 
-Manifest fresh_manifest(const Plan& plan, const std::string& layout) {
+Manifest fresh_manifest(const Plan& plan) {
   Manifest manifest;
   manifest.generator = std::string(generator_name());
   manifest.command = plan_command(plan);
   manifest.plan_json = plan_json(plan);
-  manifest.layout = layout;
+  manifest.layout = plan.layout;
   return manifest;
 }
 
@@ -80,14 +80,13 @@ void create_output_folder(const fs::path& dir) {
   if (error) fail(where, "cannot create the folder (" + error.message() + ")");
 }
 
-Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
-                        const std::string& layout) {
+Manifest prepare_output(const Plan& plan, const GenerateOptions& options) {
   const fs::path& dir = options.out;
   const std::string where = "--out " + dir.string();
   create_output_folder(dir);
   std::error_code error;
 
-  Manifest manifest = fresh_manifest(plan, layout);
+  Manifest manifest = fresh_manifest(plan);
   std::optional<Manifest> old;
   bool recorded = false;  // a manifest or piece record exists, readable or not
   try {
@@ -220,7 +219,7 @@ namespace {
 GenerateResult generate_shards(const Plan& plan, const body::Model& model,
                                const GenerateOptions& options) {
   const fs::path manifest_path = options.out / kManifestName;
-  const Manifest earlier = prepare_output(plan, options, "h5");
+  const Manifest earlier = prepare_output(plan, options);
   Manifest manifest = earlier;
   manifest.shards.clear();
   manifest.complete = false;
@@ -239,7 +238,7 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
 GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
                                  const GenerateOptions& options) {
   const fs::path& dir = options.out;
-  Manifest manifest = prepare_output(plan, options, "npt-obj");
+  Manifest manifest = prepare_output(plan, options);
   manifest.shards.clear();
   manifest.complete = false;
   write_manifest(dir / kManifestName, manifest);

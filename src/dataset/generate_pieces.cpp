@@ -41,7 +41,7 @@ Manifest prepare_piece_output(const Plan& plan, const GenerateOptions& options) 
          "(empty it before the job instead)");
   create_output_folder(dir);
 
-  Manifest manifest = fresh_manifest(plan, "h5");
+  Manifest manifest = fresh_manifest(plan);
   if (const std::optional<Manifest> old = read_recorded_dataset(dir)) {
     if (old->plan_json != manifest.plan_json)
       fail(where, "holds a dataset of another plan (" +
@@ -73,7 +73,7 @@ PieceOutcome write_piece(const Plan& plan, const body::Model& model, const Gener
   fs::create_directories(record_path.parent_path(), error);
   if (error)
     fail(record_path.parent_path().string(), "cannot create the folder (" + error.message() + ")");
-  PieceOutcome outcome{{}, fresh_manifest(plan, "h5")};
+  PieceOutcome outcome{{}, fresh_manifest(plan)};
   const std::span<const ShardSpan> spans(all.begin() + range.first, all.begin() + range.last);
   outcome.result =
       write_shards(plan, model, options, spans, earlier, [&](const ShardRecord& record, bool made) {
@@ -130,7 +130,7 @@ GenerateResult generate_across_ranks(const Plan& plan, const body::Model& model,
   const std::string where = options.out.string();
   // 1. Rank 0 checks the folder (and with --force empties it) before any rank writes.
   std::string failure;
-  if (ranks.rank() == 0) failure = failure_of([&] { prepare_output(plan, options, "h5"); });
+  if (ranks.rank() == 0) failure = failure_of([&] { prepare_output(plan, options); });
   const std::string unprepared = failed_ranks(ranks.all_gather(failure));
   if (!unprepared.empty()) {
     if (ranks.rank() == 0) fail(where, unprepared);
@@ -138,7 +138,7 @@ GenerateResult generate_across_ranks(const Plan& plan, const body::Model& model,
   }
   // 2. Each rank makes its share, keeping with --resume what any earlier run recorded.
   const std::int64_t shards = static_cast<std::int64_t>(plan_shards(plan).size());
-  PieceOutcome mine{{}, fresh_manifest(plan, "h5")};
+  PieceOutcome mine{{}, fresh_manifest(plan)};
   failure = failure_of([&] {
     const Manifest earlier =
         options.resume ? read_recorded_dataset(options.out).value_or(Manifest{}) : Manifest{};
@@ -149,7 +149,7 @@ GenerateResult generate_across_ranks(const Plan& plan, const body::Model& model,
   const std::vector<std::string> reports = ranks.all_gather(report_of(failure, mine));
   if (ranks.rank() != 0) return mine.result;
   std::vector<std::string> failures;
-  Manifest manifest = fresh_manifest(plan, "h5");
+  Manifest manifest = fresh_manifest(plan);
   GenerateResult job;
   for (std::size_t rank = 0; rank < reports.size(); ++rank) {
     const Json report = Json::parse(reports[rank]);

@@ -18,13 +18,12 @@ std::string first_difference(const std::string& a, const std::string& b);
 void create_output_folder(const std::filesystem::path& dir);
 
 // A manifest of `plan` with no shards yet (complete = false).
-Manifest fresh_manifest(const Plan& plan, const std::string& layout);
+Manifest fresh_manifest(const Plan& plan);
 
 // Checks the output folder against the plan (an existing dataset needs --resume or --force;
 // --force removes it) and returns what to continue from: with --resume the recorded shards
 // are candidates to keep. Writes nothing but removals.
-Manifest prepare_output(const Plan& plan, const GenerateOptions& options,
-                        const std::string& layout);
+Manifest prepare_output(const Plan& plan, const GenerateOptions& options);
 
 // Called on the publisher thread, in span order, with each shard's record: made = false for a
 // shard kept from `earlier` (--resume), true for one just written and renamed into place.

@@ -19,7 +19,7 @@ std::string manifest_json(const Manifest& manifest) {
   json["format_version"] = kManifestFormatVersion;
   json["generator"] = manifest.generator;
   json["complete"] = manifest.complete;
-  json["layout"] = manifest.layout;
+  json["layout"] = to_string(manifest.layout);
   json["command"] = manifest.command;
   // Splits in plan order, with the samples and shards present.
   const Json plan = Json::parse(manifest.plan_json);
@@ -46,8 +46,8 @@ std::string manifest_json(const Manifest& manifest) {
                               {"bytes", shard.bytes},
                               {"sha256", shard.sha256}});
   }
-  if (manifest.layout == "npt-obj") json["files"] = manifest.files;
-  if (manifest.layout == "h5") json["index"] = kIndexName;
+  if (manifest.layout == Layout::kNptObj) json["files"] = manifest.files;
+  if (manifest.layout == Layout::kH5) json["index"] = kIndexName;
   json["plan"] = plan;
   return json.dump(2) + "\n";
 }
@@ -94,7 +94,7 @@ Manifest parse_manifest(std::string_view text, const std::string& where) {
     Manifest manifest;
     manifest.generator = field("generator").get<std::string>();
     manifest.complete = field("complete").get<bool>();
-    manifest.layout = field("layout").get<std::string>();
+    manifest.layout = parse_layout(field("layout").get<std::string>(), join_context(where, "layout"));
     manifest.command = field("command").get<std::string>();
     manifest.plan_json = field("plan").dump(2);
     for (const Json& shard : field("shards")) {

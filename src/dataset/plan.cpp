@@ -151,12 +151,6 @@ void check_plan(const Plan& plan, std::string_view where) {
                                 std::to_string(shards) + " shards; at most 2^20 are allowed");
 }
 
-const char* layout_name(Layout layout) {
-  return layout == Layout::kH5 ? "h5" : "npt-obj";
-}
-const char* compression_name(Compression compression) {
-  return compression == Compression::kNone ? "none" : "gzip";
-}
 
 }  // namespace
 
@@ -345,11 +339,11 @@ std::string plan_json(const Plan& plan) {
                               {"poses", id_set_json(split.poses)},
                               {"triplets", split.triplets}});
   }
-  json["layout"] = layout_name(plan.layout);
+  json["layout"] = to_string(plan.layout);
   json["shard_size"] = plan.shard_size;
   json["shuffle_vertices"] = plan.shuffle_vertices;
   json["pose_noise"] = plan.pose_noise;
-  json["compression"] = compression_name(plan.compression);
+  json["compression"] = to_string(plan.compression);
   return json.dump(2);
 }
 
@@ -383,12 +377,12 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
                              id_set_from(split.at("identities")), id_set_from(split.at("poses")),
                              split.at("triplets").get<std::int64_t>()});
     }
-    plan.layout = field("layout").get<std::string>() == "h5" ? Layout::kH5 : Layout::kNptObj;
+    plan.layout = parse_layout(field("layout").get<std::string>(), join_context(where, "plan: layout"));
     plan.shard_size = field("shard_size").get<std::int64_t>();
     plan.shuffle_vertices = field("shuffle_vertices").get<bool>();
     plan.pose_noise = field("pose_noise").get<double>();
-    plan.compression =
-        field("compression").get<std::string>() == "gzip" ? Compression::kGzip : Compression::kNone;
+    plan.compression = parse_compression(field("compression").get<std::string>(),
+                                         join_context(where, "plan: compression"));
     if (plan_json(plan) != json.dump(2)) fail(where, "plan: not in canonical form");
     check_plan(plan, where);
     return plan;
@@ -413,14 +407,14 @@ std::string plan_command(const Plan& plan) {
   add("--triplets", std::to_string(plan.splits.front().triplets));
   add("--shard-size", std::to_string(plan.shard_size));
   add("--seed", std::to_string(plan.seed));
-  add("--layout", layout_name(plan.layout));
+  add("--layout", std::string(to_string(plan.layout)));
   if (plan.shuffle_vertices) command += " --shuffle-vertices";
   if (plan.pose_noise > 0) {
     char sigma[32];
     std::snprintf(sigma, sizeof sigma, "%.17g", plan.pose_noise);
     add("--pose-noise", sigma);
   }
-  add("--compression", compression_name(plan.compression));
+  add("--compression", std::string(to_string(plan.compression)));
   return command;
 }
 

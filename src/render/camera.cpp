@@ -42,30 +42,6 @@ double fitting_scale(double pixels, double extent) {
 
 }  // namespace
 
-std::optional<View> parse_view(std::string_view name) {
-  for (View view : {View::kFront, View::kSide, View::kBack, View::kTop})
-    if (to_string(view) == name) return view;
-  return std::nullopt;
-}
-
-std::string_view to_string(Projection projection) {
-  return projection == Projection::kPinhole ? "pinhole" : "orthographic";
-}
-
-std::string_view to_string(View view) {
-  switch (view) {
-    case View::kFront:
-      return "front";
-    case View::kSide:
-      return "side";
-    case View::kBack:
-      return "back";
-    case View::kTop:
-      return "top";
-  }
-  return "unknown";
-}
-
 Eigen::Matrix3d view_rotation(View view) {
   const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
   const Eigen::Vector3d y = Eigen::Vector3d::UnitY();

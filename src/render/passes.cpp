@@ -48,16 +48,6 @@ std::int32_t nearest_corner(const Camera& camera, const SceneObject& object, int
 
 }  // namespace
 
-std::string_view to_string(Method method) {
-  return method == Method::kEmbree ? "embree" : "raster";
-}
-
-std::optional<Method> parse_method(std::string_view name) {
-  for (Method method : {Method::kRaster, Method::kEmbree})
-    if (to_string(method) == name) return method;
-  return std::nullopt;
-}
-
 Passes render_passes(const Camera& camera, std::span<const SceneObject> objects, Method method) {
   check_objects(objects);
   Passes passes;

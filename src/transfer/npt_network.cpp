@@ -113,22 +113,6 @@ void check_meshes(const Eigen::Ref<const RowMatrixXf>& identity,
 
 }  // namespace
 
-std::string_view to_string(NptVariant variant) {
-  switch (variant) {
-    case NptVariant::kOriginal:
-      return "original";
-    case NptVariant::kMaxPool:
-      return "maxpool";
-  }
-  return "?";
-}
-
-std::optional<NptVariant> parse_npt_variant(std::string_view text) {
-  if (text == "original") return NptVariant::kOriginal;
-  if (text == "maxpool") return NptVariant::kMaxPool;
-  return std::nullopt;
-}
-
 struct NptNetwork::Impl {
   NptVariant variant;
   NptWidths widths;

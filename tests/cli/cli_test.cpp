@@ -103,6 +103,32 @@ TEST(Cli, MistypedSubcommandGetsASuggestionAndUsageStatus) {
   EXPECT_EQ(smplsynth({}).status, 2);
 }
 
+// Every option that names an enum value (layout, compression, variant, method, projection) is
+// checked by the enum's own table: a usage error listing the names, with the closest one.
+TEST(Cli, MistypedEnumValuesGetTheNamesAndASuggestion) {
+  testing::ScratchDir dir;
+  const Result layout = smplsynth({"generate", "--out", (dir / "d").string(), "--layout", "h55"});
+  EXPECT_EQ(layout.status, 2);
+  EXPECT_NE(layout.err.find("--layout"), std::string::npos) << layout.err;
+  EXPECT_NE(layout.err.find("unknown value 'h55'; expected h5 or npt-obj; did you mean 'h5'?"),
+            std::string::npos)
+      << layout.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d"));
+  const Result compression =
+      smplsynth({"generate", "--out", (dir / "d").string(), "--compression", "gzp"});
+  EXPECT_EQ(compression.status, 2);
+  EXPECT_NE(compression.err.find("did you mean 'gzip'?"), std::string::npos) << compression.err;
+  const Result method = smplsynth({"render", "--out", (dir / "r").string(), "--method", "embre"});
+  EXPECT_EQ(method.status, 2);
+  EXPECT_NE(method.err.find("expected raster or embree; did you mean 'embree'?"),
+            std::string::npos)
+      << method.err;
+  const Result camera = smplsynth({"render", "--out", (dir / "r").string(), "--camera", "frnt"});
+  EXPECT_NE(camera.status, 0);
+  EXPECT_NE(camera.err.find("--camera: unknown value 'frnt'"), std::string::npos) << camera.err;
+  EXPECT_NE(camera.err.find("did you mean 'front'?"), std::string::npos) << camera.err;
+}
+
 TEST(Cli, MissingFileIsAFailureNamingIt) {
   const Result r = smplsynth({"model", "info", "/nonexistent/model.pkl"});
   EXPECT_EQ(r.status, 1);

@@ -56,7 +56,7 @@ TEST(JobArray, ResumedPieceKeepsItsShards) {
   ScratchDir dir;
   run_ok(in_shards(dir / "d", {"--shard-range", "1/2"}));
   const Result again = run_ok(in_shards(dir / "d", {"--shard-range", "1/2", "--resume", "--json"}));
-  EXPECT_NE(again.out.find("\"written\": 0, \"kept\": 6"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("\"written\":0,\"kept\":6"), std::string::npos) << again.out;
 }
 
 TEST(JobArray, ManifestNamesTheMissingShardAndWritesNothing) {

@@ -68,7 +68,7 @@ TEST(MpiGenerate, AFailingRankFailsTheJobAndResumeFinishesIt) {
   fs::remove_all(dir / "d/test-unseen/shard-00003.h5");
   const Outcome resumed = run(3, plan_args(dir / "d") + " --resume --json", dir / "resumed.log");
   ASSERT_EQ(resumed.status, 0) << resumed.log;
-  EXPECT_NE(resumed.log.find("\"written\": 12, \"kept\": 212"), std::string::npos) << resumed.log;
+  EXPECT_NE(resumed.log.find("\"written\":12,\"kept\":212"), std::string::npos) << resumed.log;
   ASSERT_EQ(run(0, plan_args(dir / "alone"), dir / "alone.log").status, 0);
   EXPECT_EQ(testing::file_digests(dir / "alone"), testing::file_digests(dir / "d"));
 }

@@ -140,7 +140,9 @@ TEST(RenderCli, RefusesBadInput) {
   result = smplsynth(
       {"render", "--camera", "front,under", rest_body_obj(dir), "--out", dir.path().string()});
   EXPECT_EQ(result.status, 1);
-  EXPECT_NE(result.err.find("unknown view 'under'"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("--camera: unknown value 'under'; expected front, side, back, top or custom"),
+            std::string::npos)
+      << result.err;
 }
 
 }  // namespace

@@ -104,7 +104,7 @@ TEST(TransferCli, DefaultBodyMeshesWithTheFixtureWeights) {
     // PLY is exact: the command wrote what the library computes for these meshes.
     transfer::NptNetwork network(
         transfer::load_npt_weights(transfer_fixture("small_" + variant + ".legacy.pt")),
-        *transfer::parse_npt_variant(variant));
+        transfer::parse_npt_variant(variant, "variant"));
     EXPECT_EQ(got.vertices, network.transfer(identity.vertices, io::read_mesh(pose_file).vertices));
   }
 }
@@ -119,7 +119,7 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
                               (dir / "data").string(), "--split", "train", "--out",
                               (dir / "pred").string(), "--batch", "2", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("\"triplets\": 5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"triplets\":5"), std::string::npos) << r.out;
 
   const io::hdf5::Group pred = io::hdf5::File::open(dir / "pred" / "train.h5").root();
   const io::hdf5::Group data =

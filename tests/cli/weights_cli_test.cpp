@@ -80,7 +80,7 @@ TEST(WeightsCli, ConvertAndInfoRoundTrip) {
     const io::NpzArrays pairs = io::read_npz(data_path("transfer") / "small_pairs.npz");
     const std::vector<float> id = io::to_c_order<float>(pairs.at("identity"), "identity");
     const Eigen::Map<const RowMatrixXf> identity(id.data(), 300, 3);
-    const transfer::NptVariant v = *transfer::parse_npt_variant(variant);
+    const transfer::NptVariant v = transfer::parse_npt_variant(variant, "variant");
     transfer::NptNetwork from_ckpt(transfer::load_npt_weights(legacy), v);
     transfer::NptNetwork from_h5(transfer::load_npt_weights(c), v);
     EXPECT_EQ(from_ckpt.transfer(identity, identity), from_h5.transfer(identity, identity));

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/dataset/layout.hpp"
+
 namespace smplsynth::dataset {
 
 struct ShardRecord {
@@ -25,7 +27,7 @@ struct Manifest {
   std::string generator;
   std::string command;              // plan_command(plan)
   std::string plan_json;            // plan_json(plan)
-  std::string layout;               // "h5" | "npt-obj"
+  Layout layout = Layout::kH5;
   std::vector<ShardRecord> shards;  // h5 layout: in plan order; npt-obj: none
   std::int64_t files = 0;           // npt-obj: the OBJ files written
 };

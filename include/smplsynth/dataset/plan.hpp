@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/dataset/layout.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::dataset {
@@ -46,9 +47,6 @@ struct SplitPlan {
   IdSet poses;
   std::int64_t triplets = 0;
 };
-
-enum class Layout { kH5, kNptObj };
-enum class Compression { kNone, kGzip };
 
 struct Plan {
   std::uint64_t seed = 0;

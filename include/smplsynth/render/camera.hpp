@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/named_values.hpp"
 
 namespace smplsynth::render {
 
@@ -33,15 +34,23 @@ namespace smplsynth::render {
 //           bottom): kFront tilted 90° over the head.
 enum class View { kFront, kSide, kBack, kTop };
 
-// "front", "side", "back", "top".
-std::string_view to_string(View view);
-// The inverse of to_string(View); nullopt for any other name.
-std::optional<View> parse_view(std::string_view name);
+inline constexpr std::array<NamedValue<View>, 4> kViewNames{
+    {{View::kFront, "front"}, {View::kSide, "side"}, {View::kBack, "back"}, {View::kTop, "top"}}};
+inline std::string_view to_string(View view) { return name_of(kViewNames, view); }
+// Error naming `field` for an unknown name, with a suggestion.
+inline View parse_view(std::string_view name, std::string_view field) {
+  return parse_named(kViewNames, name, field);
+}
 
 enum class Projection { kOrthographic, kPinhole };
-
-// "orthographic", "pinhole".
-std::string_view to_string(Projection projection);
+inline constexpr std::array<NamedValue<Projection>, 2> kProjectionNames{
+    {{Projection::kOrthographic, "orthographic"}, {Projection::kPinhole, "pinhole"}}};
+inline std::string_view to_string(Projection projection) {
+  return name_of(kProjectionNames, projection);
+}
+inline Projection parse_projection(std::string_view name, std::string_view field) {
+  return parse_named(kProjectionNames, name, field);
+}
 
 // The world→camera rotation of `view` (rows: the camera's right, up and towards-viewer axes in
 // world coordinates); a proper rotation (det = +1).

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/core/named_values.hpp"
 #include "smplsynth/render/camera.hpp"
 #include "smplsynth/render/rasterizer.hpp"
 
@@ -26,8 +27,13 @@ struct SceneObject {
 
 // Which backend finds the visible surface. Both fill the same Frame (rasterizer.hpp).
 enum class Method { kRaster, kEmbree };
-std::string_view to_string(Method method);  // "raster", "embree"
-std::optional<Method> parse_method(std::string_view name);
+inline constexpr std::array<NamedValue<Method>, 2> kMethodNames{
+    {{Method::kRaster, "raster"}, {Method::kEmbree, "embree"}}};
+inline std::string_view to_string(Method method) { return name_of(kMethodNames, method); }
+// Error naming `field` for an unknown name, with a suggestion.
+inline Method parse_method(std::string_view name, std::string_view field) {
+  return parse_named(kMethodNames, name, field);
+}
 
 // Every buffer H×W, row-major, row 0 at the top.
 struct Passes {

@@ -27,6 +27,7 @@
 #include <string_view>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/named_values.hpp"
 #include "smplsynth/transfer/npt_weights.hpp"
 
 namespace smplsynth::transfer {
@@ -35,8 +36,15 @@ enum class NptVariant {
   kOriginal,  // per-vertex pose features: V must equal Vp
   kMaxPool,   // seed C.2: a global pose feature; V and Vp may differ
 };
-std::string_view to_string(NptVariant variant);  // "original", "maxpool"
-std::optional<NptVariant> parse_npt_variant(std::string_view text);
+inline constexpr std::array<NamedValue<NptVariant>, 2> kNptVariantNames{
+    {{NptVariant::kOriginal, "original"}, {NptVariant::kMaxPool, "maxpool"}}};
+inline std::string_view to_string(NptVariant variant) {
+  return name_of(kNptVariantNames, variant);
+}
+// Error naming `field` for an unknown name, with a suggestion.
+inline NptVariant parse_npt_variant(std::string_view name, std::string_view field) {
+  return parse_named(kNptVariantNames, name, field);
+}
 
 // A network ready to run: weights packed and folded, scratch buffers kept between calls. Not
 // thread-safe (one per thread); each call is itself parallel (OpenMP, the current thread count).

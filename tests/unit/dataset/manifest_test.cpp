@@ -21,7 +21,7 @@ Manifest small_manifest() {
   manifest.generator = "smplsynth test";
   manifest.command = plan_command(plan);
   manifest.plan_json = plan_json(plan);
-  manifest.layout = "h5";
+  manifest.layout = Layout::kH5;
   manifest.complete = true;
   manifest.shards = {{"train/shard-00000.h5", "train", 0, 0, 4, 1000, std::string(64, 'a')},
                      {"train/shard-00001.h5", "train", 1, 4, 1, 300, std::string(64, 'b')}};

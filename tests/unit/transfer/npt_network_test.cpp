@@ -51,7 +51,7 @@ TEST_P(Parity, MatchesPyTorch) {
   const auto dir = data_path("transfer");
   const io::NpzArrays pairs = io::read_npz(dir / "small_pairs.npz");
   NptNetwork network(load(dir / ("small_" + variant + "." + format + ".pt")),
-                     *parse_npt_variant(variant));
+                     parse_npt_variant(variant, "variant"));
   RowMatrixXf out;
   network.run(batch(pairs, "identity"),
               batch(pairs, variant == "original" ? "pose" : "pose_maxpool"), out);
@@ -199,9 +199,11 @@ TEST(NptNetwork, BadInputIsNamed) {
 }
 
 TEST(NptNetwork, VariantNames) {
-  EXPECT_EQ(parse_npt_variant("maxpool"), NptVariant::kMaxPool);
-  EXPECT_EQ(parse_npt_variant("original"), NptVariant::kOriginal);
-  EXPECT_EQ(parse_npt_variant("max"), std::nullopt);
+  EXPECT_EQ(parse_npt_variant("maxpool", "variant"), NptVariant::kMaxPool);
+  EXPECT_EQ(parse_npt_variant("original", "variant"), NptVariant::kOriginal);
+  EXPECT_TRUE(throws_error_with([] { parse_npt_variant("maxpol", "variant"); },
+                                {"variant: unknown value 'maxpol'; expected original or maxpool",
+                                 "did you mean 'maxpool'?"}));
   EXPECT_EQ(to_string(NptVariant::kMaxPool), "maxpool");
 }
 
