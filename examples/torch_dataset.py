@@ -2,7 +2,7 @@
 """A PyTorch Dataset over a dataset made by `smplsynth generate` (h5 layout).
 
 It reads DIR/dataset.h5, the one file whose virtual datasets span all shards of every split
-(the shards must stay beside it), and yields NPT-style triplets (DESIGN.md §5):
+(the shards must stay beside it), and yields NPT-style triplets (docs/design.md §5):
 
     identity_vertices  (V, 3) float32  identity i in pose p1
     pose_vertices      (V, 3) float32  identity j in pose p2

@@ -2,7 +2,7 @@
 // Serves both SMPL blend steps: shape (dirs = shapedirs, coef = betas) and pose (dirs = posedirs,
 // coef = the pose feature). One cache-friendly kernel instead of a general GEMM because it fixes
 // the order of every sum: each output element is base + c₀d₀ + c₁d₁ + … in order p = 0, 1, …,
-// whatever the batch size, the thread count or a body's place in the batch (DESIGN.md §3).
+// whatever the batch size, the thread count or a body's place in the batch (docs/design.md §3).
 #pragma once
 
 #include <cstddef>

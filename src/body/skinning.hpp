@@ -1,5 +1,5 @@
 // Linear blend skinning: v = p + Σ_s w_s (A_{j_s} − I)·[p; 1] + transl, over a model's sparse
-// weights. This is DESIGN.md §4's T·[p;1] with T = Σ w A, rewritten as I + Σ w (A − I) using
+// weights. This is docs/design.md §4's T·[p;1] with T = Σ w A, rewritten as I + Σ w (A − I) using
 // Σ w = 1 (checked at load): the rest pose then gives p back exactly, and summing small deltas
 // loses less precision than summing near-identity matrices.
 #pragma once

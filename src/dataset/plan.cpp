@@ -58,7 +58,7 @@ void require_positive(std::int64_t value, std::string_view option) {
 }
 
 std::vector<SplitPlan> npt_splits(std::int64_t train_triplets) {
-  // DESIGN.md §5: train on identities 0–15 and poses 200–599; test on identities 16–29, seen
+  // docs/design.md §5: train on identities 0–15 and poses 200–599; test on identities 16–29, seen
   // poses from 200–599 and unseen poses outside it.
   const IdSet seen = IdSet::interval(200, 600);
   IdSet unseen;

@@ -11,7 +11,7 @@ namespace {
 constexpr double kDegree = std::numbers::pi / 180.0;
 constexpr int kX = 0, kY = 1, kZ = 2;
 
-// SMPL joint indices (DESIGN.md §4).
+// SMPL joint indices (docs/design.md §4).
 constexpr int kLeftHip = 1, kRightHip = 2, kSpine1 = 3, kLeftKnee = 4, kRightKnee = 5, kSpine2 = 6,
               kSpine3 = 9, kLeftShoulder = 16, kRightShoulder = 17, kLeftElbow = 18,
               kRightElbow = 19;

@@ -16,10 +16,10 @@ and poses, so that they share their triplets, betas and poses:
 and checks with h5py and numpy: the schema (every dataset's shape and dtype, the attributes, the
 manifest's checksums), that dataset.h5's virtual datasets are the concatenation of the shards,
 the triplet structure, that the pose parameters keep to the range table, and that every stored
-mesh and joint set equals the reference LBS (DESIGN.md §4) of its stored parameters within 1e-5 m
-(after undoing the stored vertex permutation; the pose mesh's noise must have std ≈ σ). The OBJ
-tree must hold the same meshes as the h5 layout. Last, examples/torch_dataset.py is exercised
-(skipped with a message when torch is missing). Exit status 0 when every check passes.
+mesh and joint set equals the reference LBS (docs/design.md §4) of its stored parameters within
+1e-5 m (after undoing the stored vertex permutation; the pose mesh's noise must have std ≈ σ).
+The OBJ tree must hold the same meshes as the h5 layout. Last, examples/torch_dataset.py is
+exercised (skipped with a message when torch is missing). Exit status 0 when every check passes.
 """
 
 import hashlib
@@ -59,7 +59,7 @@ DATA = {}          # dataset name -> Dataset, made once in setUpModule
 
 
 # ---------------------------------------------------------------------------------------------
-# Reference forward pass (DESIGN.md §4), float64 throughout
+# Reference forward pass (docs/design.md §4), float64 throughout
 # ---------------------------------------------------------------------------------------------
 
 def load_model(path):

@@ -1,5 +1,5 @@
-// Poses drawn from Table 5 of the NPT supplementary (DESIGN.md §5), for tests and pictures until
-// the ranges module reads such tables from ranges/*.toml.
+// Poses drawn from Table 5 of the NPT supplementary (docs/design.md §5), for tests and pictures
+// until the ranges module reads such tables from ranges/*.toml.
 #pragma once
 
 #include <Eigen/Core>

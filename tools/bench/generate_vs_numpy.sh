@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Compare smplsynth's dataset generation with a numpy peer: a re-creation of the NPT authors'
 # released generator (tools/bench/npt_numpy_generator.py: one body at a time through a numpy SMPL
-# forward pass, each mesh written as an OBJ by Python write loops; DESIGN.md §6).
+# forward pass, each mesh written as an OBJ by Python write loops; docs/design.md §6).
 #
 # Usage: tools/bench/generate_vs_numpy.sh [--count N] [--triplets N] [--threads T] [--out DIR]
 #   --count     meshes both sides make in the npt-obj comparison (default 2000)

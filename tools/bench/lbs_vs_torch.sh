@@ -7,7 +7,7 @@
 #   SMPLSYNTH         the smplsynth binary (default build/release/smplsynth)
 #   PYTHON            interpreter with Debian's torch (default /usr/bin/python3)
 # torch uses the system BLAS; `tools/dev.sh bench` installs OpenBLAS (libopenblas0-pthread) so the
-# peer runs on an optimised BLAS, as DESIGN.md §6 measured it.
+# peer runs on an optimised BLAS, as in the measurement of docs/design.md §7.
 # Prints both bodies/s figures and ratio=X.X (C++ / PyTorch).
 set -euo pipefail
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Numpy peer for `smplsynth bench generate --layout npt-obj`: the NPT authors' data generator.
 
-A re-creation of the generator released with NPT (Wang et al., CVPR 2020; DESIGN.md §5, §6),
+A re-creation of the generator released with NPT (Wang et al., CVPR 2020; docs/design.md §5, §6),
 kept to its algorithm so that its speed is the peer's:
 
 * one body at a time through a numpy SMPL forward pass in the style of the widely copied

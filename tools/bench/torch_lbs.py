@@ -2,7 +2,7 @@
 """PyTorch peer benchmark for smplsynth's batched SMPL forward pass (LBS).
 
 A from-scratch, smplx-style batched linear blend skinning in PyTorch, following
-DESIGN.md section 4:
+docs/design.md section 4:
 
     v_shaped = v_template + shapedirs . betas            (einsum)
     J        = J_regressor . v_shaped                     (dense (24, V))

@@ -2,7 +2,7 @@
 """PyTorch reference of the NPT pose-transfer network (Wang et al., CVPR 2020).
 
 The architecture of the seed's Tables 1-3 with the details of the authors' released code
-(DESIGN.md section 5), written for smplsynth's parity tests and benchmark. Module and parameter
+(docs/design.md section 5), written for smplsynth's parity tests and benchmark. Module and parameter
 names are the official ones, so that `NPT().load_state_dict(torch.load('original_169.model'))`
 works, and the state_dict keys are what the C++ reader expects:
 

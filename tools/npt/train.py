@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Train the NPT pose-transfer network on a dataset made by `smplsynth generate` (h5 layout).
 
-The recipe of the authors' released code (DESIGN.md section 5):
+The recipe of the authors' released code (docs/design.md section 5):
 
   * Adam, learning rate 5e-5, batch 8;
   * loss = mean((pred - gt)^2) + 0.0005 * edge, where edge is the mean over faces of

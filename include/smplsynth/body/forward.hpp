@@ -1,5 +1,5 @@
 // The SMPL forward pass: blend shapes, joint regression, forward kinematics and linear blend
-// skinning, exactly as DESIGN.md §4 (the reference smplx `lbs`).
+// skinning, exactly as docs/design.md §4 (the reference smplx `lbs`).
 #pragma once
 
 #include <Eigen/Core>
@@ -31,7 +31,7 @@ struct Body {
 //
 // Every output element is computed by the same sequence of floating-point operations whatever
 // the batch size, the body's position in the batch or the thread count, so results are bit-for-
-// bit reproducible on a given machine (DESIGN.md §3).
+// bit reproducible on a given machine (docs/design.md §3).
 class ForwardPass {
  public:
   explicit ForwardPass(Model model);

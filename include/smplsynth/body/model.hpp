@@ -11,7 +11,7 @@
 
 namespace smplsynth::body {
 
-// SMPL's 24 joints (DESIGN.md §4): names and parents (−1 for the root, the pelvis).
+// SMPL's 24 joints (docs/design.md §4): names and parents (−1 for the root, the pelvis).
 std::span<const std::string> smpl_joint_names();
 std::span<const int> smpl_parents();
 inline constexpr int kSmplJointCount = 24;

@@ -19,11 +19,11 @@ ModelFileFormat detect_model_format(const std::filesystem::path& path);
 //  * .npz — numpy arrays under the official keys;
 //  * .pkl — the official Python 2 pickle (chumpy Ch arrays, scipy csc J_regressor), or the same
 //    objects pickled by Python 3 at protocol 2.
-// Keys (DESIGN.md §4): v_template (V,3), shapedirs (V,3,K) with any K, posedirs (V,3,9(J−1)) or
-// absent, J_regressor (J,V) dense or scipy-sparse, weights (V,J), kintree_table (2,J) whose root
+// Keys (docs/model-files.md): v_template (V,3), shapedirs (V,3,K) with any K, posedirs (V,3,9(J−1))
+// or absent, J_regressor (J,V) dense or scipy-sparse, weights (V,J), kintree_table (2,J) whose root
 // parent is −1 or 4294967295, f (F,3) of any integer type, and optionally joint_names (J,) text
-// (SMPL's names otherwise). Other keys are ignored. All values are
-// converted to float32 / int32. Errors name the file and key.
+// (SMPL's names otherwise). Other keys are ignored. All values are converted to float32 / int32.
+// Errors name the file and key.
 Model load_model(const std::filesystem::path& path);
 
 // Writes `model` as the canonical npz, atomically:

@@ -1,5 +1,5 @@
-// A progress bar for long work (DESIGN.md §3): redrawn in place on a terminal, at most ten times
-// a second, with the rate and the time left.
+// A progress bar for long work (docs/design.md §3): redrawn in place on a terminal, at most ten
+// times a second, with the rate and the time left.
 #pragma once
 #include <chrono>
 #include <cstdint>

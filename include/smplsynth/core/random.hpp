@@ -1,4 +1,4 @@
-// Counter-based random streams (DESIGN.md §3, determinism).
+// Counter-based random streams (docs/design.md §3, determinism).
 #pragma once
 
 #include <cstdint>

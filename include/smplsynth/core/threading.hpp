@@ -1,5 +1,5 @@
 // How many threads parallel work uses. All parallel loops in smplsynth are OpenMP loops whose
-// results do not depend on the thread count (see DESIGN.md §3, determinism).
+// results do not depend on the thread count (see docs/design.md §3, determinism).
 #pragma once
 
 namespace smplsynth {

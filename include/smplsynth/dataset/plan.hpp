@@ -1,6 +1,6 @@
 // The plan of a dataset: which identities and poses exist, how the splits draw their triplets,
 // and how the samples are stored. Everything a dataset holds is a pure function of its plan and
-// the model (DESIGN.md §3), so the plan is what the manifest records and what --resume and
+// the model (docs/design.md §3), so the plan is what the manifest records and what --resume and
 // `verify` compare.
 #pragma once
 #include <cstdint>
@@ -102,8 +102,8 @@ struct PlanRequest {
 // that is not a positive integer, poses not adding up, ...).
 Plan make_plan(const PlanRequest& request);
 
-// The NPT protocol's split sizes (DESIGN.md §5): 4000 train triplets by default, and 72 + 72 test
-// triplets like the published lists.
+// The NPT protocol's split sizes (docs/design.md §5): 4000 train triplets by default, and 72 + 72
+// test triplets like the published lists.
 inline constexpr std::int64_t kNptTrainTriplets = 4000;
 inline constexpr std::int64_t kNptTestTriplets = 72;
 

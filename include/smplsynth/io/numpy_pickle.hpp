@@ -1,8 +1,8 @@
 // numpy, chumpy and scipy objects as they appear in pickled SMPL model files.
 //
-// The official SMPL .pkl files (DESIGN.md §4) hold numpy arrays, chumpy `Ch` objects wrapping
-// numpy arrays (the array is the `x` entry of the Ch's state dict), scipy.sparse csc matrices, and
-// chumpy expressions (such as `J`) that smplsynth never evaluates.
+// The official SMPL .pkl files (docs/model-files.md) hold numpy arrays, chumpy `Ch` objects
+// wrapping numpy arrays (the array is the `x` entry of the Ch's state dict), scipy.sparse csc
+// matrices, and chumpy expressions (such as `J`) that smplsynth never evaluates.
 #pragma once
 
 #include <cstdint>

@@ -12,7 +12,7 @@
 namespace smplsynth::ranges {
 
 // Draw k of a stream is a pure function of (table, seed, stream, k): it does not depend on the
-// thread count, on other draws, or on the order they are made in (DESIGN.md §3). `stream`
+// thread count, on other draws, or on the order they are made in (docs/design.md §3). `stream`
 // separates independent uses of one seed (e.g. the poses of two dataset splits).
 //
 // The generator. Pose k of (seed, stream) reads the counter-based RandomStream (core/random.hpp,

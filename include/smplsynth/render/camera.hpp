@@ -1,7 +1,7 @@
 // Orthographic and pinhole cameras that look at meshes from a named view, and fits that frame them.
 //
 // Conventions (used by the whole render module):
-//   world   SMPL axes (DESIGN.md §3): y up, the body faces +z, the body's left is +x; metres.
+//   world   SMPL axes (docs/design.md §3): y up, the body faces +z, the body's left is +x; metres.
 //   camera  right-handed: x right, y up, z towards the viewer; the camera looks along −z.
 //           p_camera = rotation · (p_world − centre).
 //   image   W×H pixels, row-major, row 0 at the top; pixel (column c, row r) covers

@@ -48,7 +48,7 @@ std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vecto
 std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::int32_t> part,
                                       const ShadeOptions& options = {});
 
-// 24 distinct colours, entry j for SMPL joint j's body part (DESIGN.md §4 order), RGB in [0, 1].
+// 24 distinct colours, entry j for SMPL joint j's body part (docs/design.md §4), RGB in [0, 1].
 // Chosen once by greedy farthest-point sampling in CIELAB (D65), the way Glasbey et al. build
 // categorical palettes ("Colour displays for categorical images", 2007): candidates are the
 // sRGB colours with channels in steps of 17/255 whose L* lies in [35, 85] (visible on white,

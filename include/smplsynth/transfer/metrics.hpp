@@ -1,4 +1,4 @@
-// How close a transferred mesh is to its ground truth (DESIGN.md §5).
+// How close a transferred mesh is to its ground truth (docs/design.md §5).
 #pragma once
 
 #include <Eigen/Core>

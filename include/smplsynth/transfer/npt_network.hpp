@@ -1,8 +1,8 @@
 // The NPT pose-transfer network (Wang et al., CVPR 2020): given an identity mesh and a pose mesh,
 // the identity's body in the pose mesh's pose. Inference only, float32, on the CPU.
 //
-// Architecture (seed Tables 1–3 with the released code's details, DESIGN.md §5). Symbols: B pairs,
-// V identity vertices, Vp pose vertices, C a block's channels.
+// Architecture (seed Tables 1–3 with the released code's details, docs/design.md §5). Symbols: B
+// pairs, V identity vertices, Vp pose vertices, C a block's channels.
 //   1. Centre both meshes on their bounding-box centres (no scaling).
 //   2. Encoder on the pose mesh: three 1×1 convolutions 3 → E1 → E2 → E3, each followed by
 //      instance norm (eps 1e-5, no affine) and ReLU. Max-pool variant (seed C.2): the E3 features

@@ -1,5 +1,5 @@
-// The parameters of the NPT pose-transfer network (Wang et al. 2020; seed Tables 1–3, DESIGN.md
-// §5), under the official PyTorch names, with widths taken from the tensors' shapes.
+// The parameters of the NPT pose-transfer network (Wang et al. 2020; seed Tables 1–3,
+// docs/design.md §5), under the official PyTorch names, with widths taken from the tensors' shapes.
 //
 // State_dict keys (C = channels of a decoder block; every convolution has .weight and .bias):
 //   encoder.conv1/2/3                            Conv1d 3 → E1 → E2 → E3     (full: 64, 128, 1024)

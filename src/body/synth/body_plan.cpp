@@ -101,7 +101,7 @@ BodyPlan build_plan(const ShapeVector& s) {
   const auto sy = [](const Vec& v, double fy) { return Vec(v.x(), v.y() * fy, v.z()); };
 
   // 2. The skeleton, outward from the pelvis, so a change carries everything beyond it.
-  //    Metres; y up, the body faces +z, its left is +x (DESIGN.md §3).
+  //    Metres; y up, the body faces +z, its left is +x (docs/design.md §3).
   BodyPlan plan;
   auto& j = plan.joints;
   j[0] = Vec(0, 0, 0);

@@ -55,7 +55,7 @@ struct Primitive {
 };
 
 struct BodyPlan {
-  std::array<Eigen::Vector3d, 24> joints;  // rest joints, metres (SMPL order, DESIGN.md §4)
+  std::array<Eigen::Vector3d, 24> joints;  // rest joints, metres (SMPL order, docs/design.md §4)
   std::vector<Primitive> primitives;       // the same list, in the same order, for every shape
 };
 

@@ -37,7 +37,7 @@ Params random_params(const Model& model, int B, std::uint64_t seed, int betas = 
   return p;
 }
 
-// DESIGN.md §4 written out literally in double precision, one body, dense matrices: the
+// docs/design.md §4 written out literally in double precision, one body, dense matrices: the
 // independent reference for the optimised pass (which fixes sum order, uses sparse weights, the
 // I + Σ w(A − I) form, tiles and vector shuffles).
 Eigen::MatrixXd reference_vertices(const Model& model, const Eigen::VectorXd& betas,
@@ -109,7 +109,7 @@ TEST(Forward, BetasAloneGiveTheShapeBlend) {
 }
 
 TEST(Forward, MatchesTheIndependentNumpyReference) {
-  // tests/data/tiny_forward_ref.npz: §4 implemented separately in numpy float64.
+  // tests/data/tiny_forward_ref.npz: docs/design.md §4 implemented separately in numpy float64.
   const io::NpzArrays ref = io::read_npz(data_path("tiny_forward_ref.npz"));
   const auto matrix = [&](const char* key, Eigen::Index rows) {
     const std::vector<float> values = io::to_c_order<float>(ref.at(key), key);

@@ -1,4 +1,4 @@
-// Table differences: paper vs released code shows exactly DESIGN.md §5's list.
+// Table differences: paper vs released code shows exactly docs/design.md §5's list.
 #include "smplsynth/ranges/diff.hpp"
 
 #include <gtest/gtest.h>

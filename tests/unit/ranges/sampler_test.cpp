@@ -23,7 +23,7 @@ using smplsynth::testing::degrees;
 using smplsynth::testing::kDegree;
 using Pose = std::array<float, 72>;
 
-// A table like the NPT generator's (DESIGN.md §5): some joints, a spine tie, a collar/shoulder
+// A table like the NPT generator's (docs/design.md §5): some joints, a spine tie, a collar/shoulder
 // tie, feet fixed, betas uniform in [−4, 4).
 RangeTable npt_like_table() {
   RangeTable t;
