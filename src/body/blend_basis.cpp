@@ -9,7 +9,7 @@ constexpr int kLanes = 16;  // floats per vector
 constexpr int kVectors = BlendBasis::kTile / kLanes;
 typedef float Vec __attribute__((vector_size(kLanes * sizeof(float))));
 
-// Four bodies × one tile. dirs: P×kTile (this tile), coef rows at coef_stride.
+// Four bodies × one tile. dirs: D×kTile (this tile), coef rows at coef_stride.
 SMPLSYNTH_KERNEL_CLONES
 void blend_tile_4(const float* dirs, int count, const float* coef, std::ptrdiff_t coef_stride,
                   const float* const* base, float* const* out) {

@@ -18,12 +18,12 @@ class BlendBasis {
   static constexpr int kTile = 64;
 
   BlendBasis() = default;
-  // dirs: N×P row-major, SMPL's (V,3,P) layout with N = 3V.
+  // dirs: 3V×D row-major, SMPL's (V,3,D) layout: D = K for shapedirs, P for posedirs.
   explicit BlendBasis(const RowMatrixXf& dirs);
 
-  int count() const { return count_; }                       // P
-  int length() const { return length_; }                     // N
-  int padded_length() const { return tile_count_ * kTile; }  // N rounded up to a whole tile
+  int count() const { return count_; }                       // D
+  int length() const { return length_; }                     // 3V
+  int padded_length() const { return tile_count_ * kTile; }  // 3V rounded up to a whole tile
 
   // For b < batch: out[b·out_stride + n] = base[b·base_stride + n] + Σ_p coef[b·coef_stride + p]
   // · dirs[n][p], for n < padded_length() (padding lanes get base's padding: keep it zero).
@@ -36,7 +36,7 @@ class BlendBasis {
   int count_ = 0;
   int length_ = 0;
   int tile_count_ = 0;
-  AlignedFloats packed_;  // [tile][p][kTile]: one tile's P rows are contiguous
+  AlignedFloats packed_;  // [tile][p][kTile]: one tile's D rows are contiguous
 };
 
 }  // namespace smplsynth::body::detail

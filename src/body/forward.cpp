@@ -27,9 +27,9 @@ struct ForwardPass::Workspace {
   Model model;
   int capacity = 0;                   // bodies the buffers below hold
   AlignedFloats betas;                // B×K: betas padded with zeros to K
-  AlignedFloats shaped;               // B×N': v_shaped, N' = padded 3V
+  AlignedFloats shaped;               // B×padded: v_shaped, 3V rounded up to whole tiles
   AlignedFloats feature;              // B×P: pose feature (R_j − I), j ≥ 1
-  AlignedFloats posed;                // B×N': v_posed (unused without pose blend)
+  AlignedFloats posed;                // B×padded: v_posed (unused without pose blend)
   AlignedFloats delta;                // B × 12 × delta stride: A_j − I, entry-major
   AlignedFloats translation;          // B×3
   std::vector<Eigen::Vector3d> rest;  // B×J: rest joints

@@ -15,8 +15,8 @@ struct ModelData {
   std::string source;
   bool has_pose_blend = false;
 
-  BlendBasis shape_basis;       // shapedirs, N = 3V, P = K
-  BlendBasis pose_basis;        // posedirs, N = 3V, P = 9(J−1); empty without pose blend
+  BlendBasis shape_basis;       // shapedirs, 3V×D with D = K
+  BlendBasis pose_basis;        // posedirs, 3V×D with D = P = 9(J−1); empty without pose blend
   AlignedFloats template_flat;  // v_template as 3V floats, zero-padded to the tile length
 
   SkinningWeights skinning;  // weights in the skinning kernel's layouts

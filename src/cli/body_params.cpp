@@ -9,7 +9,7 @@
 namespace smplsynth::cli {
 namespace {
 
-// A (K, columns) parameter array from P.npz as a float matrix.
+// A (B, columns) parameter array from P.npz as a float matrix.
 RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
                            const std::string& key, std::int64_t rows, std::int64_t columns) {
   const std::string where = file + ": " + key;

@@ -1,5 +1,5 @@
 // The parameter file of `forward`, `render --params` and `export --params`: an npz with betas
-// (K,B), pose (K,72) axis-angle radians and optional transl (K,3), float32 or float64.
+// (B,K), pose (B,72) axis-angle radians and optional transl (B,3), float32 or float64.
 #pragma once
 
 #include <string>
@@ -9,16 +9,16 @@
 namespace smplsynth::cli {
 
 struct BodyParams {
-  RowMatrixXf betas;   // K×B, B ≤ the model's shape count
-  RowMatrixXf pose;    // K×3J, radians
-  RowMatrixXf transl;  // K×3, metres (zeros when the file has none)
+  RowMatrixXf betas;   // B×K', K' ≤ K, the model's shape count
+  RowMatrixXf pose;    // B×3J, radians
+  RowMatrixXf transl;  // B×3, metres (zeros when the file has none)
 };
 
 // Reads `path` for `model`. Error naming the file and key for a missing key, a dtype other than
 // float32/float64, a shape other than the above, or more betas than the model has.
 BodyParams read_body_params(const std::string& path, const body::Model& model);
 
-// The K bodies' vertices (each V×3, metres) posed by the forward pass, in K order.
+// The B bodies' vertices (each V×3, metres) posed by the forward pass, in the file's order.
 std::vector<RowMatrixXf> pose_bodies(const body::Model& model, const BodyParams& params);
 
 }  // namespace smplsynth::cli

@@ -39,7 +39,7 @@ struct NamedMesh {
 void add_mesh_input_options(CLI::App& command, MeshInputOptions& options, bool mesh_files);
 
 // The meshes the options name, in order: a triplet's identity, pose, target; a parameter file's
-// K bodies; the table's N draws (stream 0); the mesh files as given. Error for none or more than
+// B bodies; the table's N draws (stream 0); the mesh files as given. Error for none or more than
 // one source, --from without --split and --index, and whatever the readers refuse. Mesh files
 // go through the validating reader (body/checked_mesh.hpp), whose warnings go to `warnings`.
 std::vector<NamedMesh> load_input_meshes(const MeshInputOptions& options, const body::Model& model,

@@ -13,8 +13,8 @@ struct SampleMaker::State {
   const Plan& plan;
   body::ForwardPass pass;
   int V, J, B;
-  RowMatrixXf betas;  // I×B: every identity's betas
-  RowMatrixXf poses;  // P×3J: every pose
+  RowMatrixXf betas;  // identities×K: every identity's betas
+  RowMatrixXf poses;  // poses×3J: every pose
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
   RowMatrixXf batch_betas, batch_poses;
   body::BodyBatch bodies;
@@ -36,7 +36,7 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
                                              " has only " + std::to_string(model.shape_count()));
   if (s.J != 24) fail(model.source(), "dataset generation needs a 24-joint SMPL model");
 
-  // 1. Every identity's betas and every pose, once (they are small: I×B and P×72).
+  // 1. Every identity's betas and every pose, once (they are small: identities×K and poses×72).
   const ranges::Sampler betas_sampler(betas_table);
   s.betas.resize(plan.identities, s.B);
   for (std::int64_t i = 0; i < plan.identities; ++i)

@@ -10,7 +10,7 @@
 
 namespace smplsynth::render::detail {
 
-// Fills `frame` (W×H like the camera, all background) with the nearest hit per pixel:
+// Fills `frame` (H×W like the camera, all background) with the nearest hit per pixel:
 // 1. one Embree triangle geometry per object (its vertices in world axes, shared with Embree as
 // float32 V×3 rows; geometry id = the object's position in `objects`), one scene, committed
 // (BVH build); 2. per pixel centre a ray: orthographic, from the camera plane along the view

@@ -36,7 +36,7 @@ std::vector<Eigen::Vector3f> error_colours(const RowMatrixXf& prediction, const 
   return colours;
 }
 
-// Copies a cell's W×H×3 picture into the sheet at (column, row) of cells.
+// Copies a cell's H×W×3 picture into the sheet at (column, row) of cells.
 void place(std::vector<std::uint8_t>& sheet, int sheet_width, const std::vector<std::uint8_t>& cell,
            int cell_width, int cell_height, int column, int row) {
   for (int y = 0; y < cell_height; ++y) {

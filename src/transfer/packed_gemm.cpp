@@ -97,7 +97,7 @@ void PackedMatrix::multiply(const float* x, std::ptrdiff_t ldx, int n, float* y,
     float* panels = scratch.panels[omp_get_thread_num()].data();
     const int j0 = b * kBlockColumns;
     const int width = std::min(kBlockColumns, n - j0);
-    alignas(64) float edge[kRows * kColumns];  // for tiles that overhang M or n
+    alignas(64) float edge[kRows * kColumns];  // for tiles that overhang C_out or n
     std::size_t offset = 0;
     for (int k0 = 0; k0 < cols_; k0 += kDepth) {
       const int depth = std::min(kDepth, cols_ - k0);

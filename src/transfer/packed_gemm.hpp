@@ -1,7 +1,7 @@
 // Y = W·X + b, the product behind every 1×1 convolution of the transfer network.
 //
-// W (M×K) is constant, so it is packed once, at load time, into panels of kRows rows; X (K×N) and
-// Y (M×N) are row-major with N = vertices (one row per channel, PyTorch's (C, V) layout). The
+// W (C_out×C_in) is constant, so it is packed once, at load time, into panels of kRows rows;
+// X (C_in×V) and Y (C_out×V) are row-major (one row per channel, PyTorch's (C, V) layout). The
 // product runs in blocks of kDepth input channels × kBlockColumns vertices: each block of X is
 // copied into panels of kColumns vertices (L2-resident), and a register-blocked kernel computes a
 // kRows × kColumns tile of Y per call (24 AVX-512 accumulators), compiled per ISA level
@@ -30,24 +30,24 @@ struct GemmScratch {
 class PackedMatrix {
  public:
   PackedMatrix() = default;
-  // weights: M×K row-major, bias: M (or empty for zero). Packed in float.
+  // weights: C_out×C_in row-major, bias: C_out (or empty for zero). Packed in float.
   PackedMatrix(
       const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
           weights,
       const Eigen::Ref<const Eigen::VectorXf>& bias);
 
-  int rows() const { return rows_; }  // M
-  int cols() const { return cols_; }  // K
+  int rows() const { return rows_; }  // C_out
+  int cols() const { return cols_; }  // C_in
 
-  // y[i·ldy + v] = Σ_k W[i,k]·x[k·ldx + v] + b[i] for i < M, v < n. x: K rows of at least n
-  // floats, y: M rows; ldx, ldy in floats. Parallel over vertex blocks.
+  // y[i·ldy + v] = Σ_k W[i,k]·x[k·ldx + v] + b[i] for i < C_out, v < n. x: C_in rows of at
+  // least n floats, y: C_out rows; ldx, ldy in floats. Parallel over vertex blocks.
   void multiply(const float* x, std::ptrdiff_t ldx, int n, float* y, std::ptrdiff_t ldy,
                 GemmScratch& scratch) const;
 
  private:
   int rows_ = 0;
   int cols_ = 0;
-  int panel_count_ = 0;        // ⌈M / kRows⌉
+  int panel_count_ = 0;        // ⌈C_out / kRows⌉
   std::vector<float> packed_;  // for each depth block, for each panel: depth × kRows (k-major)
   std::vector<float> bias_;    // panel_count_ × kRows, zero-padded
 };

@@ -95,9 +95,9 @@ def rodrigues(axis_angle):
 
 
 def lbs(model, betas, pose):
-    """betas (B,), pose (72,) radians -> vertices (V, 3), posed joints (24, 3), metres."""
+    """betas (K,), pose (72,) radians -> vertices (V, 3), posed joints (24, 3), metres."""
     betas, pose = np.asarray(betas, np.float64), np.asarray(pose, np.float64)
-    # 1. shape blend: (V, 3, B) · (B,) -> (V, 3); rest joints (24, V) · (V, 3)
+    # 1. shape blend: (V, 3, K) · (K,) -> (V, 3); rest joints (24, V) · (V, 3)
     v_shaped = model["v_template"] + model["shapedirs"] @ betas
     joints = model["J_regressor"] @ v_shaped
     # 2. rotations and pose blend: feature = (R_1..R_23 - I), joint-major, row-major (207,)
@@ -432,7 +432,7 @@ class ObjTreeTest(unittest.TestCase):
 
     def test_obj_files_equal_reference_lbs(self):
         obj, s = DATA["obj"], DATA["plain"].split
-        betas, poses = {}, {}  # identity id -> (B,), pose id -> (72,): the parameters the h5 set stores
+        betas, poses = {}, {}  # identity id -> (K,), pose id -> (72,): the parameters the h5 set stores
         for role in ("identity", "pose"):
             for (i, p), b, q in zip(s[role]["index"], s[role]["betas"], s[role]["pose"]):
                 betas[int(i)], poses[int(p)] = b, q

@@ -152,7 +152,7 @@ class NumpySmpl:
 
 
 def rodrigues(r):
-    """(N, 1, 3) axis-angle -> (N, 3, 3): R = cos I + (1 - cos) r r^T + sin [r]x, r the unit axis."""
+    """(J, 1, 3) axis-angle -> (J, 3, 3): R = cos I + (1 - cos) r r^T + sin [r]x, r the unit axis."""
     theta = np.maximum(np.linalg.norm(r, axis=(1, 2), keepdims=True), np.finfo(np.float64).tiny)
     r_hat = r / theta
     cos, zero = np.cos(theta), np.zeros(theta.shape[0])

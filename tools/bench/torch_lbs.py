@@ -65,11 +65,11 @@ def make_random_model(num_verts=NUM_VERTS, num_betas=NUM_BETAS, seed=0, dtype=to
 
 
 def rodrigues(axis_angle, eps=1e-8):
-    """(N, 3) axis-angle -> (N, 3, 3) rotation matrices, R = I + sin(t) K + (1 - cos(t)) K^2."""
+    """(B·J, 3) axis-angle -> (B·J, 3, 3) rotation matrices, R = I + sin(t) K + (1 - cos(t)) K^2."""
     n = axis_angle.shape[0]
-    angle = torch.linalg.norm(axis_angle + eps, dim=1, keepdim=True)  # (N, 1); eps keeps 0 finite
+    angle = torch.linalg.norm(axis_angle + eps, dim=1, keepdim=True)  # (B·J, 1); eps keeps 0 finite
     axis = axis_angle / angle
-    s = torch.sin(angle).unsqueeze(-1)  # (N, 1, 1)
+    s = torch.sin(angle).unsqueeze(-1)  # (B·J, 1, 1)
     c = torch.cos(angle).unsqueeze(-1)
     x, y, z = axis[:, 0], axis[:, 1], axis[:, 2]
     zero = torch.zeros_like(x)

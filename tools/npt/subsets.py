@@ -70,14 +70,14 @@ class SplitInMemory:
         return self.identity.shape[0]
 
     def subset_batch(self, indices, faces_per_item, generator, pose_points=0, aligned=0.0):
-        """indices: B triplet numbers -> dict of identity, target (B, 3K, 3), pose (B, P, 3) and
-        faces (B, K, 3) indexing identity's points, with K = faces_per_item and P = pose_points
-        (0: 3K); each item's pose points are the identity's vertex ids with probability `aligned`
-        (which needs P = 3K); draws from generator."""
+        """indices: B triplet numbers -> dict of identity, target (B, 3F, 3), pose (B, Vp, 3) and
+        faces (B, F, 3) indexing identity's points, with F = faces_per_item and Vp = pose_points
+        (0: 3F); each item's pose points are the identity's vertex ids with probability `aligned`
+        (which needs Vp = 3F); draws from generator."""
         indices = torch.as_tensor(indices)
         batch, points = indices.shape[0], 3 * faces_per_item
         chosen = torch.randint(self.faces.shape[0], (batch, faces_per_item), generator=generator)
-        corners = self.faces[chosen].reshape(batch, points)                       # (B, 3K) vertex ids
+        corners = self.faces[chosen].reshape(batch, points)                       # (B, 3F) vertex ids
         rows = indices[:, None]
         vertices = self.pose.shape[1]
         pose_rows = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :pose_points or points]

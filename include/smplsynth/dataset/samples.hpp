@@ -13,13 +13,13 @@
 
 namespace smplsynth::dataset {
 
-// Samples [first, first + count) of one split, as they are stored. V vertices, J joints, B betas.
+// Samples [first, first + count) of one split, as they are stored. V vertices, J joints, K betas.
 struct SampleBlock {
   struct Meshes {
     std::vector<float> vertices;            // count×V×3, metres; permuted and noisy as planned
     std::vector<float> joints;              // count×J×3, metres; never permuted or noisy
     std::vector<std::int32_t> index;        // count×2: (identity id, pose id) in the plan
-    std::vector<float> betas;               // count×B (identity and pose meshes only)
+    std::vector<float> betas;               // count×K (identity and pose meshes only)
     std::vector<float> pose;                // count×3J, axis-angle radians (identity and pose)
     std::vector<std::int32_t> permutation;  // count×V: stored vertex k is model vertex
                                             // permutation[k] (identity and pose, when shuffling)
@@ -50,7 +50,7 @@ class SampleMaker {
   int vertex_count() const;
   int joint_count() const;
   int beta_count() const;
-  // betas: B values of identity i; pose: 3J values of pose p (as stored).
+  // betas: K values of identity i; pose: 3J values of pose p (as stored).
   std::span<const float> identity_betas(std::int64_t identity) const;
   std::span<const float> pose_parameters(std::int64_t pose) const;
 

@@ -26,7 +26,7 @@ std::vector<ShardSpan> plan_shards(const Plan& plan);
 class ShardWriter {
  public:
   // Creates `path`.partial with the schema (attributes, faces, empty datasets) for `span`.
-  // maker gives the sizes (V, J, B); faces are the model's.
+  // maker gives the sizes (V, J, K); faces are the model's.
   ShardWriter(const std::filesystem::path& path, const Plan& plan, const ShardSpan& span,
               const SampleMaker& maker, const FaceMatrix& faces);
   ~ShardWriter();  // removes the .partial file unless commit() succeeded

@@ -46,8 +46,8 @@ class Sampler {
   // for euler-xyz tables the Euler angles are drawn and converted to axis-angle.
   void pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
             std::span<float, 72> pose) const;
-  // betas: table().betas.count values (B) from the table's distribution (clamped when it says so).
-  // Throws Error when betas.size() != B.
+  // betas: table().betas.count values (K) from the table's distribution (clamped when it says so).
+  // Throws Error when betas.size() != K.
   void betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
              std::span<float> betas) const;
 

@@ -4,8 +4,8 @@
 //   world   SMPL axes (docs/design.md §3): y up, the body faces +z, the body's left is +x; metres.
 //   camera  right-handed: x right, y up, z towards the viewer; the camera looks along −z.
 //           p_camera = rotation · (p_world − centre).
-//   image   W×H pixels, row-major, row 0 at the top; pixel (column c, row r) covers
-//           [c, c+1) × [r, r+1) and is sampled at its centre (c + ½, r + ½).
+//   image   H×W pixels (H rows, W columns), row-major, row 0 at the top; pixel (column c,
+//           row r) covers [c, c+1) × [r, r+1) and is sampled at its centre (c + ½, r + ½).
 //           orthographic: image x = W/2 + pixels_per_metre · p_camera.x,
 //                         image y = H/2 − pixels_per_metre · p_camera.y;
 //           pinhole (eye at `centre`):
@@ -82,7 +82,7 @@ inline constexpr double kMinPinholeStandoff = 0.1;
 // every vertex has depth ≥ 1 m (any distance works for an orthographic camera).
 inline constexpr double kFitStandoff = 1.0;
 
-// A camera for `view` that frames the bounding box of `vertices` in a W×H image:
+// A camera for `view` that frames the bounding box of `vertices` in an H×W image:
 //   vertices  V×3 world positions, metres (several meshes' vertices may be stacked)
 //   margin    the fraction of the image's width and height left empty on each side, in [0, 0.5)
 // Steps: 1. rotation = view_rotation(view); 2. the vertices' bounding box in camera axes;
@@ -100,7 +100,7 @@ Camera fit_camera(const Eigen::Matrix3d& rotation, const Eigen::Ref<const RowMat
                   int width, int height, double margin = 0.05);
 
 // A pinhole camera with `rotation` and a vertical field of view of `fov_y` radians (in (0, π))
-// that frames the bounding box of `vertices` (as fit_camera) in a W×H image:
+// that frames the bounding box of `vertices` (as fit_camera) in an H×W image:
 // 1. focal_pixels = (H/2) / tan(fov_y/2); 2. the box in camera axes; 3. the eye on the axis
 // through the box's centre across the view, at the distance d from the box's near face at which
 // the near face's larger half-extent, in units of the usable half-image, fits:

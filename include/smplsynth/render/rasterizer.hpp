@@ -17,7 +17,7 @@ inline constexpr int kMaxImageSide = 1 << 15;
 // (index = row · W + column). A new frame is all background.
 struct Frame {
   Frame() = default;
-  // A W×H frame of background: depth +inf, normal 0, face −1, object −1.
+  // An H×W frame of background: depth +inf, normal 0, face −1, object −1.
   Frame(int width, int height);
 
   int width = 0;                        // W pixels

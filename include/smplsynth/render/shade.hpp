@@ -29,7 +29,7 @@ struct ShadeOptions {
 // along +z). |n_z| lights both sides, so insides seen through holes are not black. Shading is
 // applied to the colour values directly (no gamma), so a surface facing the camera shows its
 // colour exactly. Background pixels (face −1) get options.background. Throws Error when the
-// frame's buffers do not hold W×H pixels.
+// frame's buffers do not hold H×W pixels.
 std::vector<std::uint8_t> shade(const Frame& frame, const FaceColour& colour,
                                 const ShadeOptions& options = {});
 
@@ -43,7 +43,7 @@ std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vecto
 // The preview of the render passes: each pixel in the colour of its body part (part_palette();
 // part −1 on a covered pixel, a mesh without parts, in neutral grey 0.7), shaded as above:
 //   part  H×W body-part indices (Passes::part)
-// Throws Error as shade() does, and when `part` does not hold W×H entries or names a part
+// Throws Error as shade() does, and when `part` does not hold H×W entries or names a part
 // outside [−1, 24).
 std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::int32_t> part,
                                       const ShadeOptions& options = {});

@@ -133,7 +133,7 @@ TEST(Sampler, TheSameKeyGivesTheSameValuesHoweverManyAreDrawn) {
   EXPECT_EQ(a, b);
   RangeTable four = npt_like_table();
   four.betas.count = 4;
-  Sampler(four).betas(5, 2, 9, prefix);  // the first values do not depend on B
+  Sampler(four).betas(5, 2, 9, prefix);  // the first values do not depend on K
   EXPECT_TRUE(std::equal(prefix.begin(), prefix.end(), a.begin()));
 }
 

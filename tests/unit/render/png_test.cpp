@@ -21,7 +21,7 @@ namespace {
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
 
-// A W×H test pattern: red rises along x, green along y, blue is the parity.
+// An H×W test pattern: red rises along x, green along y, blue is the parity.
 std::vector<std::uint8_t> pattern(int width, int height) {
   std::vector<std::uint8_t> rgb(3 * std::size_t(width) * std::size_t(height));
   for (int y = 0; y < height; ++y)
