@@ -16,10 +16,10 @@ and poses, so that they share their triplets, betas and poses:
 and checks with h5py and numpy: the schema (every dataset's shape and dtype, the attributes, the
 manifest's checksums), that dataset.h5's virtual datasets are the concatenation of the shards,
 the triplet structure, that the pose parameters keep to the range table, and that every stored
-mesh and joint set equals the reference LBS (DESIGN.md §4) of its stored parameters within 1e-5 m
-(after undoing the stored vertex permutation; the pose mesh's noise must have std ≈ σ). The OBJ
-tree must hold the same meshes as the h5 layout. Last, examples/torch_dataset.py is exercised
-(skipped with a message when torch is missing). Exit status 0 when every check passes.
+mesh and joint set equals the reference LBS (docs/design.md §4) of its stored parameters within
+1e-5 m (after undoing the stored vertex permutation; the pose mesh's noise must have std ≈ σ).
+The OBJ tree must hold the same meshes as the h5 layout. Last, examples/torch_dataset.py is
+exercised (skipped with a message when torch is missing). Exit status 0 when every check passes.
 """
 
 import hashlib
@@ -59,7 +59,7 @@ DATA = {}          # dataset name -> Dataset, made once in setUpModule
 
 
 # ---------------------------------------------------------------------------------------------
-# Reference forward pass (DESIGN.md §4), float64 throughout
+# Reference forward pass (docs/design.md §4), float64 throughout
 # ---------------------------------------------------------------------------------------------
 
 def load_model(path):
@@ -95,9 +95,9 @@ def rodrigues(axis_angle):
 
 
 def lbs(model, betas, pose):
-    """betas (B,), pose (72,) radians -> vertices (V, 3), posed joints (24, 3), metres."""
+    """betas (K,), pose (72,) radians -> vertices (V, 3), posed joints (24, 3), metres."""
     betas, pose = np.asarray(betas, np.float64), np.asarray(pose, np.float64)
-    # 1. shape blend: (V, 3, B) · (B,) -> (V, 3); rest joints (24, V) · (V, 3)
+    # 1. shape blend: (V, 3, K) · (K,) -> (V, 3); rest joints (24, V) · (V, 3)
     v_shaped = model["v_template"] + model["shapedirs"] @ betas
     joints = model["J_regressor"] @ v_shaped
     # 2. rotations and pose blend: feature = (R_1..R_23 - I), joint-major, row-major (207,)
@@ -432,7 +432,7 @@ class ObjTreeTest(unittest.TestCase):
 
     def test_obj_files_equal_reference_lbs(self):
         obj, s = DATA["obj"], DATA["plain"].split
-        betas, poses = {}, {}  # identity id -> (B,), pose id -> (72,): the parameters the h5 set stores
+        betas, poses = {}, {}  # identity id -> (K,), pose id -> (72,): the parameters the h5 set stores
         for role in ("identity", "pose"):
             for (i, p), b, q in zip(s[role]["index"], s[role]["betas"], s[role]["pose"]):
                 betas[int(i)], poses[int(p)] = b, q

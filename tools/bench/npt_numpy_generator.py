@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Numpy peer for `smplsynth bench generate --layout npt-obj`: the NPT authors' data generator.
 
-A re-creation of the generator released with NPT (Wang et al., CVPR 2020; DESIGN.md §5, §6),
+A re-creation of the generator released with NPT (Wang et al., CVPR 2020; docs/design.md §5, §6),
 kept to its algorithm so that its speed is the peer's:
 
 * one body at a time through a numpy SMPL forward pass in the style of the widely copied
@@ -152,7 +152,7 @@ class NumpySmpl:
 
 
 def rodrigues(r):
-    """(N, 1, 3) axis-angle -> (N, 3, 3): R = cos I + (1 - cos) r r^T + sin [r]x, r the unit axis."""
+    """(J, 1, 3) axis-angle -> (J, 3, 3): R = cos I + (1 - cos) r r^T + sin [r]x, r the unit axis."""
     theta = np.maximum(np.linalg.norm(r, axis=(1, 2), keepdims=True), np.finfo(np.float64).tiny)
     r_hat = r / theta
     cos, zero = np.cos(theta), np.zeros(theta.shape[0])

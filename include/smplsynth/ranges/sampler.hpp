@@ -13,7 +13,7 @@
 namespace smplsynth::ranges {
 
 // Draw k of a stream is a pure function of (table, seed, stream, k): it does not depend on the
-// thread count, on other draws, or on the order they are made in (DESIGN.md §3). `stream`
+// thread count, on other draws, or on the order they are made in (docs/design.md §3). `stream`
 // separates independent uses of one seed (e.g. the poses of two dataset splits).
 //
 // The generator. Pose k of (seed, stream) reads the counter-based RandomStream (core/random.hpp,
@@ -47,8 +47,8 @@ class Sampler {
   // for euler-xyz tables the Euler angles are drawn and converted to axis-angle.
   void pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
             std::span<float, 72> pose) const;
-  // betas: table().betas.count values (B) from the table's distribution (clamped when it says so).
-  // Throws Error when betas.size() != B.
+  // betas: table().betas.count values (K) from the table's distribution (clamped when it says so).
+  // Throws Error when betas.size() != K.
   void betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
              std::span<float> betas) const;
 
