@@ -19,8 +19,8 @@ RowMatrixXf read_parameter(const io::NpzArrays& arrays, const std::string& file,
   const bool ok = array.shape.size() == 2 && (rows < 0 || array.shape[0] == rows) &&
                   (columns < 0 || array.shape[1] == columns);
   if (!ok)
-    fail(where, "expected (" + (rows < 0 ? std::string("K") : std::to_string(rows)) + "," +
-                    (columns < 0 ? std::string("B") : std::to_string(columns)) + "), got " +
+    fail(where, "expected (" + (rows < 0 ? std::string("B") : std::to_string(rows)) + "," +
+                    (columns < 0 ? std::string("K") : std::to_string(columns)) + "), got " +
                     array.shape_string());
   const std::vector<float> values = io::to_c_order<float>(array, where);
   return Eigen::Map<const RowMatrixXf>(values.data(), array.shape[0], array.shape[1]);

@@ -5,7 +5,7 @@
 #include "smplsynth/transfer/check.hpp"
 
 #include <chrono>
-#include <fstream>
+#include <span>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -73,14 +73,6 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
   render::write_transfer_sheet(path, rows, face_matrix);
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  io::write_then_publish(path, [&](const std::filesystem::path& partial) {
-    std::ofstream file(partial, std::ios::binary);
-    file << text;
-    file.close();
-    if (!file) fail(partial.string(), "cannot write the report");
-  });
-}
 
 void run_check(const CheckCliOptions& options, Output& output) {
   const auto start = std::chrono::steady_clock::now();
@@ -132,8 +124,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
   const std::string markdown = transfer::check_markdown(report);
   const std::string json = transfer::check_json(report);
   if (!options.report.empty()) {
-    write_text(std::filesystem::path(options.report) / kMarkdownName, markdown);
-    write_text(std::filesystem::path(options.report) / kJsonName, json);
+    io::write_file_atomically(std::filesystem::path(options.report) / kMarkdownName,
+                              std::as_bytes(std::span(markdown)));
+    io::write_file_atomically(std::filesystem::path(options.report) / kJsonName,
+                              std::as_bytes(std::span(json)));
   }
   if (options.json)
     output.out << json;

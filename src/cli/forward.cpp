@@ -66,9 +66,9 @@ void setup_forward(CLI::App& app, Output& output) {
                       "SMPL model file (.pkl or .npz); default: the built-in default body");
   command
       ->add_option("--params", options->params,
-                   "npz with betas (K,B), pose (K,72) axis-angle radians, optional transl (K,3)")
+                   "npz with betas (B,K), pose (B,72) axis-angle radians, optional transl (B,3)")
       ->required();
-  command->add_option("--out", options->out, "output npz: vertices (K,V,3), joints (K,24,3), faces")
+  command->add_option("--out", options->out, "output npz: vertices (B,V,3), joints (B,24,3), faces")
       ->required();
   command->add_option("--threads", options->threads, "threads (0 = all cores)")
       ->capture_default_str();

@@ -87,7 +87,7 @@ void add_mesh_input_options(CLI::App& command, MeshInputOptions& options, bool m
                      "SMPL model file (.pkl or .npz) for --params and body parts; default: the "
                      "built-in default body");
   command.add_option("--params", options.params,
-                     "npz with betas (K,B), pose (K,72) axis-angle radians, optional transl (K,3)");
+                     "npz with betas (B,K), pose (B,72) axis-angle radians, optional transl (B,3)");
   command.add_option("--from", options.from, "a dataset folder made by `smplsynth generate`");
   command.add_option("--split", options.split, "with --from: the split (train, test-seen, ...)");
   command.add_option("--index", options.index, "with --from: the sample's row in the split")

@@ -31,7 +31,7 @@ void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
   if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
     fail(where, "expected float32 or float64, got " + std::string(io::to_string(array.dtype)));
   if (array.shape.size() != 2 || array.shape[1] != 72)
-    fail(where, "expected (N,72), got " + array.shape_string());
+    fail(where, "expected (B,72), got " + array.shape_string());
   const std::int64_t N = array.shape[0];
   std::vector<float> pose = io::to_c_order<float>(array, where);
   for (std::size_t i = 0; i < pose.size(); ++i)
@@ -59,9 +59,9 @@ void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
 void setup_ranges_clamp(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesClampOptions>();
   CLI::App* command = ranges.add_subcommand(
-      "clamp", "Clamp the poses of an npz (pose (N,72) axis-angle radians) into a table");
+      "clamp", "Clamp the poses of an npz (pose (B,72) axis-angle radians) into a table");
   command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
-  command->add_option("--in", options->in, "input npz with pose (N,72) float32 or float64")
+  command->add_option("--in", options->in, "input npz with pose (B,72) float32 or float64")
       ->required();
   command
       ->add_option("--out", options->out, "output npz: the input's arrays, pose clamped (float32)")

@@ -49,15 +49,15 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
 void setup_ranges_sample(CLI::App& ranges, Output& output) {
   auto options = std::make_shared<RangesSampleOptions>();
   CLI::App* command = ranges.add_subcommand(
-      "sample", "Draw betas (N,K) and pose (N,72) from a pose-range table into an npz");
+      "sample", "Draw betas (B,K) and pose (B,72) from a pose-range table into an npz");
   command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
-  command->add_option("--count", options->count, "N: how many (betas, pose) pairs")->required();
+  command->add_option("--count", options->count, "B: how many (betas, pose) pairs")->required();
   command->add_option("--seed", options->seed, "seed of the counter-based streams")->required();
   command->add_option("--stream", options->stream, "independent stream of the same seed")
       ->capture_default_str();
   command
       ->add_option("--out", options->out,
-                   "output npz: betas (N,K) float32, pose (N,72) float32 axis-angle radians")
+                   "output npz: betas (B,K) float32, pose (B,72) float32 axis-angle radians")
       ->required();
   command->add_option("--threads", options->threads, "threads (0 = all cores)")
       ->capture_default_str();

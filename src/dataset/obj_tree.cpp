@@ -1,10 +1,6 @@
 #include "smplsynth/dataset/obj_tree.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
+#include <span>
 #include <vector>
 
 #include "smplsynth/body/forward.hpp"
@@ -20,31 +16,6 @@ namespace fs = std::filesystem;
 
 constexpr std::int64_t kBatch = 64;  // meshes per forward pass
 
-// Writes `text` to `path` as path.partial, then renames it. Error naming the file.
-void write_whole_file(const fs::path& path, const std::string& text) {
-  fs::path partial = path;
-  partial += ".partial";
-  const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = errno;
-      ::close(fd);
-      ::unlink(partial.c_str());
-      fail(partial.string(), std::string("cannot write (") + std::strerror(error) + ")");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::close(fd) != 0 || ::rename(partial.c_str(), path.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(partial.c_str());
-    fail(path.string(), std::string("cannot write (") + std::strerror(error) + ")");
-  }
-}
-
 std::string list_text(const Plan& plan, const SplitPlan& split) {
   std::string text;
   for (std::int64_t n = 0; n < split.triplets; ++n) {
@@ -53,16 +24,6 @@ std::string list_text(const Plan& plan, const SplitPlan& split) {
             obj_mesh_name(t.pose_identity, t.pose) + " " + obj_mesh_name(t.identity, t.pose) + "\n";
   }
   return text;
-}
-
-void sync_file_system(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0 || ::syncfs(fd) != 0) {
-    const int error = errno;
-    if (fd >= 0) ::close(fd);
-    fail(dir.string(), std::string("cannot sync to disk (") + std::strerror(error) + ")");
-  }
-  ::close(fd);
 }
 
 }  // namespace
@@ -130,7 +91,8 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
       io::append_obj(text, std::span<const float>(bodies.vertices.row(b).data(), V * 3),
                      face_lines);
       try {
-        write_whole_file(dir / obj_mesh_name(i, p), text);
+        io::write_file_atomically(dir / obj_mesh_name(i, p), std::as_bytes(std::span(text)),
+                                  io::Sync::kLater);
         bytes += static_cast<std::int64_t>(text.size());
       } catch (const Error& error) {
 #pragma omp critical
@@ -146,9 +108,10 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
   // 3. The lists, then everything to disk.
   for (const SplitPlan& split : plan.splits) {
     const std::string text = list_text(plan, split);
-    io::write_file_atomically(dir / obj_list_name(split.name), std::as_bytes(std::span(text)));
+    io::write_file_atomically(dir / obj_list_name(split.name), std::as_bytes(std::span(text)),
+                              io::Sync::kLater);
   }
-  sync_file_system(dir);
+  io::sync_file_system(dir);
   return result;
 }
 

@@ -59,7 +59,7 @@ void check_image(const std::filesystem::path& path, const ExrImage& image) {
       fail(where, "channel '" + channel.name + "' is listed twice");
     if (channel.values.size() != pixels)
       fail(where, "channel '" + channel.name + "': expected " + std::to_string(pixels) +
-                      " values (W×H), got " + std::to_string(channel.values.size()));
+                      " values (H×W), got " + std::to_string(channel.values.size()));
   }
 }
 

@@ -68,23 +68,34 @@ void sync_file(const std::filesystem::path& path) {
   sync_path(path, O_RDONLY);
 }
 
-void publish_file(const std::filesystem::path& from, const std::filesystem::path& to) {
-  sync_file(from);
+void publish_file(const std::filesystem::path& from, const std::filesystem::path& to, Sync sync) {
+  if (sync == Sync::kNow) sync_file(from);
   std::error_code error;
   std::filesystem::rename(from, to, error);
   if (error)
     fail(to.string(), "cannot rename " + from.string() + " into place (" + error.message() + ")");
   const std::filesystem::path folder = to.has_parent_path() ? to.parent_path() : ".";
-  sync_path(folder, O_RDONLY | O_DIRECTORY);
+  if (sync == Sync::kNow) sync_path(folder, O_RDONLY | O_DIRECTORY);
+}
+
+void sync_file_system(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 || ::syncfs(fd) != 0) {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    fail(dir.string(), std::string("cannot sync to disk (") + std::strerror(error) + ")");
+  }
+  ::close(fd);
 }
 
 void write_then_publish(const std::filesystem::path& path,
-                        const std::function<void(const std::filesystem::path& partial)>& write) {
+                        const std::function<void(const std::filesystem::path& partial)>& write,
+                        Sync sync) {
   std::filesystem::path partial = path;
   partial += ".partial";
   try {
     write(partial);
-    publish_file(partial, path);
+    publish_file(partial, path, sync);
   } catch (...) {
     std::error_code ignored;
     std::filesystem::remove(partial, ignored);
@@ -92,15 +103,19 @@ void write_then_publish(const std::filesystem::path& path,
   }
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
-  write_then_publish(path, [&](const std::filesystem::path& partial) {
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes,
+                           Sync sync) {
+  write_then_publish(
+      path,
+      [&](const std::filesystem::path& partial) {
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
     if (!out) fail(partial.string(), std::string("cannot create (") + std::strerror(errno) + ")");
     out.write(reinterpret_cast<const char*>(bytes.data()),
               static_cast<std::streamsize>(bytes.size()));
-    out.flush();
+    out.close();
     if (!out) fail(partial.string(), std::string("cannot write (") + std::strerror(errno) + ")");
-  });
+      },
+      sync);
 }
 
 }  // namespace smplsynth::io

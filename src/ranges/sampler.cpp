@@ -170,12 +170,12 @@ void Sampler::betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
 }
 
 SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uint64_t stream,
-                            std::int64_t N) {
-  SMPLSYNTH_CHECK(N >= 0);
+                            std::int64_t B) {
+  SMPLSYNTH_CHECK(B >= 0);
   const std::int64_t K = sampler.table().betas.count;
-  SampledBodies bodies{RowMatrixXf(N, K), RowMatrixXf(N, 72)};
+  SampledBodies bodies{RowMatrixXf(B, K), RowMatrixXf(B, 72)};
 #pragma omp parallel for schedule(static)
-  for (std::int64_t k = 0; k < N; ++k) {
+  for (std::int64_t k = 0; k < B; ++k) {
     sampler.betas(seed, stream, std::uint64_t(k),
                   std::span<float>(bodies.betas.row(k).data(), std::size_t(K)));
     sampler.pose(seed, stream, std::uint64_t(k),

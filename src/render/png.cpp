@@ -1,18 +1,16 @@
 #include "smplsynth/render/png.hpp"
 
-#include <fcntl.h>
 #include <png.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <csetjmp>
+#include <cstddef>
 #include <cstdio>
-#include <cstring>
-#include <random>
+#include <new>
 #include <string>
-#include <utility>
+#include <vector>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/io/file.hpp"
 
 namespace smplsynth::render {
 namespace {
@@ -54,85 +52,25 @@ class PngWriteStruct {
   png_infop info_ = nullptr;
 };
 
-// Owns a stdio stream; close() reports whether everything buffered reached the file.
-class OutputFile {
- public:
-  OutputFile(const std::filesystem::path& where, int descriptor)
-      : file_(::fdopen(descriptor, "wb")) {
-    if (file_ == nullptr) {
-      const int code = errno;
-      ::close(descriptor);
-      fail(where.string(), std::string("cannot open for writing (") + std::strerror(code) + ")");
-    }
+// libpng's output callback: appends to the std::vector<std::byte> it was given. Growing the
+// vector may throw, which must not unwind through libpng's C frames: it becomes a libpng error.
+void append_bytes(png_structp png, png_bytep data, png_size_t size) {
+  auto* bytes = static_cast<std::vector<std::byte>*>(png_get_io_ptr(png));
+  try {
+    const auto* first = reinterpret_cast<const std::byte*>(data);
+    bytes->insert(bytes->end(), first, first + size);
+  } catch (const std::bad_alloc&) {
+    png_error(png, "out of memory");
   }
-  ~OutputFile() {
-    if (file_ != nullptr) std::fclose(file_);
-  }
-  OutputFile(const OutputFile&) = delete;
-  OutputFile& operator=(const OutputFile&) = delete;
-
-  std::FILE* get() const { return file_; }
-  // False on a write or flush error (errno says which).
-  bool close() {
-    std::FILE* file = file_;
-    file_ = nullptr;
-    return std::fclose(file) == 0;
-  }
-
- private:
-  std::FILE* file_;
-};
-
-// A new, exclusively created file beside the target, removed again unless committed by a
-// rename onto the target. Its mode is 0666 less the umask, like any other new file.
-class TemporaryFile {
- public:
-  explicit TemporaryFile(const std::filesystem::path& target) : target_(target) {
-    std::random_device entropy;
-    for (int attempt = 0; attempt < 16; ++attempt) {
-      char suffix[32];
-      std::snprintf(suffix, sizeof suffix, ".tmp-%08x", unsigned(entropy()));
-      path_ = target;
-      path_ += suffix;
-      descriptor_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (descriptor_ >= 0 || errno != EEXIST) break;
-    }
-    if (descriptor_ < 0)
-      fail(target.string(), std::string("cannot create the file (") + std::strerror(errno) + ")");
-  }
-  ~TemporaryFile() {
-    if (!committed_) {
-      std::error_code ignored;
-      std::filesystem::remove(path_, ignored);
-    }
-  }
-  TemporaryFile(const TemporaryFile&) = delete;
-  TemporaryFile& operator=(const TemporaryFile&) = delete;
-
-  // The descriptor, once: its new owner closes it.
-  int take_descriptor() { return std::exchange(descriptor_, -1); }
-
-  void commit() {
-    std::error_code status;
-    std::filesystem::rename(path_, target_, status);
-    if (status) fail(target_.string(), "cannot replace the file (" + status.message() + ")");
-    committed_ = true;
-  }
-
- private:
-  std::filesystem::path target_;
-  std::filesystem::path path_;
-  int descriptor_ = -1;
-  bool committed_ = false;
-};
+}
 
 // The one place libpng's errors land: on_png_error longjmps back to the setjmp below, and this
 // function returns false. Between setjmp and the return only libpng runs and no C++ object is
 // created, so the jump skips no destructor.
-bool encode_rgb(png_structp png, png_infop info, std::FILE* file, int width, int height,
-                const std::uint8_t* rgb) {
+bool encode_rgb(png_structp png, png_infop info, std::vector<std::byte>& bytes, int width,
+                int height, const std::uint8_t* rgb) {
   if (setjmp(png_jmpbuf(png))) return false;
-  png_init_io(png, file);
+  png_set_write_fn(png, &bytes, append_bytes, nullptr);
   png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
@@ -157,20 +95,16 @@ void write_png(const std::filesystem::path& path, int width, int height,
                             std::to_string(width) + "x" + std::to_string(height) + ", got " +
                             std::to_string(rgb.size()));
 
-  // 2. Encode into a temporary beside the target.
-  TemporaryFile temporary(path);
-  OutputFile file(path, temporary.take_descriptor());
+  // 2. Encode in memory (an image is a few MB at most), then 3. write it as every file is
+  // written: atomically and synced (io/file.hpp).
+  std::vector<std::byte> bytes;
   PngErrorText error;
   {
     PngWriteStruct writer(path, error);
-    if (!encode_rgb(writer.png(), writer.info(), file.get(), width, height, rgb.data()))
+    if (!encode_rgb(writer.png(), writer.info(), bytes, width, height, rgb.data()))
       fail(path.string(), std::string("cannot write PNG (") + error.text + ")");
   }
-  if (!file.close())
-    fail(path.string(), std::string("cannot write the file (") + std::strerror(errno) + ")");
-
-  // 3. Move it into place.
-  temporary.commit();
+  io::write_file_atomically(path, bytes);
 }
 
 }  // namespace smplsynth::render

@@ -60,7 +60,7 @@ std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::i
                                       const ShadeOptions& options) {
   if (part.size() != frame.face.size())
     fail("shade_parts", "part: expected " + std::to_string(frame.face.size()) +
-                            " entries (W×H), got " + std::to_string(part.size()));
+                            " entries (H×W), got " + std::to_string(part.size()));
   for (std::int32_t p : part)
     if (p < -1 || p >= body::kSmplJointCount)
       fail("shade_parts", "part: expected indices in [-1, 24), got " + std::to_string(p));

@@ -67,7 +67,7 @@ def test_subsets(data):
     split = SplitInMemory(data, "train")
     batch = split.subset_batch([0, 3], 50, torch.Generator().manual_seed(0))
     check(batch["identity"].shape == (2, 150, 3) and batch["pose"].shape == (2, 150, 3)
-          and batch["faces"].shape == (2, 50, 3), "subset shapes (B, 3K, 3) and faces (B, K, 3)")
+          and batch["faces"].shape == (2, 50, 3), "subset shapes (B, 3F, 3) and faces (B, F, 3)")
     faces = {tuple(sorted(f)) for f in split.faces.tolist()}
     same, real = True, True
     for b, row in enumerate([0, 3]):

@@ -17,18 +17,31 @@ std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::si
 // Flushes the file's data to the disk (fsync). Error naming the file and the reason.
 void sync_file(const std::filesystem::path& path);
 
-// Makes a completed `from` appear as `to` durably: fsync `from`, rename it over `to`, fsync the
-// folder. Error naming both on failure (`from` is then left for the caller to remove).
-void publish_file(const std::filesystem::path& from, const std::filesystem::path& to);
+// When a published file reaches the disk. kNow: before publish_file returns (file and folder
+// synced). kLater: at one sync_file_system() after a batch of files, for trees of thousands of
+// small files (npt-obj), which per-file syncs would slow to the disk's latency.
+enum class Sync { kNow, kLater };
+
+// Makes a completed `from` appear as `to`: fsync `from`, rename it over `to`, fsync the folder
+// (the syncs only with Sync::kNow). Error naming both on failure (`from` is then left for the
+// caller to remove).
+void publish_file(const std::filesystem::path& from, const std::filesystem::path& to,
+                  Sync sync = Sync::kNow);
+
+// Flushes everything written on the file system that holds `dir` (syncfs). Error naming it.
+void sync_file_system(const std::filesystem::path& dir);
 
 // Makes `path` atomically with a writer of its own: write(`path`.partial), then publish_file. If
 // either throws, the partial file is removed and the exception goes on, so `path` is never left
 // incomplete (a file format library that writes by name, such as HDF5, fits here).
 void write_then_publish(const std::filesystem::path& path,
-                        const std::function<void(const std::filesystem::path& partial)>& write);
+                        const std::function<void(const std::filesystem::path& partial)>& write,
+                        Sync sync = Sync::kNow);
 
 // Writes `bytes` to `path` atomically: to `path`.partial, then publish_file. A failure (a full
-// disk, an unwritable folder) leaves neither a partial file nor a changed `path`.
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes);
+// disk, an unwritable folder) leaves neither a partial file nor a changed `path`. Every file
+// smplsynth writes itself goes through here or write_then_publish.
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes,
+                           Sync sync = Sync::kNow);
 
 }  // namespace smplsynth::io

@@ -60,15 +60,15 @@ class Sampler {
   std::vector<int> tie_slot_;
 };
 
-// Draws 0..N−1 of (seed, stream), in parallel (each draw depends only on its counter):
-//   betas  N×K, K = the table's betas.count
-//   pose   N×72, axis-angle radians
+// Draws 0..B−1 of (seed, stream), in parallel (each draw depends only on its counter):
+//   betas  B×K, K = the table's betas.count
+//   pose   B×72, axis-angle radians
 struct SampledBodies {
   RowMatrixXf betas;
   RowMatrixXf pose;
 };
 SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uint64_t stream,
-                            std::int64_t N);
+                            std::int64_t B);
 
 // Intrinsic XYZ Euler angles (a, b, c), radians, to the axis-angle vector ω (|ω| ≤ π) of
 // R = Rx(a)·Ry(b)·Rz(c). Robust near 0 and π (via Shepperd's quaternion; ω = 2·atan2(|v|, w)·v/|v|,

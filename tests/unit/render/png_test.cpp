@@ -103,7 +103,7 @@ TEST(WritePng, TargetThatIsADirectoryLeavesNoTemporary) {
   const ScratchDir dir;
   std::filesystem::create_directory(dir / "taken");
   EXPECT_TRUE(throws_error_with([&] { write_png(dir / "taken", 2, 2, pattern(2, 2)); },
-                                {(dir / "taken").string(), "cannot replace"}));
+                                {(dir / "taken").string(), "cannot rename", "into place"}));
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"taken"});
   EXPECT_TRUE(std::filesystem::is_directory(dir / "taken"));
 }
