@@ -1,5 +1,6 @@
 #include "smplsynth/io/pickle.hpp"
 
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cstring>
@@ -442,262 +443,236 @@ class Unpickler {
 
   // -- the opcodes -----------------------------------------------------------------------------
 
+  // -- the opcodes, one step each, named as Lib/pickle.py names them (load_<opcode>) ------------
+
+  // Protocol framing.
+  void load_proto() {
+    const int protocol = read_u8();
+    if (protocol > 4) error("pickle protocol " + std::to_string(protocol) + " (expected 0-4)");
+  }
+  void load_frame() { read_le(8); }  // a length hint only
+
+  // Stack manipulation.
+  void load_mark() { marks_.push_back(stack_.size()); }
+  void load_pop() { pop(); }
+  void load_pop_mark() { pop_mark(); }
+  void load_dup() { push(top()); }
+
+  // Constants and numbers.
+  void load_none() { push(make_kind(PickleKind::kNone)); }
+  void load_bool(bool value) { push(make(PickleObject{.kind = PickleKind::kBool, .boolean = value})); }
+  void load_true() { load_bool(true); }
+  void load_false() { load_bool(false); }
+  void load_int() {  // decimal text, or "01"/"00" for True/False
+    const std::string line = read_line();
+    if (line == "01" || line == "00")
+      load_bool(line == "01");
+    else
+      push(make_int(parse_decimal(line)));
+  }
+  void load_long() { push(make_int(parse_decimal(read_line()))); }
+  void load_binint() { push(make_int(static_cast<std::int32_t>(read_le(4)))); }
+  void load_binint1() { push(make_int(read_le(1))); }
+  void load_binint2() { push(make_int(read_le(2))); }
+  void load_long_bytes(std::size_t width) {
+    const std::uint64_t length = read_le(width);
+    bool fits = true;
+    const std::int64_t value = decode_long(take(length), fits);
+    if (!fits) error("integer wider than 64 bits");
+    push(make_int(value));
+  }
+  void load_long1() { load_long_bytes(1); }
+  void load_long4() { load_long_bytes(4); }
+  void load_float() {
+    push(make(PickleObject{.kind = PickleKind::kFloat, .real = parse_float(read_line())}));
+  }
+  void load_binfloat() {  // big-endian IEEE double
+    std::uint64_t bits = 0;
+    for (const std::byte b : take(8))
+      bits = (bits << 8) | std::uint64_t(b);
+    push(make(PickleObject{.kind = PickleKind::kFloat, .real = std::bit_cast<double>(bits)}));
+  }
+
+  // Strings: Python 2 str and Python 3 bytes are bytes; unicode is text.
+  void load_bytes(std::size_t length_width) {
+    push(make_text(PickleKind::kBytes, read_string(read_le(length_width))));
+  }
+  void load_text(std::size_t length_width) {
+    push(make_text(PickleKind::kText, read_string(read_le(length_width))));
+  }
+  void load_string() { push(make_text(PickleKind::kBytes, parse_quoted(read_line()))); }
+  void load_binstring() { load_bytes(4); }
+  void load_short_binstring() { load_bytes(1); }
+  void load_binbytes() { load_bytes(4); }
+  void load_short_binbytes() { load_bytes(1); }
+  void load_binbytes8() { load_bytes(8); }
+  void load_unicode() { push(make_text(PickleKind::kText, parse_raw_unicode(read_line()))); }
+  void load_binunicode() { load_text(4); }
+  void load_short_binunicode() { load_text(1); }
+  void load_binunicode8() { load_text(8); }
+
+  // Containers.
+  void load_empty_tuple() { push(make_sequence(PickleKind::kTuple, {})); }
+  void load_tuple() { push(make_sequence(PickleKind::kTuple, pop_mark())); }
+  void load_tuple_of(std::size_t count) {
+    std::vector<PickleRef> items(count);
+    for (std::size_t i = count; i-- > 0;)
+      items[i] = pop();
+    push(make_sequence(PickleKind::kTuple, std::move(items)));
+  }
+  void load_tuple1() { load_tuple_of(1); }
+  void load_tuple2() { load_tuple_of(2); }
+  void load_tuple3() { load_tuple_of(3); }
+  void load_empty_list() { push(make_sequence(PickleKind::kList, {})); }
+  void load_list() { push(make_sequence(PickleKind::kList, pop_mark())); }
+  void load_empty_dict() { push(make_sequence(PickleKind::kDict, {})); }
+  void load_dict() {
+    std::vector<PickleRef> pairs = pop_mark();
+    if (pairs.size() % 2 != 0) error("DICT with an odd number of items");
+    push(make_sequence(PickleKind::kDict, std::move(pairs)));
+  }
+  void load_empty_set() { push(make_sequence(PickleKind::kSet, {})); }
+  void load_frozenset() { push(make_sequence(PickleKind::kSet, pop_mark())); }
+  void load_append() {
+    const PickleRef value = pop();
+    append_items(top(), {value});
+  }
+  void load_appends() {
+    const std::vector<PickleRef> values = pop_mark();
+    append_items(top(), values);
+  }
+  void load_setitem() {
+    const PickleRef value = pop();
+    const PickleRef key = pop();
+    set_items(top(), {key, value});
+  }
+  void load_setitems() {
+    const std::vector<PickleRef> pairs = pop_mark();
+    set_items(top(), pairs);
+  }
+  void load_additems() {
+    const std::vector<PickleRef> values = pop_mark();
+    add_to_set(top(), values);
+  }
+
+  // Memo.
+  void load_put() { memo_put(static_cast<std::uint64_t>(parse_decimal(read_line()))); }
+  void load_binput() { memo_put(read_le(1)); }
+  void load_long_binput() { memo_put(read_le(4)); }
+  void load_memoize() { memo_put(memo_.size()); }
+  void load_get() { memo_get(static_cast<std::uint64_t>(parse_decimal(read_line()))); }
+  void load_binget() { memo_get(read_le(1)); }
+  void load_long_binget() { memo_get(read_le(4)); }
+
+  // Globals, calls and object construction.
+  void load_global() {
+    std::string module = read_line();
+    push(make_global(std::move(module), read_line()));
+  }
+  void load_stack_global() {
+    const PickleRef name = pop();
+    const PickleRef module = pop();
+    const auto module_text = graph_.string_value(module);
+    const auto name_text = graph_.string_value(name);
+    if (!module_text || !name_text) error("STACK_GLOBAL expects two strings");
+    push(make_global(std::string(*module_text), std::string(*name_text)));
+  }
+  void load_reduce() {
+    const PickleRef arguments = pop();
+    const PickleRef callable = pop();
+    push(call(callable, arguments, "REDUCE"));
+  }
+  void load_newobj() { push(new_object("NEWOBJ")); }
+  void load_newobj_ex() {
+    pop();  // the keyword arguments
+    push(new_object("NEWOBJ_EX"));
+  }
+  void load_inst() {  // module and name lines, arguments above the mark
+    std::string module = read_line();
+    const PickleRef cls = make_global(std::move(module), read_line());
+    push(make_instance(cls, make_sequence(PickleKind::kTuple, pop_mark())));
+  }
+  void load_obj() {  // class and arguments above the mark
+    std::vector<PickleRef> items = pop_mark();
+    if (items.empty() || object(items[0]).kind != PickleKind::kGlobal) error("OBJ expects a class");
+    const PickleRef cls = items[0];
+    items.erase(items.begin());
+    push(make_instance(cls, make_sequence(PickleKind::kTuple, std::move(items))));
+  }
+  void load_build() {  // attach state (the argument of __setstate__)
+    const PickleRef state = pop();
+    PickleObject& target = object(top());
+    if (target.kind != PickleKind::kObject) error("BUILD on a " + std::string(to_string(target.kind)));
+    target.state = state;
+  }
+  void load_persistent_id(PickleRef id) {
+    if (!policy_.allow_persistent_ids) error("persistent ids are not allowed here");
+    push(make_sequence(PickleKind::kPersistentId, {id}));
+  }
+  void load_persid() { load_persistent_id(make_text(PickleKind::kText, read_line())); }
+  void load_binpersid() { load_persistent_id(pop()); }
+  void load_ext() { error("extension registry opcodes (EXT1/2/4) are not supported"); }
+
+  // -- dispatch: opcode byte → step, as Lib/pickle.py's dispatch table ----------------------------
+
+  using Step = void (Unpickler::*)();
+  static const std::array<Step, 256> kDispatch;
+
+  static std::array<Step, 256> dispatch_table() {
+    struct Opcode {
+      std::uint8_t code;
+      Step step;
+    };
+    // Every opcode of protocols 0-4 (pickletools names them), STOP aside (run() ends there).
+    static constexpr Opcode kOpcodes[] = {
+      {'(', &Unpickler::load_mark},          {'0', &Unpickler::load_pop},
+      {'1', &Unpickler::load_pop_mark},      {'2', &Unpickler::load_dup},
+      {'F', &Unpickler::load_float},         {'I', &Unpickler::load_int},
+      {'J', &Unpickler::load_binint},        {'K', &Unpickler::load_binint1},
+      {'L', &Unpickler::load_long},          {'M', &Unpickler::load_binint2},
+      {'N', &Unpickler::load_none},          {'P', &Unpickler::load_persid},
+      {'Q', &Unpickler::load_binpersid},     {'R', &Unpickler::load_reduce},
+      {'S', &Unpickler::load_string},        {'T', &Unpickler::load_binstring},
+      {'U', &Unpickler::load_short_binstring}, {'V', &Unpickler::load_unicode},
+      {'X', &Unpickler::load_binunicode},    {'a', &Unpickler::load_append},
+      {'b', &Unpickler::load_build},         {'c', &Unpickler::load_global},
+      {'d', &Unpickler::load_dict},          {'}', &Unpickler::load_empty_dict},
+      {'e', &Unpickler::load_appends},       {'g', &Unpickler::load_get},
+      {'h', &Unpickler::load_binget},        {'i', &Unpickler::load_inst},
+      {'j', &Unpickler::load_long_binget},   {'l', &Unpickler::load_list},
+      {']', &Unpickler::load_empty_list},    {'o', &Unpickler::load_obj},
+      {'p', &Unpickler::load_put},           {'q', &Unpickler::load_binput},
+      {'r', &Unpickler::load_long_binput},   {'s', &Unpickler::load_setitem},
+      {'t', &Unpickler::load_tuple},         {')', &Unpickler::load_empty_tuple},
+      {'u', &Unpickler::load_setitems},      {'G', &Unpickler::load_binfloat},
+      // protocol 2
+      {0x80, &Unpickler::load_proto},        {0x81, &Unpickler::load_newobj},
+      {0x82, &Unpickler::load_ext},          {0x83, &Unpickler::load_ext},
+      {0x84, &Unpickler::load_ext},          {0x85, &Unpickler::load_tuple1},
+      {0x86, &Unpickler::load_tuple2},       {0x87, &Unpickler::load_tuple3},
+      {0x88, &Unpickler::load_true},         {0x89, &Unpickler::load_false},
+      {0x8a, &Unpickler::load_long1},        {0x8b, &Unpickler::load_long4},
+      // protocol 3
+      {'B', &Unpickler::load_binbytes},      {'C', &Unpickler::load_short_binbytes},
+      // protocol 4
+      {0x8c, &Unpickler::load_short_binunicode}, {0x8d, &Unpickler::load_binunicode8},
+      {0x8e, &Unpickler::load_binbytes8},    {0x8f, &Unpickler::load_empty_set},
+      {0x90, &Unpickler::load_additems},     {0x91, &Unpickler::load_frozenset},
+      {0x92, &Unpickler::load_newobj_ex},    {0x93, &Unpickler::load_stack_global},
+      {0x94, &Unpickler::load_memoize},      {0x95, &Unpickler::load_frame},
+    };
+    std::array<Step, 256> table{};
+    for (const Opcode& opcode : kOpcodes) table[opcode.code] = opcode.step;
+    return table;
+  }
+
   void execute(std::uint8_t opcode) {
-    switch (opcode) {
-      // Protocol framing.
-      case 0x80: {  // PROTO
-        const int protocol = read_u8();
-        if (protocol > 4) error("pickle protocol " + std::to_string(protocol) + " (expected 0-4)");
-        break;
-      }
-      case 0x95:
-        read_le(8);
-        break;  // FRAME: a length hint only
-
-      // Stack manipulation.
-      case '(':
-        marks_.push_back(stack_.size());
-        break;  // MARK
-      case '0':
-        pop();
-        break;  // POP
-      case '1':
-        pop_mark();
-        break;  // POP_MARK
-      case '2':
-        push(top());
-        break;  // DUP
-
-      // Constants and numbers.
-      case 'N':
-        push(make_kind(PickleKind::kNone));
-        break;
-      case 0x88:
-      case 0x89:  // NEWTRUE, NEWFALSE
-        push(make(PickleObject{.kind = PickleKind::kBool, .boolean = opcode == 0x88}));
-        break;
-      case 'I': {  // INT: decimal text, or "01"/"00" for True/False
-        const std::string line = read_line();
-        if (line == "01" || line == "00")
-          push(make(PickleObject{.kind = PickleKind::kBool, .boolean = line == "01"}));
-        else
-          push(make_int(parse_decimal(line)));
-        break;
-      }
-      case 'L':
-        push(make_int(parse_decimal(read_line())));
-        break;  // LONG
-      case 'J':
-        push(make_int(static_cast<std::int32_t>(read_le(4))));
-        break;  // BININT
-      case 'K':
-        push(make_int(read_le(1)));
-        break;  // BININT1
-      case 'M':
-        push(make_int(read_le(2)));
-        break;  // BININT2
-      case 0x8a:
-      case 0x8b: {  // LONG1, LONG4
-        const std::uint64_t length = read_le(opcode == 0x8a ? 1 : 4);
-        bool fits = true;
-        const std::int64_t value = decode_long(take(length), fits);
-        if (!fits) error("integer wider than 64 bits");
-        push(make_int(value));
-        break;
-      }
-      case 'F':  // FLOAT
-        push(make(PickleObject{.kind = PickleKind::kFloat, .real = parse_float(read_line())}));
-        break;
-      case 'G': {  // BINFLOAT: big-endian IEEE double
-        std::uint64_t bits = 0;
-        for (const std::byte b : take(8))
-          bits = (bits << 8) | std::uint64_t(b);
-        push(make(PickleObject{.kind = PickleKind::kFloat, .real = std::bit_cast<double>(bits)}));
-        break;
-      }
-
-      // Strings: Python 2 str and Python 3 bytes are bytes; unicode is text.
-      case 'S':
-        push(make_text(PickleKind::kBytes, parse_quoted(read_line())));
-        break;
-      case 'T':
-      case 'B':
-        push(make_text(PickleKind::kBytes, read_string(read_le(4))));
-        break;
-      case 'U':
-      case 'C':
-        push(make_text(PickleKind::kBytes, read_string(read_le(1))));
-        break;
-      case 0x8e:
-        push(make_text(PickleKind::kBytes, read_string(read_le(8))));
-        break;
-      case 'V':
-        push(make_text(PickleKind::kText, parse_raw_unicode(read_line())));
-        break;
-      case 'X':
-        push(make_text(PickleKind::kText, read_string(read_le(4))));
-        break;
-      case 0x8c:
-        push(make_text(PickleKind::kText, read_string(read_le(1))));
-        break;
-      case 0x8d:
-        push(make_text(PickleKind::kText, read_string(read_le(8))));
-        break;
-
-      // Containers.
-      case ')':
-        push(make_sequence(PickleKind::kTuple, {}));
-        break;
-      case 't':
-        push(make_sequence(PickleKind::kTuple, pop_mark()));
-        break;
-      case 0x85:
-      case 0x86:
-      case 0x87: {  // TUPLE1..3
-        std::vector<PickleRef> items(opcode - 0x84);
-        for (std::size_t i = items.size(); i-- > 0;)
-          items[i] = pop();
-        push(make_sequence(PickleKind::kTuple, std::move(items)));
-        break;
-      }
-      case ']':
-        push(make_sequence(PickleKind::kList, {}));
-        break;
-      case 'l':
-        push(make_sequence(PickleKind::kList, pop_mark()));
-        break;
-      case '}':
-        push(make_sequence(PickleKind::kDict, {}));
-        break;
-      case 'd': {
-        std::vector<PickleRef> pairs = pop_mark();
-        if (pairs.size() % 2 != 0) error("DICT with an odd number of items");
-        push(make_sequence(PickleKind::kDict, std::move(pairs)));
-        break;
-      }
-      case 0x8f:
-        push(make_sequence(PickleKind::kSet, {}));
-        break;  // EMPTY_SET
-      case 0x91:
-        push(make_sequence(PickleKind::kSet, pop_mark()));
-        break;     // FROZENSET
-      case 'a': {  // APPEND
-        const PickleRef value = pop();
-        append_items(top(), {value});
-        break;
-      }
-      case 'e': {  // APPENDS
-        const std::vector<PickleRef> values = pop_mark();
-        append_items(top(), values);
-        break;
-      }
-      case 's': {  // SETITEM
-        const PickleRef value = pop();
-        const PickleRef key = pop();
-        set_items(top(), {key, value});
-        break;
-      }
-      case 'u': {  // SETITEMS
-        const std::vector<PickleRef> pairs = pop_mark();
-        set_items(top(), pairs);
-        break;
-      }
-      case 0x90: {  // ADDITEMS
-        const std::vector<PickleRef> values = pop_mark();
-        add_to_set(top(), values);
-        break;
-      }
-
-      // Memo.
-      case 'p':
-        memo_put(static_cast<std::uint64_t>(parse_decimal(read_line())));
-        break;
-      case 'q':
-        memo_put(read_le(1));
-        break;
-      case 'r':
-        memo_put(read_le(4));
-        break;
-      case 0x94:
-        memo_put(memo_.size());
-        break;  // MEMOIZE
-      case 'g':
-        memo_get(static_cast<std::uint64_t>(parse_decimal(read_line())));
-        break;
-      case 'h':
-        memo_get(read_le(1));
-        break;
-      case 'j':
-        memo_get(read_le(4));
-        break;
-
-      // Globals, calls and object construction.
-      case 'c': {  // GLOBAL
-        std::string module = read_line();
-        push(make_global(std::move(module), read_line()));
-        break;
-      }
-      case 0x93: {  // STACK_GLOBAL
-        const PickleRef name = pop();
-        const PickleRef module = pop();
-        const auto module_text = graph_.string_value(module);
-        const auto name_text = graph_.string_value(name);
-        if (!module_text || !name_text) error("STACK_GLOBAL expects two strings");
-        push(make_global(std::string(*module_text), std::string(*name_text)));
-        break;
-      }
-      case 'R': {  // REDUCE
-        const PickleRef arguments = pop();
-        const PickleRef callable = pop();
-        push(call(callable, arguments, "REDUCE"));
-        break;
-      }
-      case 0x81:
-        push(new_object("NEWOBJ"));
-        break;
-      case 0x92:  // NEWOBJ_EX
-        pop();
-        push(new_object("NEWOBJ_EX"));
-        break;
-      case 'i': {  // INST: module and name lines, arguments above the mark
-        std::string module = read_line();
-        const PickleRef cls = make_global(std::move(module), read_line());
-        push(make_instance(cls, make_sequence(PickleKind::kTuple, pop_mark())));
-        break;
-      }
-      case 'o': {  // OBJ: class and arguments above the mark
-        std::vector<PickleRef> items = pop_mark();
-        if (items.empty() || object(items[0]).kind != PickleKind::kGlobal)
-          error("OBJ expects a class");
-        const PickleRef cls = items[0];
-        items.erase(items.begin());
-        push(make_instance(cls, make_sequence(PickleKind::kTuple, std::move(items))));
-        break;
-      }
-      case 'b': {  // BUILD: attach state (the argument of __setstate__)
-        const PickleRef state = pop();
-        PickleObject& target = object(top());
-        if (target.kind != PickleKind::kObject)
-          error("BUILD on a " + std::string(to_string(target.kind)));
-        target.state = state;
-        break;
-      }
-      case 'P':
-      case 'Q': {  // PERSID, BINPERSID
-        if (!policy_.allow_persistent_ids) error("persistent ids are not allowed here");
-        const PickleRef id = opcode == 'P' ? make_text(PickleKind::kText, read_line()) : pop();
-        push(make_sequence(PickleKind::kPersistentId, {id}));
-        break;
-      }
-      case 0x82:
-      case 0x83:
-      case 0x84:
-        error("extension registry opcodes (EXT1/2/4) are not supported");
-      default: {
-        static constexpr char kHex[] = "0123456789abcdef";
-        error(std::string("unknown pickle opcode 0x") + kHex[opcode >> 4] + kHex[opcode & 15]);
-      }
+    if (const Step step = kDispatch[opcode]) {
+      (this->*step)();
+      return;
     }
+    static constexpr char kHex[] = "0123456789abcdef";
+    error(std::string("unknown pickle opcode 0x") + kHex[opcode >> 4] + kHex[opcode & 15]);
   }
 
   std::span<const std::byte> bytes_;
@@ -711,6 +686,8 @@ class Unpickler {
   std::unordered_map<std::uint64_t, PickleRef> memo_;
   std::size_t payload_ = 0;
 };
+
+const std::array<Unpickler::Step, 256> Unpickler::kDispatch = Unpickler::dispatch_table();
 
 PickleGraph unpickle(std::span<const std::byte> bytes, const UnpicklePolicy& policy,
                      std::string_view where) {
