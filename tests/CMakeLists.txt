@@ -68,6 +68,7 @@ add_executable(smplsynth_tests
   cli/generate_test.cpp
   cli/job_array_test.cpp
   cli/json_summary_test.cpp
+  cli/plan_flags_test.cpp
   cli/ranges_cli_test.cpp
   cli/ranges_sample_clamp_test.cpp
   cli/render_cli_test.cpp

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "named_option.hpp"
+#include "plan_flags.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
@@ -65,8 +66,7 @@ void run_bench_generate(const BenchGenerateOptions& options, Output& output) {
     request.identities = (count + request.poses - 1) / request.poses;
     request.ranges = {"npt-code:" + std::to_string(request.poses)};
   }
-  dataset::Plan plan = dataset::make_plan(request);
-  plan.model_name = options.model;
+  dataset::Plan plan = make_plan_from_flags(request, options.model);
   const std::filesystem::path model_path =
       options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
   const body::Model model = body::load_model(model_path);

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "json_summary.hpp"
 #include "named_option.hpp"
+#include "plan_flags.hpp"
 #include "mesh_inputs.hpp"
 #include "mpi_job.hpp"
 #include "scene_views.hpp"
@@ -80,9 +81,7 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.shuffle_vertices = options.shuffle_vertices;
   request.pose_noise = options.pose_noise;
   request.compression = dataset::parse_compression(options.compression, "--compression");
-  dataset::Plan plan = dataset::make_plan(request);
-  plan.model_name = options.model;
-  return plan;
+  return make_plan_from_flags(request, options.model);
 }
 
 void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,

@@ -30,19 +30,19 @@ void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
   const io::NdArray& array = arrays.at("pose");
   if (array.dtype != io::DType::kFloat32 && array.dtype != io::DType::kFloat64)
     fail(where, "expected float32 or float64, got " + std::string(io::to_string(array.dtype)));
-  if (array.shape.size() != 2 || array.shape[1] != 72)
+  if (array.shape.size() != 2 || array.shape[1] != body::kSmplPoseSize)
     fail(where, "expected (B,72), got " + array.shape_string());
   const std::int64_t N = array.shape[0];
   std::vector<float> pose = io::to_c_order<float>(array, where);
   for (std::size_t i = 0; i < pose.size(); ++i)
     if (!std::isfinite(pose[i]))
-      fail(where, "pose " + std::to_string(i / 72) + ", component " + std::to_string(i % 72) +
+      fail(where, "pose " + std::to_string(i / body::kSmplPoseSize) + ", component " + std::to_string(i % body::kSmplPoseSize) +
                       ": expected a finite value");
 
   ranges::ClampStats stats;
   for (std::int64_t k = 0; k < N; ++k)
-    ranges::clamp_pose(table, std::span<float, 72>(pose.data() + k * 72, 72), stats);
-  arrays["pose"] = io::make_ndarray<float>(pose, {N, 72});  // other keys pass through
+    ranges::clamp_pose(table, std::span<float, body::kSmplPoseSize>(pose.data() + k * body::kSmplPoseSize, body::kSmplPoseSize), stats);
+  arrays["pose"] = io::make_ndarray<float>(pose, {N, body::kSmplPoseSize});  // other keys pass through
   io::write_npz(options.out, arrays);
   if (!options.quiet) {
     constexpr double kDegrees = 180.0 / std::numbers::pi;

@@ -36,7 +36,7 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
   result["betas"] = io::make_ndarray<float>(
       std::span<const float>(bodies.betas.data(), std::size_t(bodies.betas.size())), {N, K});
   result["pose"] = io::make_ndarray<float>(
-      std::span<const float>(bodies.pose.data(), std::size_t(bodies.pose.size())), {N, 72});
+      std::span<const float>(bodies.pose.data(), std::size_t(bodies.pose.size())), {N, body::kSmplPoseSize});
   io::write_npz(options.out, result);
   if (!options.quiet)
     output.out << "sampled " << N << " poses and shapes from '" << sampler.table().name

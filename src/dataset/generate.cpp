@@ -65,7 +65,7 @@ bool is_empty_folder(const fs::path& dir) {
 Manifest fresh_manifest(const Plan& plan) {
   Manifest manifest;
   manifest.generator = std::string(generator_name());
-  manifest.command = plan_command(plan);
+  manifest.command = plan.command;
   manifest.plan_json = plan_json(plan);
   manifest.layout = plan.layout;
   return manifest;

@@ -75,11 +75,11 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
     }
     const std::int64_t count = std::min<std::int64_t>(kBatch, todo.size() - first);
     betas.resize(count, B);
-    poses.resize(count, 72);
+    poses.resize(count, body::kSmplPoseSize);
     for (std::int64_t b = 0; b < count; ++b) {
       const auto [i, p] = todo[first + static_cast<std::size_t>(b)];
       betas.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.identity_betas(i).data(), B);
-      poses.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.pose_parameters(p).data(), 72);
+      poses.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.pose_parameters(p).data(), body::kSmplPoseSize);
     }
     pass.run(betas, poses, RowMatrixXf(0, 3), bodies);
     std::int64_t bytes = 0;

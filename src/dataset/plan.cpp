@@ -13,6 +13,10 @@
 #include "smplsynth/ranges/table_file.hpp"
 
 namespace smplsynth::dataset {
+
+RequestError::RequestError(std::string field, std::string message)
+    : Error(join_context(field, message)), field_(std::move(field)), message_(std::move(message)) {}
+
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -26,21 +30,25 @@ std::int64_t draw_other(RandomStream& stream, const IdSet& set, std::int64_t k) 
       (k + 1 + static_cast<std::int64_t>(stream.below(static_cast<std::uint64_t>(n - 1)))) % n);
 }
 
-std::int64_t parse_count(std::string_view text, std::string_view argument) {
+// ranges[k] of a request, for its errors.
+std::string ranges_field(std::size_t k) { return "ranges[" + std::to_string(k) + "]"; }
+
+std::int64_t parse_count(std::string_view text, std::string_view argument, std::size_t k) {
   std::int64_t value = 0;
   const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (error != std::errc() || end != text.data() + text.size() || value <= 0)
-    fail("--ranges " + std::string(argument),
-         "COUNT must be a positive integer, got '" + std::string(text) + "'");
+    throw RequestError(ranges_field(k), "'" + std::string(argument) +
+                                            "': COUNT must be a positive integer, got '" +
+                                            std::string(text) + "'");
   return value;
 }
 
-PoseSource load_source(std::string_view argument, std::int64_t first_pose) {
+PoseSource load_source(std::string_view argument, std::size_t k, std::int64_t first_pose) {
   std::string_view name = argument;
   std::int64_t count = -1;
   if (const auto colon = argument.rfind(':'); colon != std::string_view::npos) {
     name = argument.substr(0, colon);
-    count = parse_count(argument.substr(colon + 1), argument);
+    count = parse_count(argument.substr(colon + 1), argument, k);
   }
   const std::filesystem::path path = ranges::resolve_table_path(name);
   const std::vector<std::byte> bytes = io::read_file_bytes(path);
@@ -53,8 +61,9 @@ PoseSource load_source(std::string_view argument, std::int64_t first_pose) {
   return source;
 }
 
-void require_positive(std::int64_t value, std::string_view option) {
-  if (value <= 0) fail(option, "must be a positive integer, got " + std::to_string(value));
+void require_positive(std::int64_t value, std::string_view field) {
+  if (value <= 0)
+    throw RequestError(std::string(field), "must be a positive integer, got " + std::to_string(value));
 }
 
 std::vector<SplitPlan> npt_splits(std::int64_t train_triplets) {
@@ -108,46 +117,50 @@ void check_id_set(const IdSet& set, std::int64_t limit, const std::string& where
 // What every plan must satisfy before anything is drawn or written from it; `where` names its
 // origin (a manifest, or the command line). Error naming the first field that does not.
 void check_plan(const Plan& plan, std::string_view where) {
-  const std::string at = std::string(where) + ": plan: ";
+  // A request's plan (where = "") names the request's field; a recorded one its origin and key.
+  const auto problem = [&](const std::string& field, const std::string& message) {
+    if (where.empty()) throw RequestError(field, message);
+    fail(std::string(where) + ": plan: " + field, message);
+  };
   if (plan.identities < 2 || plan.identities > kMaxIds)
-    fail(at + "identities", "expected 2 to 2^24 (a triplet pairs two identities), got " +
+    problem("identities", "expected 2 to 2^24 (a triplet pairs two identities), got " +
                                 std::to_string(plan.identities));
   if (plan.poses < 2 || plan.poses > kMaxIds)
-    fail(at + "poses",
+    problem("poses",
          "expected 2 to 2^24 (a triplet pairs two poses), got " + std::to_string(plan.poses));
   std::int64_t next_pose = 0;
   for (const PoseSource& source : plan.pose_sources) {
     if (source.first_pose != next_pose || source.count < 1 || source.count > plan.poses)
-      fail(at + "ranges", "the tables must supply consecutive poses from 0 (" + source.name +
+      problem("ranges", "the tables must supply consecutive poses from 0 (" + source.name +
                               " starts at " + std::to_string(source.first_pose) + ", expected " +
                               std::to_string(next_pose) + ")");
     next_pose += source.count;
   }
   if (next_pose != plan.poses)
-    fail(at + "ranges", "the tables supply " + std::to_string(next_pose) + " poses, the plan has " +
+    problem("ranges", "the tables supply " + std::to_string(next_pose) + " poses, the plan has " +
                             std::to_string(plan.poses));
   if (plan.shard_size < 1 || plan.shard_size > kMaxTriplets)
-    fail(at + "shard_size", "expected 1 to 2^31, got " + std::to_string(plan.shard_size));
+    problem("shard_size", "expected 1 to 2^31, got " + std::to_string(plan.shard_size));
   if (!(plan.pose_noise >= 0.0 && plan.pose_noise < 1.0))
-    fail(at + "pose_noise", "expected a standard deviation 0 ≤ σ < 1 metres");
-  if (plan.splits.empty()) fail(at + "splits", "expected at least one split");
+    problem("pose_noise", "expected a standard deviation 0 ≤ σ < 1 metres");
+  if (plan.splits.empty()) problem("splits", "expected at least one split");
   std::int64_t shards = 0;
   for (std::size_t k = 0; k < plan.splits.size(); ++k) {
     const SplitPlan& split = plan.splits[k];
-    const std::string here = at + "splits[" + std::to_string(k) + "]";
+    const std::string here = "splits[" + std::to_string(k) + "]";
     if (!is_safe_split_name(split.name))
-      fail(here + ".name",
+      problem(here + ".name",
            "expected 1 to 64 letters, digits, '-' or '_', got \"" + split.name + "\"");
     for (std::size_t other = 0; other < k; ++other)
-      if (plan.splits[other].name == split.name) fail(here + ".name", "repeats " + split.name);
-    check_id_set(split.identities, plan.identities, here + ".identities");
-    check_id_set(split.poses, plan.poses, here + ".poses");
+      if (plan.splits[other].name == split.name) problem(here + ".name", "repeats " + split.name);
+    check_id_set(split.identities, plan.identities, std::string(where) + ": plan: " + here + ".identities");
+    check_id_set(split.poses, plan.poses, std::string(where) + ": plan: " + here + ".poses");
     if (split.triplets < 1 || split.triplets > kMaxTriplets)
-      fail(here + ".triplets", "expected 1 to 2^31, got " + std::to_string(split.triplets));
+      problem(here + ".triplets", "expected 1 to 2^31, got " + std::to_string(split.triplets));
     shards += (split.triplets + plan.shard_size - 1) / plan.shard_size;
   }
   if (shards > kMaxShards)
-    fail(at + "shard_size", std::to_string(plan.shard_size) + " cuts the splits into " +
+    problem("shard_size", std::to_string(plan.shard_size) + " cuts the splits into " +
                                 std::to_string(shards) + " shards; at most 2^20 are allowed");
 }
 
@@ -238,41 +251,43 @@ Plan make_plan(const PlanRequest& request) {
   plan.shuffle_vertices = request.shuffle_vertices;
   plan.compression = request.compression;
   plan.pose_noise = request.pose_noise;
-  require_positive(request.shard_size, "--shard-size");
+  require_positive(request.shard_size, "shard_size");
   plan.shard_size = request.shard_size;
   if (!(request.pose_noise >= 0.0 && request.pose_noise < 1.0))
-    fail("--pose-noise", "must be a standard deviation in metres, 0 ≤ σ < 1, got " +
-                             std::to_string(request.pose_noise));
+    throw RequestError("pose_noise", "must be a standard deviation in metres, 0 ≤ σ < 1, got " +
+                                         std::to_string(request.pose_noise));
   // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
   // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.
   if (request.layout == Layout::kNptObj && (request.shuffle_vertices || request.pose_noise > 0))
-    fail("--layout npt-obj", "--shuffle-vertices and --pose-noise apply to --layout h5 only");
+    throw RequestError("layout", "npt-obj: shuffled vertices and pose noise apply to the h5 layout only");
 
   std::vector<std::string> ranges = request.ranges;
   if (request.preset == "npt") {
     // The protocol fixes the bodies; only the train triplet count may change.
     if (!ranges.empty() || request.identities >= 0 || request.poses >= 0)
-      fail("--preset npt",
-           "fixes --ranges, --identities and --poses (30 identities, 800 poses "
-           "from npt-code:400 and npt-code-straight:400); leave them out");
+      throw RequestError("preset", "npt fixes the ranges, identities and poses (30 identities, "
+                                   "800 poses from npt-code:400 and npt-code-straight:400); "
+                                   "leave them out");
     ranges = {"npt-code:400", "npt-code-straight:400"};
   } else if (!request.preset.empty()) {
     const std::vector<std::string> presets{"npt"};
-    std::string message = "unknown preset (known: npt)";
+    std::string message = request.preset + ": unknown preset (known: npt)";
     if (const auto close = closest_match(request.preset, presets))
       message.append("; did you mean '").append(*close).append("'?");
-    fail("--preset " + request.preset, message);
+    throw RequestError("preset", message);
   }
   if (ranges.empty()) ranges = {"npt-code"};
 
   // 1. The pose sources, in order; a source without COUNT takes the poses left over.
   std::int64_t first_pose = 0;
   int open_ended = -1;
-  for (const std::string& argument : ranges) {
-    plan.pose_sources.push_back(load_source(argument, first_pose));
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    const std::string& argument = ranges[k];
+    plan.pose_sources.push_back(load_source(argument, k, first_pose));
     PoseSource& source = plan.pose_sources.back();
     if (source.count < 0) {
-      if (open_ended >= 0) fail("--ranges " + argument, "only one table may leave out its COUNT");
+      if (open_ended >= 0)
+        throw RequestError(ranges_field(k), "'" + argument + "': only one table may leave out its COUNT");
       open_ended = static_cast<int>(plan.pose_sources.size()) - 1;
       source.count = 0;
     }
@@ -280,12 +295,12 @@ Plan make_plan(const PlanRequest& request) {
   }
   const std::int64_t counted = first_pose;
   plan.poses = request.poses >= 0 ? request.poses : (open_ended >= 0 ? 400 : counted);
-  require_positive(plan.poses, "--poses");
+  require_positive(plan.poses, "poses");
   if (open_ended >= 0) {
     if (plan.poses <= counted)
-      fail("--poses", std::to_string(plan.poses) + " leaves no poses for --ranges " +
-                          ranges[static_cast<std::size_t>(open_ended)] + " (the others take " +
-                          std::to_string(counted) + ")");
+      throw RequestError("poses", std::to_string(plan.poses) + " leaves no poses for the table " +
+                                      ranges[static_cast<std::size_t>(open_ended)] +
+                                      " (the others take " + std::to_string(counted) + ")");
     plan.pose_sources[static_cast<std::size_t>(open_ended)].count = plan.poses - counted;
     std::int64_t next = 0;
     for (PoseSource& source : plan.pose_sources) {
@@ -293,26 +308,25 @@ Plan make_plan(const PlanRequest& request) {
       next += source.count;
     }
   } else if (plan.poses != counted) {
-    fail("--poses", std::to_string(plan.poses) +
-                        " does not match the --ranges COUNTs, which add "
-                        "up to " +
-                        std::to_string(counted));
+    throw RequestError("poses", std::to_string(plan.poses) +
+                                    " does not match the tables' COUNTs, which add up to " +
+                                    std::to_string(counted));
   }
 
   // 2. Identities and splits.
   const bool npt = request.preset == "npt";
   plan.identities = request.identities >= 0 ? request.identities : (npt ? 30 : 16);
-  require_positive(plan.identities, "--identities");
+  require_positive(plan.identities, "identities");
   const std::int64_t train =
       request.triplets >= 0 ? request.triplets : (npt ? kNptTrainTriplets : 1000);
-  require_positive(train, "--triplets");
+  require_positive(train, "triplets");
   if (npt) {
     plan.splits = npt_splits(train);
   } else {
     plan.splits = {
         {"train", IdSet::interval(0, plan.identities), IdSet::interval(0, plan.poses), train}};
   }
-  check_plan(plan, "the command line");
+  check_plan(plan, "");
   return plan;
 }
 
@@ -389,33 +403,6 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
   } catch (const nlohmann::json::exception& error) {
     fail(where, "plan: " + key + ": " + error.what());
   }
-}
-
-std::string plan_command(const Plan& plan) {
-  std::string command = "smplsynth generate";
-  const auto add = [&](std::string_view option, const std::string& value) {
-    command.append(" ").append(option).append(" ").append(value);
-  };
-  if (!plan.preset.empty()) add("--preset", plan.preset);
-  if (!plan.model_name.empty()) add("--model", plan.model_name);
-  if (plan.preset.empty()) {
-    for (const PoseSource& source : plan.pose_sources)
-      add("--ranges", source.name + ":" + std::to_string(source.count));
-    add("--identities", std::to_string(plan.identities));
-    add("--poses", std::to_string(plan.poses));
-  }
-  add("--triplets", std::to_string(plan.splits.front().triplets));
-  add("--shard-size", std::to_string(plan.shard_size));
-  add("--seed", std::to_string(plan.seed));
-  add("--layout", std::string(to_string(plan.layout)));
-  if (plan.shuffle_vertices) command += " --shuffle-vertices";
-  if (plan.pose_noise > 0) {
-    char sigma[32];
-    std::snprintf(sigma, sizeof sigma, "%.17g", plan.pose_noise);
-    add("--pose-noise", sigma);
-  }
-  add("--compression", std::string(to_string(plan.compression)));
-  return command;
 }
 
 }  // namespace smplsynth::dataset

@@ -42,12 +42,12 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
   for (std::int64_t i = 0; i < plan.identities; ++i)
     betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
                         std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.B)));
-  s.poses.resize(plan.poses, 72);
+  s.poses.resize(plan.poses, body::kSmplPoseSize);
   for (const PoseSource& source : plan.pose_sources) {
     const ranges::Sampler sampler(source.table);
     for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p)
       sampler.pose(plan.seed, 0, static_cast<std::uint64_t>(p),
-                   std::span<float, 72>(s.poses.row(p).data(), 72));
+                   std::span<float, body::kSmplPoseSize>(s.poses.row(p).data(), body::kSmplPoseSize));
   }
 }
 
@@ -66,7 +66,7 @@ std::span<const float> SampleMaker::identity_betas(std::int64_t identity) const 
   return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->B)};
 }
 std::span<const float> SampleMaker::pose_parameters(std::int64_t pose) const {
-  return {state_->poses.row(pose).data(), 72};
+  return {state_->poses.row(pose).data(), body::kSmplPoseSize};
 }
 
 void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t count,
@@ -81,7 +81,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
   //    [2n,3n) targets.
   s.triplets.resize(static_cast<std::size_t>(count));
   s.batch_betas.resize(3 * count, B);
-  s.batch_poses.resize(3 * count, 72);
+  s.batch_poses.resize(3 * count, body::kSmplPoseSize);
   for (std::int64_t n = 0; n < count; ++n) {
     const TripletDraw t = draw_triplet(plan, split, first + n);
     s.triplets[static_cast<std::size_t>(n)] = t;
@@ -103,7 +103,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
     meshes.index.resize(static_cast<std::size_t>(count * 2));
     const bool parameters = has_parameters(role);
     meshes.betas.resize(parameters ? static_cast<std::size_t>(count * B) : 0);
-    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * 72) : 0);
+    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * body::kSmplPoseSize) : 0);
     meshes.permutation.resize(
         parameters && plan.shuffle_vertices ? static_cast<std::size_t>(count * V) : 0);
   }
@@ -126,7 +126,7 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
       std::copy_n(s.bodies.joints.row(row).data(), J * 3, meshes.joints.data() + n * J * 3);
       if (has_parameters(role)) {
         std::copy_n(s.batch_betas.row(row).data(), B, meshes.betas.data() + n * B);
-        std::copy_n(s.batch_poses.row(row).data(), 72, meshes.pose.data() + n * 72);
+        std::copy_n(s.batch_poses.row(row).data(), body::kSmplPoseSize, meshes.pose.data() + n * body::kSmplPoseSize);
       }
       const float* source = s.bodies.vertices.row(row).data();
       if (role == Role::kPose && plan.pose_noise > 0) {

@@ -89,7 +89,7 @@ ShardWriter::ShardWriter(const std::filesystem::path& path, const Plan& plan, co
   root.set_attribute("num_samples", N);
   root.set_attribute("model_sha256", plan.model_sha256);
   root.set_attribute("ranges", ranges_text(plan));
-  root.set_attribute("command", plan_command(plan));
+  root.set_attribute("command", plan.command);
   root.set_attribute("plan", plan_json(plan));
 
   // 2. The topology, 0-based, in model vertex order.

@@ -50,7 +50,7 @@ std::vector<Expected> expected_datasets(const Plan& plan, Role role, std::int64_
                                  {"index", io::DType::kInt32, {2}}};
   if (!has_parameters(role)) return expected;
   expected.push_back({"betas", io::DType::kFloat32, {B}});
-  expected.push_back({"pose", io::DType::kFloat32, {72}});
+  expected.push_back({"pose", io::DType::kFloat32, {body::kSmplPoseSize}});
   if (plan.shuffle_vertices) expected.push_back({"permutation", io::DType::kInt32, {V}});
   return expected;
 }

@@ -177,7 +177,7 @@ Eigen::Vector3d rotation_to_euler_xyz(const Eigen::Matrix3d& r) {
   return {std::atan2(-r(1, 2), r(2, 2)), b, std::atan2(-r(0, 1), r(0, 0))};
 }
 
-void clamp_pose(const RangeTable& table, std::span<float, 72> pose, ClampStats& stats) {
+void clamp_pose(const RangeTable& table, std::span<float, body::kSmplPoseSize> pose, ClampStats& stats) {
   std::array<float, 3 * kJoints> values;
   std::copy(pose.begin(), pose.end(), values.begin());
   if (table.representation == Representation::kAxisAngle)

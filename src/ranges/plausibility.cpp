@@ -77,7 +77,7 @@ PlausibilityReport check_plausibility(const RangeTable& table, const body::Model
   RowMatrixXf poses(samples, 3 * kJoints);
   for (int k = 0; k < samples; ++k)
     sampler.pose(seed, 0, static_cast<std::uint64_t>(k),
-                 std::span<float, 72>(poses.row(k).data(), 72));
+                 std::span<float, body::kSmplPoseSize>(poses.row(k).data(), body::kSmplPoseSize));
 
   PlausibilityReport report;
   report.samples = samples;

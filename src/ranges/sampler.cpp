@@ -15,7 +15,7 @@
 namespace smplsynth::ranges {
 namespace {
 
-constexpr int kComponents = 3 * body::kSmplJointCount;  // 72
+constexpr int kComponents = body::kSmplPoseSize;
 
 // [0, 1) from the top 53 bits: exact.
 double unit_interval(std::uint64_t bits) {
@@ -115,7 +115,7 @@ Sampler::Sampler(RangeTable table) : table_(std::move(table)) {
 }
 
 void Sampler::pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
-                   std::span<float, 72> pose) const {
+                   std::span<float, body::kSmplPoseSize> pose) const {
   // 1. The 72 slots.
   RandomStream random(seed, purpose("pose", stream), k);
   std::array<std::uint64_t, kComponents> slots;
@@ -173,13 +173,13 @@ SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uin
                             std::int64_t B) {
   SMPLSYNTH_CHECK(B >= 0);
   const std::int64_t K = sampler.table().betas.count;
-  SampledBodies bodies{RowMatrixXf(B, K), RowMatrixXf(B, 72)};
+  SampledBodies bodies{RowMatrixXf(B, K), RowMatrixXf(B, body::kSmplPoseSize)};
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < B; ++k) {
     sampler.betas(seed, stream, std::uint64_t(k),
                   std::span<float>(bodies.betas.row(k).data(), std::size_t(K)));
     sampler.pose(seed, stream, std::uint64_t(k),
-                 std::span<float, 72>(bodies.pose.row(k).data(), 72));
+                 std::span<float, body::kSmplPoseSize>(bodies.pose.row(k).data(), body::kSmplPoseSize));
   }
   return bodies;
 }

@@ -255,7 +255,7 @@ TEST(Generate, BadArgumentsGiveClearErrors) {
                 .find("--shard-size: must be a positive integer"),
             std::string::npos);
   EXPECT_NE(error_of({"generate", "--out", out, "--layout", "npt-obj", "--pose-noise", "0.01"})
-                .find("apply to --layout h5 only"),
+                .find("--layout: npt-obj: shuffled vertices and pose noise apply to the h5 layout only"),
             std::string::npos);
   testing::write_bytes(dir / "file", "x");
   EXPECT_NE(

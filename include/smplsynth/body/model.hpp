@@ -15,6 +15,8 @@ namespace smplsynth::body {
 std::span<const std::string> smpl_joint_names();
 std::span<const int> smpl_parents();
 inline constexpr int kSmplJointCount = 24;
+// A pose: 3 axis-angle components per joint, joint-major (root first), radians.
+inline constexpr int kSmplPoseSize = 3 * kSmplJointCount;
 
 // The arrays of a model in SMPL's layout, float32. Symbols: V vertices, F faces, J joints (root
 // included), K shape components (betas), P = 9(J−1) pose-blend features.

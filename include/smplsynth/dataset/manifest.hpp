@@ -25,7 +25,7 @@ struct ShardRecord {
 struct Manifest {
   bool complete = false;
   std::string generator;
-  std::string command;              // plan_command(plan)
+  std::string command;              // the plan's command
   std::string plan_json;            // plan_json(plan)
   Layout layout = Layout::kH5;
   std::vector<ShardRecord> shards;  // h5 layout: in plan order; npt-obj: none

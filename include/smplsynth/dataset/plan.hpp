@@ -63,6 +63,9 @@ struct Plan {
   bool shuffle_vertices = false;
   double pose_noise = 0.0;  // metres: the standard deviation of the pose mesh's vertex noise
   Compression compression = Compression::kNone;
+  // How the caller asked for this plan, recorded in the manifest and every shard (the CLI: the
+  // generate command line). Provenance only: not part of plan_json, so not of the plan's identity.
+  std::string command;
 
   const SplitPlan& split(std::string_view name) const;  // Error naming the known splits
   const PoseSource& source_of_pose(std::int64_t pose) const;
@@ -96,8 +99,21 @@ struct PlanRequest {
   double pose_noise = 0.0;
   Compression compression = Compression::kNone;
 };
-// Error naming the option for every inconsistency (unknown preset, zero shard size, a COUNT
-// that is not a positive integer, poses not adding up, ...).
+// An inconsistency in one field of a PlanRequest. field() is the member's name ("shard_size",
+// "ranges[1]"), message() what is wrong; what() joins them. A caller with its own names for the
+// fields (the CLI's flags) renames field() in one place (src/cli/plan_flags.cpp).
+class RequestError : public Error {
+ public:
+  RequestError(std::string field, std::string message);
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string field_, message_;
+};
+
+// RequestError naming the field for every inconsistency (unknown preset, zero shard size, a
+// COUNT that is not a positive integer, poses not adding up, ...).
 Plan make_plan(const PlanRequest& request);
 
 // The NPT protocol's split sizes (docs/design.md §5): 4000 train triplets by default, and 72 + 72
@@ -110,9 +126,5 @@ inline constexpr std::int64_t kNptTestTriplets = 72;
 std::string plan_json(const Plan& plan);
 // The inverse; Error naming `where` and the key on a malformed plan.
 Plan plan_from_json(std::string_view json, std::string_view where);
-
-// The canonical command line that makes this plan's dataset: "smplsynth generate --seed 0 ...".
-// Stored in every shard, it leaves out what does not change the data (--threads, --resume, ...).
-std::string plan_command(const Plan& plan);
 
 }  // namespace smplsynth::dataset

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "smplsynth/body/model.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::ranges {
@@ -43,7 +44,7 @@ inline constexpr double kEulerTolerance = 1e-5;
 // Idempotent, and the identity on poses already inside the table. Values must be finite (NaN
 // stays NaN; the CLI rejects non-finite input). Accumulates into `stats`
 // (changes measured per axis-angle component).
-void clamp_pose(const RangeTable& table, std::span<float, 72> pose, ClampStats& stats);
+void clamp_pose(const RangeTable& table, std::span<float, body::kSmplPoseSize> pose, ClampStats& stats);
 
 // Intrinsic XYZ Euler angles (a, b, c) of a rotation, R = Rx(a)·Ry(b)·Rz(c), with b ∈ [−π/2, π/2]
 // and a, c ∈ (−π, π]. At gimbal lock (|cos b| < 1e-9) only a ± c is determined; c = 0 there.

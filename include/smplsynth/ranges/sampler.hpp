@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "smplsynth/body/model.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/ranges/table.hpp"
 
@@ -46,7 +47,7 @@ class Sampler {
   // uniform within each component's bound, ties honoured, fixed and unlisted components exact;
   // for euler-xyz tables the Euler angles are drawn and converted to axis-angle.
   void pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
-            std::span<float, 72> pose) const;
+            std::span<float, body::kSmplPoseSize> pose) const;
   // betas: table().betas.count values (K) from the table's distribution (clamped when it says so).
   // Throws Error when betas.size() != K.
   void betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
@@ -56,7 +57,7 @@ class Sampler {
   RangeTable table_;
   // Per joint-major component, the tie it belongs to (index into table_.ties) or −1, and for each
   // tie the slot of its first member.
-  std::array<int, 72> tie_of_{};
+  std::array<int, body::kSmplPoseSize> tie_of_{};
   std::vector<int> tie_slot_;
 };
 

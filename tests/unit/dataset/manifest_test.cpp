@@ -19,7 +19,7 @@ Manifest small_manifest() {
   const Plan plan = make_plan(request);
   Manifest manifest;
   manifest.generator = "smplsynth test";
-  manifest.command = plan_command(plan);
+  manifest.command = "smplsynth generate --ranges npt-code:4 --identities 3";
   manifest.plan_json = plan_json(plan);
   manifest.layout = Layout::kH5;
   manifest.complete = true;

@@ -96,36 +96,48 @@ TEST(DatasetPlan, JsonRoundTripsAndCommandNamesWhatMatters) {
   plan.model_sha256 = "abc";
   const std::string json = plan_json(plan);
   EXPECT_EQ(plan_json(plan_from_json(json, "manifest.json")), json);
-  const std::string command = plan_command(plan);
-  for (const char* part : {"--ranges npt-code:4", "--identities 2", "--triplets 5", "--seed 7",
-                           "--shuffle-vertices", "--pose-noise 0.01"})
-    EXPECT_NE(command.find(part), std::string::npos) << part << " in " << command;
   EXPECT_TRUE(throws_error_with([] { plan_from_json("{\"seed\": 1}", "m.json"); },
                                 {"m.json", "plan", "preset"}));
   EXPECT_TRUE(throws_error_with([] { plan_from_json("[1,2", "m.json"); },
                                 {"m.json", "expected a JSON object"}));
 }
 
-TEST(DatasetPlan, BadRequestsNameTheOption) {
+// The library names the request's fields, not the command line's flags (the CLI maps them).
+::testing::AssertionResult refused(const PlanRequest& request, std::string_view field,
+                                   std::initializer_list<std::string_view> fragments) {
+  try {
+    make_plan(request);
+  } catch (const RequestError& e) {
+    if (e.field() != field)
+      return ::testing::AssertionFailure() << "field " << e.field() << ", expected " << field;
+    return throws_error_with([&] { throw e; }, fragments);
+  }
+  return ::testing::AssertionFailure() << "make_plan accepted the request";
+}
+
+TEST(DatasetPlan, BadRequestsNameTheField) {
   PlanRequest unknown;
   unknown.preset = "nptt";
-  EXPECT_TRUE(throws_error_with([&] { make_plan(unknown); },
-                                {"--preset nptt", "unknown preset", "did you mean 'npt'"}));
+  EXPECT_TRUE(refused(unknown, "preset", {"preset: nptt", "unknown preset", "did you mean 'npt'"}));
   PlanRequest zero;
   zero.shard_size = 0;
-  EXPECT_TRUE(throws_error_with([&] { make_plan(zero); }, {"--shard-size", "positive", "got 0"}));
+  EXPECT_TRUE(refused(zero, "shard_size", {"shard_size: must be a positive integer, got 0"}));
   PlanRequest bad_count;
-  bad_count.ranges = {"npt-code:zero"};
-  EXPECT_TRUE(throws_error_with([&] { make_plan(bad_count); },
-                                {"--ranges npt-code:zero", "COUNT must be a positive integer"}));
+  bad_count.ranges = {"npt-code:2", "npt-code:zero"};
+  EXPECT_TRUE(refused(bad_count, "ranges[1]",
+                      {"ranges[1]: 'npt-code:zero': COUNT must be a positive integer"}));
   PlanRequest mismatch;
   mismatch.ranges = {"npt-code:5"};
   mismatch.poses = 6;
-  EXPECT_TRUE(throws_error_with([&] { make_plan(mismatch); }, {"--poses", "add up to 5"}));
+  EXPECT_TRUE(refused(mismatch, "poses", {"poses: 6", "add up to 5"}));
   PlanRequest fixed;
   fixed.preset = "npt";
   fixed.identities = 4;
-  EXPECT_TRUE(throws_error_with([&] { make_plan(fixed); }, {"--preset npt", "leave them out"}));
+  EXPECT_TRUE(refused(fixed, "preset", {"preset: npt fixes", "leave them out"}));
+  PlanRequest noisy_tree;
+  noisy_tree.layout = Layout::kNptObj;
+  noisy_tree.pose_noise = 0.01;
+  EXPECT_TRUE(refused(noisy_tree, "layout", {"apply to the h5 layout only"}));
   PlanRequest missing;
   missing.ranges = {"npt-cod"};
   EXPECT_TRUE(throws_error_with([&] { make_plan(missing); },
@@ -134,8 +146,8 @@ TEST(DatasetPlan, BadRequestsNameTheOption) {
                                 {"tset", "unknown split", "train, test-seen, test-unseen"}));
   PlanRequest lonely;
   lonely.identities = 1;
-  EXPECT_TRUE(throws_error_with([&] { make_plan(lonely); },
-                                {"plan: identities", "pairs two identities", "got 1"}));
+  EXPECT_TRUE(
+      refused(lonely, "identities", {"identities: expected 2 to 2^24", "two identities", "got 1"}));
 }
 
 // A manifest's plan is checked before anything is drawn from it or written where it says: each

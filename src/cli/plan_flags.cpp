@@ -1,0 +1,75 @@
+#include "plan_flags.hpp"
+
+#include <array>
+#include <cstdio>
+#include <utility>
+
+#include "smplsynth/core/error.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+// PlanRequest's fields and their flags.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 10> kFlags{{
+    {"preset", "--preset"},
+    {"ranges", "--ranges"},
+    {"identities", "--identities"},
+    {"poses", "--poses"},
+    {"triplets", "--triplets"},
+    {"shard_size", "--shard-size"},
+    {"seed", "--seed"},
+    {"layout", "--layout"},
+    {"shuffle_vertices", "--shuffle-vertices"},
+    {"pose_noise", "--pose-noise"},
+}};
+
+}  // namespace
+
+std::string flag_of(std::string_view field) {
+  const std::string_view member = field.substr(0, field.find('['));  // ranges[k] → ranges
+  for (const auto& [name, flag] : kFlags)
+    if (name == member) return std::string(flag);
+  return std::string(field);
+}
+
+dataset::Plan make_plan_from_flags(const dataset::PlanRequest& request,
+                                   const std::string& model_name) {
+  dataset::Plan plan;
+  try {
+    plan = dataset::make_plan(request);
+  } catch (const dataset::RequestError& e) {
+    fail(flag_of(e.field()), e.message());
+  }
+  plan.model_name = model_name;
+  plan.command = plan_command(plan);
+  return plan;
+}
+
+std::string plan_command(const dataset::Plan& plan) {
+  std::string command = "smplsynth generate";
+  const auto add = [&](std::string_view option, std::string_view value) {
+    command.append(" ").append(option).append(" ").append(value);
+  };
+  if (!plan.preset.empty()) add("--preset", plan.preset);
+  if (!plan.model_name.empty()) add("--model", plan.model_name);
+  if (plan.preset.empty()) {
+    for (const dataset::PoseSource& source : plan.pose_sources)
+      add("--ranges", source.name + ":" + std::to_string(source.count));
+    add("--identities", std::to_string(plan.identities));
+    add("--poses", std::to_string(plan.poses));
+  }
+  add("--triplets", std::to_string(plan.splits.front().triplets));
+  add("--shard-size", std::to_string(plan.shard_size));
+  add("--seed", std::to_string(plan.seed));
+  add("--layout", to_string(plan.layout));
+  if (plan.shuffle_vertices) command += " --shuffle-vertices";
+  if (plan.pose_noise > 0) {
+    char sigma[32];
+    std::snprintf(sigma, sizeof sigma, "%.17g", plan.pose_noise);
+    add("--pose-noise", sigma);
+  }
+  add("--compression", to_string(plan.compression));
+  return command;
+}
+
+}  // namespace smplsynth::cli

@@ -1,0 +1,25 @@
+// `generate`'s flags for a dataset plan, in one place: the flag of each PlanRequest field (for
+// the library's errors, which name fields), and the canonical command line that makes a plan
+// again (recorded in its manifest and shards).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "smplsynth/dataset/plan.hpp"
+
+namespace smplsynth::cli {
+
+// "shard_size" → "--shard-size", "ranges[1]" → "--ranges"; a field without a flag as it is.
+std::string flag_of(std::string_view field);
+
+// dataset::make_plan, its RequestErrors naming flags ("--shard-size: must be a positive ..."),
+// with the --model as given (empty: the built-in body) and plan.command set to plan_command.
+dataset::Plan make_plan_from_flags(const dataset::PlanRequest& request,
+                                   const std::string& model_name);
+
+// "smplsynth generate --seed 0 ...": what makes this plan's dataset, leaving out what does not
+// change the data (--threads, --resume, ...).
+std::string plan_command(const dataset::Plan& plan);
+
+}  // namespace smplsynth::cli
