@@ -1,6 +1,5 @@
 #include "smplsynth/body/checked_mesh.hpp"
 
-#include <ostream>
 
 #include "smplsynth/body/mesh_topology.hpp"
 
@@ -28,13 +27,6 @@ CheckedMesh read_checked_mesh(const std::filesystem::path& path) {
   checked.defects.degenerate_faces = report.degenerate_faces;
   checked.defects.unreferenced_vertices = report.unreferenced_vertices;
   return checked;
-}
-
-io::TriangleMesh read_mesh_warning(const std::filesystem::path& path, std::ostream& warnings) {
-  CheckedMesh checked = read_checked_mesh(path);
-  for (const std::string& line : checked.defects.warnings())
-    warnings << "smplsynth: warning: " << path.string() << ": " << line << "\n";
-  return std::move(checked.mesh);
 }
 
 }  // namespace smplsynth::body

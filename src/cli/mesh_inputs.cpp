@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <ostream>
 
 #include "body_params.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
@@ -57,7 +58,7 @@ std::vector<NamedMesh> file_meshes(const MeshInputOptions& options, const body::
                                    std::ostream& warnings) {
   std::vector<NamedMesh> meshes;
   for (const std::string& file : options.meshes) {
-    io::TriangleMesh mesh = body::read_mesh_warning(file, warnings);
+    io::TriangleMesh mesh = read_mesh_with_warnings(file, warnings);
     const bool model_topology =
         mesh.vertices.rows() == model.vertex_count() && mesh.faces == model.arrays().faces;
     meshes.push_back({std::filesystem::path(file).stem().string(), std::move(mesh.vertices),
@@ -120,6 +121,13 @@ std::vector<NamedMesh> load_input_meshes(const MeshInputOptions& options, const 
     return named_bodies(std::filesystem::path(options.params).stem().string(), model,
                         read_body_params(options.params, model));
   return file_meshes(options, model, warnings);
+}
+
+io::TriangleMesh read_mesh_with_warnings(const std::filesystem::path& path, std::ostream& warnings) {
+  body::CheckedMesh checked = body::read_checked_mesh(path);
+  for (const std::string& line : checked.defects.warnings())
+    warnings << "smplsynth: warning: " << path.string() << ": " << line << "\n";
+  return std::move(checked.mesh);
 }
 
 }  // namespace smplsynth::cli

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "smplsynth/body/model.hpp"
 #include "smplsynth/dataset/triplet.hpp"
+#include "smplsynth/io/mesh_file.hpp"
 
 namespace smplsynth::cli {
 
@@ -52,5 +54,9 @@ std::vector<NamedMesh> triplet_meshes(const dataset::DatasetSplit& split, std::i
 
 // The model the options name.
 body::Model load_input_model(const MeshInputOptions& options);
+
+// body::read_checked_mesh, printing each defect to `warnings` as
+// "smplsynth: warning: FILE: 3 non-manifold edges (...)".
+io::TriangleMesh read_mesh_with_warnings(const std::filesystem::path& path, std::ostream& warnings);
 
 }  // namespace smplsynth::cli

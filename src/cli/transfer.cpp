@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "named_option.hpp"
 #include "json_summary.hpp"
+#include "mesh_inputs.hpp"
 #include "named_option.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/core/error.hpp"
@@ -43,8 +44,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 void transfer_pair(const TransferOptions& options, transfer::NptNetwork& network, Output& output) {
   const auto start = std::chrono::steady_clock::now();
-  const io::TriangleMesh identity = body::read_mesh_warning(options.identity, output.err);
-  const io::TriangleMesh pose = body::read_mesh_warning(options.pose, output.err);
+  const io::TriangleMesh identity = read_mesh_with_warnings(options.identity, output.err);
+  const io::TriangleMesh pose = read_mesh_with_warnings(options.pose, output.err);
   if (network.variant() == transfer::NptVariant::kOriginal &&
       identity.vertices.rows() != pose.vertices.rows())
     fail("transfer", "the original variant needs meshes with the same vertex count, but " +

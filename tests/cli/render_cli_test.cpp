@@ -145,5 +145,20 @@ TEST(RenderCli, RefusesBadInput) {
       << result.err;
 }
 
+// A mesh file with defects is read with one warning line per kind of defect, naming the file.
+TEST(RenderCli, DefectiveMeshFilesAreNamedInWarnings) {
+  ScratchDir dir;
+  smplsynth::testing::write_bytes(dir / "bad.obj",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0.5 -1 0.5\n"
+                                  "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 2 5\n");
+  const Result r = smplsynth({"render", (dir / "bad.obj").string(), "--out", dir.path().string(),
+                              "--size", "32x32"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("smplsynth: warning: " + (dir / "bad.obj").string() +
+                       ": 1 non-manifold edges"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace smplsynth::cli

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <filesystem>
-#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -35,9 +34,5 @@ struct CheckedMesh {
 
 // Reads `path` (.obj, .ply, .off) and counts its defects. Throws the Errors of io::read_mesh.
 CheckedMesh read_checked_mesh(const std::filesystem::path& path);
-
-// read_checked_mesh(), printing each warning to `warnings` as
-// "smplsynth: warning: FILE: 3 non-manifold edges (...)".
-io::TriangleMesh read_mesh_warning(const std::filesystem::path& path, std::ostream& warnings);
 
 }  // namespace smplsynth::body

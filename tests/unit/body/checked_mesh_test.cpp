@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <sstream>
 
 #include "support/test_data.hpp"
 
@@ -40,13 +39,6 @@ TEST(CheckedMesh, CountsEachDefect) {
   EXPECT_NE(warnings[1].find("1 degenerate faces"), std::string::npos);
   EXPECT_NE(warnings[2].find("1 unreferenced vertices"), std::string::npos);
 
-  std::ostringstream err;
-  const io::TriangleMesh mesh = read_mesh_warning(dir / "bad.obj", err);
-  EXPECT_EQ(mesh.faces.rows(), 6);
-  EXPECT_NE(err.str().find("smplsynth: warning: " + (dir / "bad.obj").string() +
-                           ": 1 non-manifold edges"),
-            std::string::npos)
-      << err.str();
 }
 
 TEST(CheckedMesh, CleanMeshHasNoWarnings) {
