@@ -1,6 +1,5 @@
 #include "smplsynth/transfer/weights_file.hpp"
 
-#include <cstring>
 #include <span>
 #include <vector>
 
@@ -14,8 +13,6 @@ namespace smplsynth::transfer {
 namespace {
 
 namespace h5 = io::hdf5;
-
-constexpr char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
 
 // The string attribute `name` of the root, or Error saying the file is not smplsynth weights.
 std::string expect_string(const h5::Group& root, std::string_view name,
@@ -64,10 +61,9 @@ std::string_view to_string(WeightsFormat format) {
 }
 
 WeightsFormat detect_weights_format(const std::filesystem::path& path) {
-  const std::vector<std::byte> head = io::read_file_head(path, sizeof kHdf5Signature);
-  if (head.size() == sizeof kHdf5Signature &&
-      std::memcmp(head.data(), kHdf5Signature, sizeof kHdf5Signature) == 0)
-    return WeightsFormat::kHdf5;
+  if (h5::File::is_hdf5(path)) return WeightsFormat::kHdf5;
+  // Both PyTorch formats are told apart by their first bytes (a zip's "PK", a pickle's protocol).
+  const std::vector<std::byte> head = io::read_file_head(path, 8);
   if (const auto torch = io::detect_torch_format(head))
     return *torch == io::TorchFormat::kZip ? WeightsFormat::kTorchZip : WeightsFormat::kTorchLegacy;
   fail(path.string(),
