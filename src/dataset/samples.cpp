@@ -12,7 +12,7 @@ namespace smplsynth::dataset {
 struct SampleMaker::State {
   const Plan& plan;
   body::ForwardPass pass;
-  int V, J, B;
+  int V, J, K;  // vertices, joints, betas per identity
   RowMatrixXf betas;  // identities×K: every identity's betas
   RowMatrixXf poses;  // poses×3J: every pose
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
@@ -29,19 +29,19 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
   s.J = model.joint_count();
   SMPLSYNTH_CHECK(!plan.pose_sources.empty());
   const ranges::RangeTable& betas_table = plan.pose_sources.front().table;
-  s.B = betas_table.betas.count;
-  if (s.B > model.shape_count())
-    fail(plan.pose_sources.front().name, "betas: draws " + std::to_string(s.B) +
+  s.K = betas_table.betas.count;
+  if (s.K > model.shape_count())
+    fail(plan.pose_sources.front().name, "betas: draws " + std::to_string(s.K) +
                                              " components, the model " + model.source() +
                                              " has only " + std::to_string(model.shape_count()));
   if (s.J != 24) fail(model.source(), "dataset generation needs a 24-joint SMPL model");
 
   // 1. Every identity's betas and every pose, once (they are small: identities×K and poses×72).
   const ranges::Sampler betas_sampler(betas_table);
-  s.betas.resize(plan.identities, s.B);
+  s.betas.resize(plan.identities, s.K);
   for (std::int64_t i = 0; i < plan.identities; ++i)
     betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
-                        std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.B)));
+                        std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.K)));
   s.poses.resize(plan.poses, body::kSmplPoseSize);
   for (const PoseSource& source : plan.pose_sources) {
     const ranges::Sampler sampler(source.table);
@@ -60,30 +60,53 @@ int SampleMaker::joint_count() const {
   return state_->J;
 }
 int SampleMaker::beta_count() const {
-  return state_->B;
+  return state_->K;
 }
 std::span<const float> SampleMaker::identity_betas(std::int64_t identity) const {
-  return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->B)};
+  return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->K)};
 }
 std::span<const float> SampleMaker::pose_parameters(std::int64_t pose) const {
   return {state_->poses.row(pose).data(), body::kSmplPoseSize};
 }
 
-void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t count,
-                       SampleBlock& block) {
-  State& s = *state_;
-  const Plan& plan = s.plan;
-  const std::int64_t V = s.V, J = s.J, B = s.B;
-  block.first = first;
-  block.count = count;
+// Where each mesh's random draws come from, per split (docs/format.md).
+struct SampleMaker::MeshStreams {
+  std::string permutation[2];  // identity, pose
+  std::string noise;           // the pose mesh's vertex noise
+  explicit MeshStreams(const std::string& split)
+      : permutation{"dataset.permutation.identity." + split, "dataset.permutation.pose." + split},
+        noise("dataset.pose-noise." + split) {}
+};
 
-  // 1. The triplets, and the 3·count bodies: rows [0,n) identity meshes, [n,2n) pose meshes,
-  //    [2n,3n) targets.
+namespace {
+
+// Every array of `block` sized for `count` samples: V vertices, J joints, K betas.
+void size_block(SampleBlock& block, const Plan& plan, std::int64_t count, std::int64_t V,
+                std::int64_t J, std::int64_t K) {
+  for (const Role role : kRoles) {
+    SampleBlock::Meshes& meshes = block[role];
+    meshes.vertices.resize(static_cast<std::size_t>(count * V * 3));
+    meshes.joints.resize(static_cast<std::size_t>(count * J * 3));
+    meshes.index.resize(static_cast<std::size_t>(count * 2));
+    const bool parameters = has_parameters(role);
+    meshes.betas.resize(parameters ? static_cast<std::size_t>(count * K) : 0);
+    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * body::kSmplPoseSize) : 0);
+    meshes.permutation.resize(
+        parameters && plan.shuffle_vertices ? static_cast<std::size_t>(count * V) : 0);
+  }
+}
+
+}  // namespace
+
+// Step 1 of make: the triplets of samples [first, first + count) and their 3·count bodies' betas
+// and poses, rows [0,n) identity meshes, [n,2n) pose meshes, [2n,3n) targets.
+void SampleMaker::gather_bodies(const SplitPlan& split, std::int64_t first, std::int64_t count) {
+  State& s = *state_;
   s.triplets.resize(static_cast<std::size_t>(count));
-  s.batch_betas.resize(3 * count, B);
+  s.batch_betas.resize(3 * count, s.K);
   s.batch_poses.resize(3 * count, body::kSmplPoseSize);
   for (std::int64_t n = 0; n < count; ++n) {
-    const TripletDraw t = draw_triplet(plan, split, first + n);
+    const TripletDraw t = draw_triplet(s.plan, split, first + n);
     s.triplets[static_cast<std::size_t>(n)] = t;
     const std::int64_t identity[3] = {t.identity, t.pose_identity, t.identity};
     const std::int64_t pose[3] = {t.identity_pose, t.pose, t.pose};
@@ -92,67 +115,72 @@ void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t 
       s.batch_poses.row(r * count + n) = s.poses.row(pose[r]);
     }
   }
+}
+
+// Step 3 of make, for one mesh: sample first + n's mesh of `role` into row n of block[role]: its
+// ids, joints and parameters, then its vertices, noised (the pose mesh) and permuted. `noisy` is
+// the caller's scratch.
+void SampleMaker::store_mesh(Role role, std::int64_t first, std::int64_t n, std::int64_t count,
+                             const MeshStreams& streams, SampleBlock& block,
+                             std::vector<float>& noisy) const {
+  const State& s = *state_;
+  const Plan& plan = s.plan;
+  const std::int64_t V = s.V, J = s.J, K = s.K;
+  const TripletDraw& t = s.triplets[static_cast<std::size_t>(n)];
+  const std::int64_t sample = first + n, row = static_cast<int>(role) * count + n;
+  SampleBlock::Meshes& meshes = block[role];
+  meshes.index[2 * n] = static_cast<std::int32_t>(role == Role::kPose ? t.pose_identity : t.identity);
+  meshes.index[2 * n + 1] =
+      static_cast<std::int32_t>(role == Role::kIdentity ? t.identity_pose : t.pose);
+  std::copy_n(s.bodies.joints.row(row).data(), J * 3, meshes.joints.data() + n * J * 3);
+  if (has_parameters(role)) {
+    std::copy_n(s.batch_betas.row(row).data(), K, meshes.betas.data() + n * K);
+    std::copy_n(s.batch_poses.row(row).data(), body::kSmplPoseSize,
+                meshes.pose.data() + n * body::kSmplPoseSize);
+  }
+  const float* source = s.bodies.vertices.row(row).data();
+  if (role == Role::kPose && plan.pose_noise > 0) {
+    RandomStream noise(plan.seed, streams.noise, static_cast<std::uint64_t>(sample));
+    noisy.assign(source, source + V * 3);
+    for (float& x : noisy)
+      x = static_cast<float>(x + plan.pose_noise * noise.normal());
+    source = noisy.data();
+  }
+  float* stored = meshes.vertices.data() + n * V * 3;
+  if (!plan.shuffle_vertices) {
+    std::copy_n(source, V * 3, stored);
+    return;
+  }
+  // The target reuses the identity's permutation (stored once, with the identity), so the
+  // identity's is drawn first (kRoles order).
+  const std::int32_t* order = block[Role::kIdentity].permutation.data() + n * V;
+  if (role != Role::kTarget) {
+    std::int32_t* permutation = meshes.permutation.data() + n * V;
+    RandomStream stream(plan.seed, streams.permutation[static_cast<int>(role)],
+                        static_cast<std::uint64_t>(sample));
+    random_permutation(stream, std::span<std::int32_t>(permutation, static_cast<std::size_t>(V)));
+    order = permutation;
+  }
+  for (std::int64_t k = 0; k < V; ++k)
+    std::copy_n(source + 3 * static_cast<std::int64_t>(order[k]), 3, stored + 3 * k);
+}
+
+void SampleMaker::make(const SplitPlan& split, std::int64_t first, std::int64_t count,
+                       SampleBlock& block) {
+  State& s = *state_;
+  block.first = first;
+  block.count = count;
+  // 1. The triplets and the parameters of their bodies.
+  gather_bodies(split, first, count);
   // 2. The forward pass of all of them at once.
   s.pass.run(s.batch_betas, s.batch_poses, RowMatrixXf(0, 3), s.bodies);
-
-  // 3. Store each mesh: parameters, then vertices noised (pose mesh) and permuted.
-  for (const Role role : kRoles) {
-    SampleBlock::Meshes& meshes = block[role];
-    meshes.vertices.resize(static_cast<std::size_t>(count * V * 3));
-    meshes.joints.resize(static_cast<std::size_t>(count * J * 3));
-    meshes.index.resize(static_cast<std::size_t>(count * 2));
-    const bool parameters = has_parameters(role);
-    meshes.betas.resize(parameters ? static_cast<std::size_t>(count * B) : 0);
-    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * body::kSmplPoseSize) : 0);
-    meshes.permutation.resize(
-        parameters && plan.shuffle_vertices ? static_cast<std::size_t>(count * V) : 0);
-  }
-  const std::string permutation_purpose[2] = {"dataset.permutation.identity." + split.name,
-                                              "dataset.permutation.pose." + split.name};
-  const std::string noise_purpose = "dataset.pose-noise." + split.name;
+  // 3. Each mesh stored, samples in parallel.
+  size_block(block, s.plan, count, s.V, s.J, s.K);
+  const MeshStreams streams(split.name);
 #pragma omp parallel for schedule(static)
   for (std::int64_t n = 0; n < count; ++n) {
-    const TripletDraw& t = s.triplets[static_cast<std::size_t>(n)];
-    const std::int64_t sample = first + n;
     std::vector<float> noisy;
-    for (const Role role : kRoles) {
-      const int r = static_cast<int>(role);
-      SampleBlock::Meshes& meshes = block[role];
-      const std::int64_t row = r * count + n;
-      meshes.index[2 * n] =
-          static_cast<std::int32_t>(role == Role::kPose ? t.pose_identity : t.identity);
-      meshes.index[2 * n + 1] =
-          static_cast<std::int32_t>(role == Role::kIdentity ? t.identity_pose : t.pose);
-      std::copy_n(s.bodies.joints.row(row).data(), J * 3, meshes.joints.data() + n * J * 3);
-      if (has_parameters(role)) {
-        std::copy_n(s.batch_betas.row(row).data(), B, meshes.betas.data() + n * B);
-        std::copy_n(s.batch_poses.row(row).data(), body::kSmplPoseSize, meshes.pose.data() + n * body::kSmplPoseSize);
-      }
-      const float* source = s.bodies.vertices.row(row).data();
-      if (role == Role::kPose && plan.pose_noise > 0) {
-        RandomStream noise(plan.seed, noise_purpose, static_cast<std::uint64_t>(sample));
-        noisy.assign(source, source + V * 3);
-        for (float& x : noisy)
-          x = static_cast<float>(x + plan.pose_noise * noise.normal());
-        source = noisy.data();
-      }
-      float* stored = meshes.vertices.data() + n * V * 3;
-      if (!plan.shuffle_vertices) {
-        std::copy_n(source, V * 3, stored);
-        continue;
-      }
-      // The target reuses the identity's permutation (stored once, with the identity).
-      const std::int32_t* order = block[Role::kIdentity].permutation.data() + n * V;
-      if (role != Role::kTarget) {
-        std::int32_t* permutation = meshes.permutation.data() + n * V;
-        RandomStream stream(plan.seed, permutation_purpose[r], static_cast<std::uint64_t>(sample));
-        random_permutation(stream,
-                           std::span<std::int32_t>(permutation, static_cast<std::size_t>(V)));
-        order = permutation;
-      }
-      for (std::int64_t k = 0; k < V; ++k)
-        std::copy_n(source + 3 * static_cast<std::int64_t>(order[k]), 3, stored + 3 * k);
-    }
+    for (const Role role : kRoles) store_mesh(role, first, n, count, streams, block, noisy);
   }
 }
 

@@ -56,6 +56,10 @@ class SampleMaker {
 
  private:
   struct State;
+  struct MeshStreams;
+  void gather_bodies(const SplitPlan& split, std::int64_t first, std::int64_t count);
+  void store_mesh(Role role, std::int64_t first, std::int64_t n, std::int64_t count,
+                  const MeshStreams& streams, SampleBlock& block, std::vector<float>& noisy) const;
   std::unique_ptr<State> state_;
 };
 
