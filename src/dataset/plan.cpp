@@ -243,7 +243,10 @@ TripletDraw draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t 
   return triplet;
 }
 
-Plan make_plan(const PlanRequest& request) {
+namespace {
+
+// The request's settings that need no drawing, checked.
+Plan plan_settings(const PlanRequest& request) {
   Plan plan;
   plan.seed = request.seed;
   plan.preset = request.preset;
@@ -259,26 +262,35 @@ Plan make_plan(const PlanRequest& request) {
   // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
   // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.
   if (request.layout == Layout::kNptObj && (request.shuffle_vertices || request.pose_noise > 0))
-    throw RequestError("layout", "npt-obj: shuffled vertices and pose noise apply to the h5 layout only");
+    throw RequestError("layout",
+                       "npt-obj: shuffled vertices and pose noise apply to the h5 layout only");
+  return plan;
+}
 
-  std::vector<std::string> ranges = request.ranges;
+// The "TABLE[:COUNT]" arguments the plan's poses come from: the preset's, the request's, or
+// npt-code alone.
+std::vector<std::string> table_arguments(const PlanRequest& request) {
   if (request.preset == "npt") {
     // The protocol fixes the bodies; only the train triplet count may change.
-    if (!ranges.empty() || request.identities >= 0 || request.poses >= 0)
+    if (!request.ranges.empty() || request.identities >= 0 || request.poses >= 0)
       throw RequestError("preset", "npt fixes the ranges, identities and poses (30 identities, "
                                    "800 poses from npt-code:400 and npt-code-straight:400); "
                                    "leave them out");
-    ranges = {"npt-code:400", "npt-code-straight:400"};
-  } else if (!request.preset.empty()) {
+    return {"npt-code:400", "npt-code-straight:400"};
+  }
+  if (!request.preset.empty()) {
     const std::vector<std::string> presets{"npt"};
     std::string message = request.preset + ": unknown preset (known: npt)";
     if (const auto close = closest_match(request.preset, presets))
       message.append("; did you mean '").append(*close).append("'?");
     throw RequestError("preset", message);
   }
-  if (ranges.empty()) ranges = {"npt-code"};
+  return request.ranges.empty() ? std::vector<std::string>{"npt-code"} : request.ranges;
+}
 
-  // 1. The pose sources, in order; a source without COUNT takes the poses left over.
+// plan.pose_sources and plan.poses from the table arguments, in order; a table without COUNT
+// takes the poses the others leave of `poses` (-1: 400 then, else the COUNTs' sum).
+void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges, std::int64_t poses) {
   std::int64_t first_pose = 0;
   int open_ended = -1;
   for (std::size_t k = 0; k < ranges.size(); ++k) {
@@ -287,33 +299,37 @@ Plan make_plan(const PlanRequest& request) {
     PoseSource& source = plan.pose_sources.back();
     if (source.count < 0) {
       if (open_ended >= 0)
-        throw RequestError(ranges_field(k), "'" + argument + "': only one table may leave out its COUNT");
+        throw RequestError(ranges_field(k),
+                           "'" + argument + "': only one table may leave out its COUNT");
       open_ended = static_cast<int>(plan.pose_sources.size()) - 1;
       source.count = 0;
     }
     first_pose += source.count;
   }
   const std::int64_t counted = first_pose;
-  plan.poses = request.poses >= 0 ? request.poses : (open_ended >= 0 ? 400 : counted);
+  plan.poses = poses >= 0 ? poses : (open_ended >= 0 ? 400 : counted);
   require_positive(plan.poses, "poses");
-  if (open_ended >= 0) {
-    if (plan.poses <= counted)
-      throw RequestError("poses", std::to_string(plan.poses) + " leaves no poses for the table " +
-                                      ranges[static_cast<std::size_t>(open_ended)] +
-                                      " (the others take " + std::to_string(counted) + ")");
-    plan.pose_sources[static_cast<std::size_t>(open_ended)].count = plan.poses - counted;
-    std::int64_t next = 0;
-    for (PoseSource& source : plan.pose_sources) {
-      source.first_pose = next;
-      next += source.count;
-    }
-  } else if (plan.poses != counted) {
-    throw RequestError("poses", std::to_string(plan.poses) +
-                                    " does not match the tables' COUNTs, which add up to " +
-                                    std::to_string(counted));
+  if (open_ended < 0) {
+    if (plan.poses != counted)
+      throw RequestError("poses", std::to_string(plan.poses) +
+                                      " does not match the tables' COUNTs, which add up to " +
+                                      std::to_string(counted));
+    return;
   }
+  if (plan.poses <= counted)
+    throw RequestError("poses", std::to_string(plan.poses) + " leaves no poses for the table " +
+                                    ranges[static_cast<std::size_t>(open_ended)] +
+                                    " (the others take " + std::to_string(counted) + ")");
+  plan.pose_sources[static_cast<std::size_t>(open_ended)].count = plan.poses - counted;
+  std::int64_t next = 0;
+  for (PoseSource& source : plan.pose_sources) {
+    source.first_pose = next;
+    next += source.count;
+  }
+}
 
-  // 2. Identities and splits.
+// plan.identities and plan.splits: the preset's protocol, or one train split of everything.
+void add_splits(Plan& plan, const PlanRequest& request) {
   const bool npt = request.preset == "npt";
   plan.identities = request.identities >= 0 ? request.identities : (npt ? 30 : 16);
   require_positive(plan.identities, "identities");
@@ -326,6 +342,14 @@ Plan make_plan(const PlanRequest& request) {
     plan.splits = {
         {"train", IdSet::interval(0, plan.identities), IdSet::interval(0, plan.poses), train}};
   }
+}
+
+}  // namespace
+
+Plan make_plan(const PlanRequest& request) {
+  Plan plan = plan_settings(request);
+  add_pose_sources(plan, table_arguments(request), request.poses);
+  add_splits(plan, request);
   check_plan(plan, "");
   return plan;
 }
