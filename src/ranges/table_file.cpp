@@ -420,68 +420,84 @@ class Validator {
   void read_betas(const toml::table& betas) {
     static const std::vector<std::string> kKeys = {"count", "distribution", "range",
                                                    "mean",  "std",          "clamp"};
-    static const std::vector<std::string> kKinds = {"uniform", "normal"};
     for (auto&& [key, node] : betas)
       if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
         unknown_key(key, "betas", kKeys);
-    BetaDistribution& d = table_.betas;
-    if (const toml::node* n = betas.get("count")) {
-      const auto* count = n->as_integer();
-      if (count == nullptr || count->get() < 1 || count->get() > kMostBetas)
-        error(n->source(), "betas.count: expected an integer in [1, " + std::to_string(kMostBetas) +
-                               "], got " +
-                               (count ? std::to_string(count->get()) : std::string(type_name(*n))));
-      else
-        d.count = int(count->get());
-    }
-    if (const toml::node* n = betas.get("distribution")) {
-      if (auto s = string_value(*n, "betas.distribution")) {
-        if (*s == "uniform" || *s == "normal")
-          d.kind =
-              *s == "uniform" ? BetaDistribution::Kind::kUniform : BetaDistribution::Kind::kNormal;
-        else {
-          error(n->source(), "betas.distribution: unknown distribution '" + *s + "'" +
-                                 suggestion(*s, kKinds) + "; expected " + quoted_list(kKinds));
-          return;  // the other keys depend on the distribution
-        }
-      } else {
-        return;
-      }
-    }
-    const bool uniform = d.kind == BetaDistribution::Kind::kUniform;
-    const auto misplaced = [&](std::string_view key, std::string_view belongs) {
-      if (const toml::node* n = betas.get(key))
-        error(n->source(), "betas." + std::string(key) + ": applies to distribution = \"" +
-                               std::string(belongs) + "\", not this one");
-    };
-    if (uniform) {
-      misplaced("mean", "normal");
-      misplaced("std", "normal");
-      if (const toml::node* n = betas.get("range")) {
-        if (auto b = bound_value(*n, "betas.range", 1.0, false, /*strictly=*/true)) {
-          d.lo = b->lo;
-          d.hi = b->hi;
-        }
-      } else if (betas.get("distribution") != nullptr) {
-        error(betas.source(), "betas: distribution \"uniform\" needs range = [lo, hi]");
-      }
-    } else {
-      misplaced("range", "uniform");
-      if (const toml::node* n = betas.get("mean"))
-        if (auto v = number_value(*n, "betas.mean")) d.mean = *v;
-      if (const toml::node* n = betas.get("std")) {
-        if (auto v = number_value(*n, "betas.std")) {
-          if (*v > 0)
-            d.stddev = *v;
-          else
-            error(n->source(), "betas.std: expected a positive number, got " + number_text(*v));
-        }
-      } else {
-        error(betas.source(), "betas: distribution \"normal\" needs std (and optionally mean)");
-      }
-    }
+    read_beta_count(betas);
+    if (!read_beta_kind(betas)) return;  // the other keys depend on the distribution
+    if (table_.betas.kind == BetaDistribution::Kind::kUniform)
+      read_uniform_betas(betas);
+    else
+      read_normal_betas(betas);
     if (const toml::node* n = betas.get("clamp"))
-      if (auto b = bound_value(*n, "betas.clamp", 1.0, false, /*strictly=*/true)) d.clamp = *b;
+      if (auto b = bound_value(*n, "betas.clamp", 1.0, false, /*strictly=*/true))
+        table_.betas.clamp = *b;
+  }
+
+  void read_beta_count(const toml::table& betas) {
+    const toml::node* n = betas.get("count");
+    if (n == nullptr) return;
+    const auto* count = n->as_integer();
+    if (count == nullptr || count->get() < 1 || count->get() > kMostBetas)
+      error(n->source(), "betas.count: expected an integer in [1, " + std::to_string(kMostBetas) +
+                             "], got " +
+                             (count ? std::to_string(count->get()) : std::string(type_name(*n))));
+    else
+      table_.betas.count = int(count->get());
+  }
+
+  // False when the distribution is unreadable (the keys that depend on it are not read then).
+  bool read_beta_kind(const toml::table& betas) {
+    static const std::vector<std::string> kKinds = {"uniform", "normal"};
+    const toml::node* n = betas.get("distribution");
+    if (n == nullptr) return true;  // uniform
+    const auto s = string_value(*n, "betas.distribution");
+    if (!s) return false;
+    if (*s != "uniform" && *s != "normal") {
+      error(n->source(), "betas.distribution: unknown distribution '" + *s + "'" +
+                             suggestion(*s, kKinds) + "; expected " + quoted_list(kKinds));
+      return false;
+    }
+    table_.betas.kind =
+        *s == "uniform" ? BetaDistribution::Kind::kUniform : BetaDistribution::Kind::kNormal;
+    return true;
+  }
+
+  // A key of the other distribution is an error, not silently ignored.
+  void refuse_misplaced(const toml::table& betas, std::string_view key, std::string_view belongs) {
+    if (const toml::node* n = betas.get(key))
+      error(n->source(), "betas." + std::string(key) + ": applies to distribution = \"" +
+                             std::string(belongs) + "\", not this one");
+  }
+
+  void read_uniform_betas(const toml::table& betas) {
+    refuse_misplaced(betas, "mean", "normal");
+    refuse_misplaced(betas, "std", "normal");
+    if (const toml::node* n = betas.get("range")) {
+      if (auto b = bound_value(*n, "betas.range", 1.0, false, /*strictly=*/true)) {
+        table_.betas.lo = b->lo;
+        table_.betas.hi = b->hi;
+      }
+    } else if (betas.get("distribution") != nullptr) {
+      error(betas.source(), "betas: distribution \"uniform\" needs range = [lo, hi]");
+    }
+  }
+
+  void read_normal_betas(const toml::table& betas) {
+    refuse_misplaced(betas, "range", "uniform");
+    if (const toml::node* n = betas.get("mean"))
+      if (auto v = number_value(*n, "betas.mean")) table_.betas.mean = *v;
+    const toml::node* n = betas.get("std");
+    if (n == nullptr) {
+      error(betas.source(), "betas: distribution \"normal\" needs std (and optionally mean)");
+      return;
+    }
+    if (auto v = number_value(*n, "betas.std")) {
+      if (*v > 0)
+        table_.betas.stddev = *v;
+      else
+        error(n->source(), "betas.std: expected a positive number, got " + number_text(*v));
+    }
   }
 
   // Warnings: the hard ±180° limit and the anatomical limits (anatomy.hpp).
