@@ -52,7 +52,7 @@ std::string interval(double lo, double hi, char close) {
 void compare_betas(const BetaDistribution& a, const BetaDistribution& b,
                    std::vector<FieldChange>& fields) {
   using Kind = BetaDistribution::Kind;
-  const auto kind = [](Kind k) { return std::string(k == Kind::kUniform ? "uniform" : "normal"); };
+  const auto kind = [](Kind k) { return std::string(name_of(BetaDistribution::kKindNames, k)); };
   if (a.count != b.count)
     fields.push_back({"betas.count", std::to_string(a.count), std::to_string(b.count)});
   if (a.kind != b.kind) fields.push_back({"betas.distribution", kind(a.kind), kind(b.kind)});

@@ -188,6 +188,23 @@ class Validator {
                             suggestion(key.str(), known) + "; expected " + quoted_list(known));
   }
 
+  // The value of an enum-valued key (`what` names its kind in the message); an error with the
+  // known names and a suggestion for any other string.
+  template <class E, std::size_t N>
+  std::optional<E> named_value(const toml::node& n, const std::string& key, std::string_view what,
+                               const std::array<NamedValue<E>, N>& names) {
+    const auto s = string_value(n, key);
+    if (!s) return std::nullopt;
+    std::vector<std::string> known;
+    for (const NamedValue<E>& named : names) {
+      if (named.name == *s) return named.value;
+      known.emplace_back(named.name);
+    }
+    error(n.source(), key + ": unknown " + std::string(what) + " '" + *s + "'" +
+                          suggestion(*s, known) + "; expected " + quoted_list(known));
+    return std::nullopt;
+  }
+
   void read_document(const toml::table& document) {
     static const std::vector<std::string> kKeys = {
         "name", "description", "units", "representation", "joints", "ties", "betas"};
@@ -202,30 +219,17 @@ class Validator {
 
     bool units_known = false;
     if (const toml::node* n = document.get("units")) {
-      if (auto s = string_value(*n, "units")) {
-        static const std::vector<std::string> kUnits = {"degrees", "radians"};
-        if (*s == "degrees" || *s == "radians") {
-          table_.units = *s == "degrees" ? Units::kDegrees : Units::kRadians;
-          units_known = true;
-        } else {
-          error(n->source(), "units: unknown units '" + *s + "'" + suggestion(*s, kUnits) +
-                                 "; expected " + quoted_list(kUnits));
-        }
+      if (auto units = named_value(*n, "units", "units", kUnitsNames)) {
+        table_.units = *units;
+        units_known = true;
       }
     } else {
       error({}, "missing key 'units' (\"degrees\" or \"radians\")");
     }
     if (const toml::node* n = document.get("representation")) {
-      if (auto s = string_value(*n, "representation")) {
-        static const std::vector<std::string> kRepresentations = {"axis-angle", "euler-xyz"};
-        if (*s == "axis-angle" || *s == "euler-xyz")
-          table_.representation =
-              *s == "axis-angle" ? Representation::kAxisAngle : Representation::kEulerXyz;
-        else
-          error(n->source(), "representation: unknown representation '" + *s + "'" +
-                                 suggestion(*s, kRepresentations) + "; expected " +
-                                 quoted_list(kRepresentations));
-      }
+      if (auto representation =
+              named_value(*n, "representation", "representation", kRepresentationNames))
+        table_.representation = *representation;
     } else {
       error({}, "missing key 'representation' (\"axis-angle\" or \"euler-xyz\")");
     }
@@ -448,19 +452,12 @@ class Validator {
 
   // False when the distribution is unreadable (the keys that depend on it are not read then).
   bool read_beta_kind(const toml::table& betas) {
-    static const std::vector<std::string> kKinds = {"uniform", "normal"};
     const toml::node* n = betas.get("distribution");
     if (n == nullptr) return true;  // uniform
-    const auto s = string_value(*n, "betas.distribution");
-    if (!s) return false;
-    if (*s != "uniform" && *s != "normal") {
-      error(n->source(), "betas.distribution: unknown distribution '" + *s + "'" +
-                             suggestion(*s, kKinds) + "; expected " + quoted_list(kKinds));
-      return false;
-    }
-    table_.betas.kind =
-        *s == "uniform" ? BetaDistribution::Kind::kUniform : BetaDistribution::Kind::kNormal;
-    return true;
+    const auto kind =
+        named_value(*n, "betas.distribution", "distribution", BetaDistribution::kKindNames);
+    if (kind) table_.betas.kind = *kind;
+    return kind.has_value();
   }
 
   // A key of the other distribution is an error, not silently ignored.
@@ -521,15 +518,6 @@ class Validator {
 };
 
 }  // namespace
-
-// Declared in table.hpp; defined here, with the parser that reads these same words.
-std::string_view to_string(Units units) {
-  return units == Units::kDegrees ? "degrees" : "radians";
-}
-
-std::string_view to_string(Representation representation) {
-  return representation == Representation::kAxisAngle ? "axis-angle" : "euler-xyz";
-}
 
 std::string_view to_string(Finding::Severity severity) {
   return severity == Finding::Severity::kError ? "error" : "warning";

@@ -10,15 +10,23 @@
 #include <vector>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/named_values.hpp"
 
 namespace smplsynth::ranges {
 
 enum class Units { kDegrees, kRadians };
+inline constexpr std::array<NamedValue<Units>, 2> kUnitsNames{
+    {{Units::kDegrees, "degrees"}, {Units::kRadians, "radians"}}};
+inline std::string_view to_string(Units units) { return name_of(kUnitsNames, units); }
+
 // What the bounds constrain: the 3 components of each joint's axis-angle vector (as the NPT
 // generator samples), or the intrinsic XYZ Euler angles of its local rotation.
 enum class Representation { kAxisAngle, kEulerXyz };
-std::string_view to_string(Units units);
-std::string_view to_string(Representation representation);
+inline constexpr std::array<NamedValue<Representation>, 2> kRepresentationNames{
+    {{Representation::kAxisAngle, "axis-angle"}, {Representation::kEulerXyz, "euler-xyz"}}};
+inline std::string_view to_string(Representation representation) {
+  return name_of(kRepresentationNames, representation);
+}
 
 // One component's closed interval, in radians. lo == hi is a fixed value.
 struct Bound {
@@ -43,7 +51,9 @@ struct Tie {
 
 struct BetaDistribution {
   enum class Kind { kUniform, kNormal };
-  int count = 10;  // B: betas drawn per identity
+  static constexpr std::array<NamedValue<Kind>, 2> kKindNames{
+      {{Kind::kUniform, "uniform"}, {Kind::kNormal, "normal"}}};
+  int count = 10;  // K: betas drawn per identity
   Kind kind = Kind::kUniform;
   double lo = -4.0, hi = 4.0;       // uniform: [lo, hi)
   double mean = 0.0, stddev = 1.0;  // normal
