@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "mesh_inputs.hpp"
+#include "named_option.hpp"
 #include "smplsynth/body/vertex_normals.hpp"
 #include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/core/error.hpp"
@@ -63,7 +64,7 @@ void run_export(const ExportOptions& options, Output& output) {
   set_thread_count(options.threads);
   const std::string format_name =
       !options.format.empty() ? options.format : (options.color == "none" ? "obj" : "ply");
-  const io::ExportFormat format = *io::export_format_of("mesh." + format_name);
+  const io::ExportFormat format = parse_named(io::kExportFormatNames, format_name, "--format");
   if (options.color != "none" &&
       (format == io::ExportFormat::kObj || format == io::ExportFormat::kStl))
     fail("--color", options.color + ": ." + format_name +
@@ -100,7 +101,7 @@ void setup_export(CLI::App& app, Output& output) {
   command
       ->add_option("--format", options->format,
                    "obj, ply (binary), off or stl; default: ply with --color, obj without")
-      ->check(CLI::IsMember({"obj", "ply", "off", "stl"}));
+      ->check(one_of(io::kExportFormatNames));
   command
       ->add_option("--color", options->color,
                    "per-vertex colours: none, parts (body part, 24 colours) or order (vertex "

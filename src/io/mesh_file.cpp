@@ -495,26 +495,11 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
   write_through_openmesh(path, mesh, VertexAttributes{}, options, to_string(format));
 }
 
-std::string_view to_string(ExportFormat format) {
-  switch (format) {
-    case ExportFormat::kObj:
-      return "obj";
-    case ExportFormat::kPly:
-      return "ply";
-    case ExportFormat::kOff:
-      return "off";
-    case ExportFormat::kStl:
-      return "stl";
-  }
-  return "?";
-}
-
 std::optional<ExportFormat> export_format_of(const std::filesystem::path& path) {
   const std::string extension = lower_case_extension(path);
   if (extension.empty() || extension.front() != '.') return std::nullopt;
-  for (ExportFormat format :
-       {ExportFormat::kObj, ExportFormat::kPly, ExportFormat::kOff, ExportFormat::kStl})
-    if (std::string_view(extension).substr(1) == to_string(format)) return format;
+  for (const NamedValue<ExportFormat>& format : kExportFormatNames)
+    if (std::string_view(extension).substr(1) == format.name) return format.value;
   return std::nullopt;
 }
 

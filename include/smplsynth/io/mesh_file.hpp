@@ -7,10 +7,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string_view>
+
+#include "smplsynth/core/named_values.hpp"
 
 namespace smplsynth::io {
 
@@ -47,7 +50,15 @@ struct VertexAttributes {
 
 // The formats export_mesh() writes, by extension: .obj, .ply, .off and .stl.
 enum class ExportFormat { kObj, kPly, kOff, kStl };
-std::string_view to_string(ExportFormat format);  // "obj", "ply", "off", "stl"
+inline constexpr std::array<NamedValue<ExportFormat>, 4> kExportFormatNames{
+    {{ExportFormat::kObj, "obj"},
+     {ExportFormat::kPly, "ply"},
+     {ExportFormat::kOff, "off"},
+     {ExportFormat::kStl, "stl"}}};
+inline std::string_view to_string(ExportFormat format) {
+  return name_of(kExportFormatNames, format);
+}
+// The format a file name's extension names (any case), or nullopt.
 std::optional<ExportFormat> export_format_of(const std::filesystem::path& path);
 
 // Writes `mesh` with OpenMesh as write_mesh() does, with vertex normals and colours where given:
