@@ -104,7 +104,8 @@ TEST(CheckShippedWeights, BeatTheIdentityBaselineAsDocumented) {
   // weights/npt-default-body.pt (docs/weights.md) on the test splits of --preset npt (the train
   // split cut to 8 triplets; the test splits do not depend on it): it must move the identity
   // towards the target pose, scoring well below the identity left unchanged, and reach the
-  // PMD ×10⁴ that docs/weights.md reports (307.01 seen, 292.60 unseen).
+  // PMD ×10⁴ that docs/weights.md reports (8.72 seen, 9.40 unseen), below the seed's skeleton
+  // baseline (27.4 / 31.1).
   ScratchDir dir;
   const Result made = smplsynth({"generate", "--preset", "npt", "--triplets", "8", "--out",
                                  (dir / "npt").string(), "--quiet"});
@@ -119,11 +120,11 @@ TEST(CheckShippedWeights, BeatTheIdentityBaselineAsDocumented) {
     EXPECT_NE(at, std::string::npos) << split << " " << method;
     return std::stod(r.out.substr(r.out.find("\"mean\": ", at) + 8));
   };
-  const double documented[2] = {307.01e-4, 292.60e-4};
+  const double documented[2] = {8.72e-4, 9.40e-4};
   int s = 0;
   for (const std::string split : {"test-seen", "test-unseen"}) {
     const double network = mean_of(split, "network");
-    EXPECT_LT(network, 0.7 * mean_of(split, "identity_unchanged")) << split;
+    EXPECT_LT(network, 0.05 * mean_of(split, "identity_unchanged")) << split;
     EXPECT_NEAR(network, documented[s++], 0.01e-4) << split;
   }
 }
