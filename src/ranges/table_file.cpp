@@ -321,72 +321,86 @@ class Validator {
     return {};
   }
 
+  // The tie each component is in, by its label, while the ties are read.
+  using TieOwners = std::array<std::array<std::string, 3>, kJoints>;
+
   void read_ties(const toml::array& ties) {
+    TieOwners owner;
+    for (std::size_t t = 0; t < ties.size(); ++t) read_tie(ties[t], t, owner);
+  }
+
+  // ties[t]: its name, its members, their bounds. A tie without readable members is not kept.
+  void read_tie(const toml::node& node, std::size_t t, TieOwners& owner) {
     static const std::vector<std::string> kKeys = {"name", "members"};
-    std::array<std::array<std::string, 3>, kJoints> owner;  // the tie each component is in
-    for (std::size_t t = 0; t < ties.size(); ++t) {
-      const toml::table* tie = ties[t].as_table();
-      const std::string label = "ties[" + std::to_string(t) + "]";
-      if (tie == nullptr) {
-        error(ties[t].source(),
-              label + ": expected a table ([[ties]]), got " + std::string(type_name(ties[t])));
-        continue;
-      }
-      for (auto&& [key, node] : *tie)
-        if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
-          unknown_key(key, label, kKeys);
-      Tie result;
-      if (const toml::node* n = tie->get("name")) {
-        if (auto s = string_value(*n, label + ".name")) result.name = *s;
-      } else {
-        error(tie->source(), label + ": missing key 'name'");
-      }
-      const std::string what = result.name.empty() ? label : "tie '" + result.name + "'";
-      for (const Tie& other : table_.ties)
-        if (!result.name.empty() && other.name == result.name)
-          error(tie->get("name")->source(), "duplicate tie name '" + result.name + "'");
-      const toml::node* members_node = tie->get("members");
-      if (members_node == nullptr) {
-        error(tie->source(), what + ": missing key 'members'");
-        continue;
-      }
-      const toml::array* members = members_node->as_array();
-      if (members == nullptr) {
-        error(members_node->source(), what +
-                                          ": members: expected an array of \"joint.axis\" "
-                                          "strings, got " +
-                                          std::string(type_name(*members_node)));
-        continue;
-      }
-      bool members_ok = true;
-      std::vector<toml::source_region> member_regions;
-      for (const toml::node& m : *members) {
-        const std::vector<Component> parsed = parse_member(m, what);
-        if (parsed.empty()) members_ok = false;
-        for (Component c : parsed) {
-          std::string& previous = owner[c.joint][c.axis];
-          if (std::find(result.members.begin(), result.members.end(), c) != result.members.end()) {
-            error(m.source(), what + ": " + component_name(c) + " is listed twice");
-            members_ok = false;
-          } else if (!previous.empty()) {
-            error(m.source(), what + ": " + component_name(c) + " is already in " + previous +
-                                  " (a component can share only one draw)");
-            members_ok = false;
-          } else {
-            previous = what;
-            result.members.push_back(c);
-            member_regions.push_back(m.source());
-          }
+    const std::string label = "ties[" + std::to_string(t) + "]";
+    const toml::table* tie = node.as_table();
+    if (tie == nullptr) {
+      error(node.source(),
+            label + ": expected a table ([[ties]]), got " + std::string(type_name(node)));
+      return;
+    }
+    for (auto&& [key, value] : *tie)
+      if (std::find(kKeys.begin(), kKeys.end(), key.str()) == kKeys.end())
+        unknown_key(key, label, kKeys);
+    Tie result;
+    if (const toml::node* n = tie->get("name")) {
+      if (auto s = string_value(*n, label + ".name")) result.name = *s;
+    } else {
+      error(tie->source(), label + ": missing key 'name'");
+    }
+    const std::string what = result.name.empty() ? label : "tie '" + result.name + "'";
+    for (const Tie& other : table_.ties)
+      if (!result.name.empty() && other.name == result.name)
+        error(tie->get("name")->source(), "duplicate tie name '" + result.name + "'");
+    const toml::node* members_node = tie->get("members");
+    if (members_node == nullptr) {
+      error(tie->source(), what + ": missing key 'members'");
+      return;
+    }
+    const toml::array* members = members_node->as_array();
+    if (members == nullptr) {
+      error(members_node->source(), what +
+                                        ": members: expected an array of \"joint.axis\" "
+                                        "strings, got " +
+                                        std::string(type_name(*members_node)));
+      return;
+    }
+    std::vector<toml::source_region> member_regions;
+    bool members_ok = read_tie_members(*members, what, owner, result, member_regions);
+    if (members_ok && result.members.size() < 2) {
+      error(members_node->source(), what + ": a tie needs at least 2 members, got " +
+                                        std::to_string(result.members.size()));
+      members_ok = false;
+    }
+    if (members_ok) check_tie_bounds(result, what, member_regions);
+    table_.ties.push_back(std::move(result));
+  }
+
+  // The "joint.axis" members of tie `what` into result.members (with their source regions);
+  // false when one is unreadable, listed twice, or already in another tie.
+  bool read_tie_members(const toml::array& members, const std::string& what, TieOwners& owner,
+                        Tie& result, std::vector<toml::source_region>& member_regions) {
+    bool members_ok = true;
+    for (const toml::node& m : members) {
+      const std::vector<Component> parsed = parse_member(m, what);
+      if (parsed.empty()) members_ok = false;
+      for (Component c : parsed) {
+        std::string& previous = owner[c.joint][c.axis];
+        if (std::find(result.members.begin(), result.members.end(), c) != result.members.end()) {
+          error(m.source(), what + ": " + component_name(c) + " is listed twice");
+          members_ok = false;
+        } else if (!previous.empty()) {
+          error(m.source(), what + ": " + component_name(c) + " is already in " + previous +
+                                " (a component can share only one draw)");
+          members_ok = false;
+        } else {
+          previous = what;
+          result.members.push_back(c);
+          member_regions.push_back(m.source());
         }
       }
-      if (members_ok && result.members.size() < 2) {
-        error(members_node->source(), what + ": a tie needs at least 2 members, got " +
-                                          std::to_string(result.members.size()));
-        members_ok = false;
-      }
-      if (members_ok) check_tie_bounds(result, what, member_regions);
-      table_.ties.push_back(std::move(result));
     }
+    return members_ok;
   }
 
   void check_tie_bounds(const Tie& tie, const std::string& what,
