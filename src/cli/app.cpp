@@ -5,9 +5,17 @@
 #include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
+#include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/version.hpp"
 
 namespace smplsynth::cli {
+
+CLI::Option* add_threads_option(CLI::App& command, int& threads) {
+  return command.add_option("--threads", threads, "threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, kMaxThreads));
+}
+
 namespace {
 
 // CLI11 reports a mistyped subcommand as an unexpected argument; name the one that was meant.

@@ -116,8 +116,7 @@ void setup_bench_generate(CLI::App& bench, Output& output) {
       ->add_option("--count", options->count,
                    "triplets (h5, default 4000) or meshes (npt-obj, default 2000)")
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 32));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_option("--out", options->out, "folder to write the scratch dataset in")
       ->capture_default_str();
   command->add_option("--model", options->model, "SMPL model file (default: the built-in body)");

@@ -78,8 +78,7 @@ void setup_bench_lbs(CLI::App& bench, Output& output) {
   command->add_option("--batch", options->batch, "bodies per call")
       ->capture_default_str()
       ->check(CLI::Range(1, 1 << 16));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_option("--seconds", options->seconds, "how long to measure")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));

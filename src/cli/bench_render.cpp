@@ -91,8 +91,7 @@ void setup_bench_render(CLI::App& bench, Output& output) {
   command->add_option("--method", options->method, "raster or embree")
       ->capture_default_str()
       ->check(one_of(render::kMethodNames));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_option("--seconds", options->seconds, "how long to measure")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 3600.0));

@@ -121,8 +121,7 @@ void setup_bench_transfer(CLI::App& bench, Output& output) {
       ->capture_default_str()
       ->delimiter(',')
       ->check(CLI::Range(1, 1024));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_option("--seconds", options->seconds, "how long to measure each batch size")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 3600.0));

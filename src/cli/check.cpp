@@ -184,8 +184,7 @@ void setup_check(CLI::App& app, Output& output) {
       ->check(CLI::Range(1, 1024));
   command->add_option("--seed", options->seed, "seed of the check's shuffles and noise")
       ->capture_default_str();
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->add_flag("--json", options->json, "print the report as JSON instead of Markdown");
   command->callback([options, &output] { run_check(*options, output); });

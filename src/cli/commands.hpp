@@ -7,6 +7,10 @@
 
 namespace smplsynth::cli {
 
+// --threads N for the parallel loops: 0 (all cores) to kMaxThreads, checked when the command line
+// is parsed, so that a wrong count is a usage error before anything is read or written.
+CLI::Option* add_threads_option(CLI::App& command, int& threads);
+
 // Where a subcommand prints.
 struct Output {
   std::ostream& out;

@@ -110,8 +110,7 @@ void setup_export(CLI::App& app, Output& output) {
       ->check(CLI::IsMember({"none", "parts", "order"}));
   command->add_option("--weights", options->weights,
                       "with --from: NPT weights; adds NAME-prediction (the original variant)");
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->callback([options, &output] { run_export(*options, output); });
 }

@@ -70,8 +70,7 @@ void setup_forward(CLI::App& app, Output& output) {
       ->required();
   command->add_option("--out", options->out, "output npz: vertices (B,V,3), joints (B,24,3), faces")
       ->required();
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->callback([options, &output] { run_forward(*options, output); });
 }

@@ -238,8 +238,7 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_option("--seed", options->seed, "seed of every random draw")
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_option("--layout", options->layout, "h5 (shards) or npt-obj (id{i}_{p}.obj files)")
       ->capture_default_str()
       ->check(one_of(dataset::kLayoutNames));

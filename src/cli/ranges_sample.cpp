@@ -59,8 +59,7 @@ void setup_ranges_sample(CLI::App& ranges, Output& output) {
       ->add_option("--out", options->out,
                    "output npz: betas (B,K) float32, pose (B,72) float32 axis-angle radians")
       ->required();
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->callback([options, &output] { run_ranges_sample(*options, output); });
 }

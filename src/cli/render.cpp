@@ -92,8 +92,7 @@ void setup_render(CLI::App& app, Output& output) {
   command->add_option("--out", options->out, "output folder: NAME-VIEW.exr and NAME-VIEW.png");
   command->add_option("--check", options->check,
                       "print the channels of FILE.exr and their statistics, and render nothing");
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->callback([options, &output] { run_render(*options, output); });
 }

@@ -161,8 +161,7 @@ void setup_transfer(CLI::App& app, Output& output) {
   command->add_option("--batch", options->batch, "with --from: triplets per network call")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->add_flag("--json", options->json, "print the summary as JSON");
   // Two modes: a pair of meshes, or a dataset's split; each needs its own options and no other's.

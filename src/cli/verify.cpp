@@ -53,8 +53,7 @@ void setup_verify(CLI::App& app, Output& output) {
   command->add_option("--seed", options->seed, "which samples to regenerate")
       ->capture_default_str();
   command->add_option("--split", options->splits, "check only this split (repeatable)");
-  command->add_option("--threads", options->threads, "threads (0 = all cores)")
-      ->capture_default_str();
+  add_threads_option(*command, options->threads);
   command->callback([options, &output] { run_verify(*options, output); });
 }
 

@@ -2,9 +2,16 @@
 
 #include <omp.h>
 
+#include <string>
+
+#include "smplsynth/core/error.hpp"
+
 namespace smplsynth {
 
 int resolve_thread_count(int requested) {
+  if (requested < 0 || requested > kMaxThreads)
+    fail("threads", "expected 0 (all cores) to " + std::to_string(kMaxThreads) + ", got " +
+                        std::to_string(requested));
   return requested > 0 ? requested : omp_get_num_procs();
 }
 

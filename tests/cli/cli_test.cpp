@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/run_smplsynth.hpp"
+#include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
@@ -127,6 +128,26 @@ TEST(Cli, MistypedEnumValuesGetTheNamesAndASuggestion) {
   EXPECT_NE(camera.status, 0);
   EXPECT_NE(camera.err.find("--camera: unknown value 'frnt'"), std::string::npos) << camera.err;
   EXPECT_NE(camera.err.find("did you mean 'front'?"), std::string::npos) << camera.err;
+}
+
+// A thread count the OpenMP runtime cannot honour is a usage error before anything is written.
+TEST(Cli, ThreadCountsOutsideTheRangeAreUsageErrors) {
+  testing::ScratchDir dir;
+  for (const char* threads : {"-1", "2000", "100000"}) {
+    const Result r = smplsynth({"generate", "--out", (dir / "d").string(), "--threads", threads});
+    EXPECT_EQ(r.status, 2) << threads;
+    EXPECT_NE(r.err.find("--threads"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "d")) << threads;
+  }
+  EXPECT_EQ(smplsynth({"ranges", "sample", "--ranges", "npt-code", "--count", "1", "--seed", "1",
+                       "--out", (dir / "p.npz").string(), "--threads", "-3"})
+                .status,
+            2);
+  EXPECT_TRUE(testing::throws_error_with([] { resolve_thread_count(-1); },
+                                         {"threads", "expected 0 (all cores) to 1024, got -1"}));
+  EXPECT_TRUE(testing::throws_error_with([] { set_thread_count(kMaxThreads + 1); },
+                                         {"threads", "got 1025"}));
+  EXPECT_GE(resolve_thread_count(0), 1);
 }
 
 TEST(Cli, MissingFileIsAFailureNamingIt) {

@@ -4,7 +4,12 @@
 
 namespace smplsynth {
 
-// `requested` threads, or all processors when requested <= 0.
+// The most threads a caller may ask for: far above any machine's cores, far below what makes the
+// OpenMP runtime fail to create its team.
+inline constexpr int kMaxThreads = 1024;
+
+// `requested` threads, or all processors when requested is 0; Error naming "threads" for a count
+// outside [0, kMaxThreads].
 int resolve_thread_count(int requested);
 
 // Sets the thread count for the parallel loops that follow (OpenMP's default team size).
