@@ -101,11 +101,13 @@ Views parse_views(const ViewOptions& options, const std::string& prefix) {
                                                        options.elevation * kRadiansPerDegree));
     } else {
       std::vector<std::string> known;
-      for (const auto& named : render::kViewNames) known.emplace_back(named.name);
+      for (const auto& named : render::kViewNames)
+        known.emplace_back(named.name);
       known.emplace_back("custom");
       const auto view = std::find(known.begin(), known.end() - 1, camera);
       if (view == known.end() - 1) fail_unknown_name("--" + prefix + "camera", camera, known);
-      views.rotations.push_back(render::view_rotation(render::kViewNames[view - known.begin()].value));
+      views.rotations.push_back(
+          render::view_rotation(render::kViewNames[view - known.begin()].value));
     }
     views.names.push_back(camera);
   }
