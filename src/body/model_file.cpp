@@ -291,7 +291,8 @@ ModelFileFormat detect_model_format(const std::filesystem::path& path) {
 }
 
 Model load_model(const std::filesystem::path& path) {
-  return Model(reader_for(path).read(), path.string());
+  return naming_memory(path.string(), "reading it",
+                       [&] { return Model(reader_for(path).read(), path.string()); });
 }
 
 ReferenceModel load_reference_model(const std::filesystem::path& path) {

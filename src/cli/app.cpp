@@ -51,6 +51,17 @@ std::string suggestion(const CLI::App& app, const std::vector<std::string>& args
   return match ? " (did you mean '" + *match + "'?)" : std::string();
 }
 
+// The subcommands that ran: "smplsynth model info".
+std::string command_path(const CLI::App& app) {
+  std::string path = app.get_name();
+  for (const CLI::App* scope = &app;;) {
+    const std::vector<CLI::App*> ran = scope->get_subcommands();
+    if (ran.empty()) return path;
+    scope = ran.front();
+    path += " " + scope->get_name();
+  }
+}
+
 }  // namespace
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -112,7 +123,9 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     err << "smplsynth: error: " << e.what() << "\n";
     return kExitFailure;
   } catch (const std::bad_alloc&) {
-    err << "smplsynth: error: out of memory\n";
+    // Readers and makers name what they were doing (OutOfMemory, an Error, above); this is the
+    // rest, named by its command.
+    err << "smplsynth: error: out of memory in '" << command_path(app) << "'\n";
     return kExitFailure;
   }
   return kExitOk;

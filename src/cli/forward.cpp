@@ -16,7 +16,7 @@
 namespace smplsynth::cli {
 namespace {
 
-constexpr int kChunk = 64;  // bodies per forward call: bounds the scratch memory
+constexpr int kChunk = 64;  // bodies per forward call: bounds the memory
 
 struct ForwardOptions {
   std::string model;
@@ -34,24 +34,23 @@ void run_forward(const ForwardOptions& options, Output& output) {
   const auto& [betas, pose, transl] = params;
   const std::int64_t K = pose.rows();
 
+  // Streamed to the archive a chunk at a time: memory stays one chunk whatever K is.
   const std::int64_t V = model.vertex_count(), J = model.joint_count();
-  std::vector<float> vertices(K * V * 3), joints(K * J * 3);
+  io::NpzWriter out(options.out);
+  const std::size_t vertices = out.spool("vertices", io::DType::kFloat32, {K, V, 3});
+  const std::size_t joints = out.spool("joints", io::DType::kFloat32, {K, J, 3});
   body::ForwardPass pass(model);
   body::BodyBatch batch;
   for (std::int64_t first = 0; first < K; first += kChunk) {
     const std::int64_t count = std::min<std::int64_t>(kChunk, K - first);
     pass.run(betas.middleRows(first, count), pose.middleRows(first, count),
              transl.middleRows(first, count), batch);
-    std::copy_n(batch.vertices.data(), batch.vertices.size(), vertices.data() + first * V * 3);
-    std::copy_n(batch.joints.data(), batch.joints.size(), joints.data() + first * J * 3);
+    out.append(vertices, std::span<const float>(batch.vertices.data(), batch.vertices.size()));
+    out.append(joints, std::span<const float>(batch.joints.data(), batch.joints.size()));
   }
-
   const FaceMatrix& f = model.arrays().faces;
-  io::NpzArrays result;
-  result["vertices"] = io::make_ndarray<float>(vertices, {K, V, 3});
-  result["joints"] = io::make_ndarray<float>(joints, {K, J, 3});
-  result["faces"] = io::make_ndarray<std::int32_t>(std::span(f.data(), f.size()), {f.rows(), 3});
-  io::write_npz(options.out, result);
+  out.add("faces", io::make_ndarray<std::int32_t>(std::span(f.data(), f.size()), {f.rows(), 3}));
+  out.commit();
   if (!options.quiet)
     output.out << "posed " << K << " bodies of " << V << " vertices; wrote " << options.out << "\n";
 }

@@ -18,6 +18,12 @@ void fail(std::string_view where, std::string_view message) {
   throw Error(join_context(where, message));
 }
 
+void fail_out_of_memory(std::string_view what, std::string_view doing) {
+  std::string message = "out of memory";
+  if (!doing.empty()) message.append(" while ").append(doing);
+  throw OutOfMemory(join_context(what, message));
+}
+
 namespace detail {
 void check_failed(const char* expression, const char* file, int line) {
   std::fprintf(stderr, "smplsynth: internal check failed: %s at %s:%d\n", expression, file, line);

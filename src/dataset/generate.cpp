@@ -259,19 +259,22 @@ GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
 GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
                                 const GenerateOptions& options) {
   const bool scaled_out = options.shard_range || (options.ranks && options.ranks->size() > 1);
+  // Every check of the plan against the model (its betas, its joints, the tables the authors'
+  // streams can draw) before the folder is touched: a plan refused here leaves no manifest.json.
+  { const SampleMaker checked(plan, model); }
   // Two runs into one folder shared their .partial names and left shards verify rejects.
   create_output_folder(options.out);
   const io::FolderLock lock(
       options.out, scaled_out ? io::FolderLock::Mode::kShared : io::FolderLock::Mode::kExclusive);
-  if (plan.layout == Layout::kNptObj) {
-    if (scaled_out)
-      fail("--layout npt-obj", "is made by one process; --shard-range and mpirun need --layout h5");
-    return generate_obj_tree(plan, model, options);
-  }
-  if (options.ranks && options.ranks->size() > 1)
-    return generate_across_ranks(plan, model, options);
-  if (options.shard_range) return generate_piece(plan, model, options);
-  return generate_shards(plan, model, options);
+  if (plan.layout == Layout::kNptObj && scaled_out)
+    fail("--layout npt-obj", "is made by one process; --shard-range and mpirun need --layout h5");
+  return naming_memory("--out " + options.out.string(), "making the dataset", [&] {
+    if (plan.layout == Layout::kNptObj) return generate_obj_tree(plan, model, options);
+    if (options.ranks && options.ranks->size() > 1)
+      return generate_across_ranks(plan, model, options);
+    if (options.shard_range) return generate_piece(plan, model, options);
+    return generate_shards(plan, model, options);
+  });
 }
 
 }  // namespace smplsynth::dataset

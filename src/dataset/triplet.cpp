@@ -72,6 +72,17 @@ ShardReader open_index(const std::filesystem::path& dir) {
   return ShardReader(dir / kIndexName);
 }
 
+TripletBlock read_triplet_block(const DatasetSplit& split, std::int64_t first, std::int64_t count) {
+  TripletBlock block;
+  block.identity = read_block<float>(split, Role::kIdentity, "vertices", first, count);
+  block.pose = read_block<float>(split, Role::kPose, "vertices", first, count);
+  block.target = read_block<float>(split, Role::kTarget, "vertices", first, count);
+  block.triplet.resize(count, 4);
+  block.triplet << read_block<std::int32_t>(split, Role::kIdentity, "index", first, count),
+      read_block<std::int32_t>(split, Role::kPose, "index", first, count);
+  return block;
+}
+
 }  // namespace
 
 Plan read_dataset_plan(const std::filesystem::path& dir) {
@@ -96,14 +107,9 @@ DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_vi
 }
 
 TripletBlock read_triplets(const DatasetSplit& split, std::int64_t first, std::int64_t count) {
-  TripletBlock block;
-  block.identity = read_block<float>(split, Role::kIdentity, "vertices", first, count);
-  block.pose = read_block<float>(split, Role::kPose, "vertices", first, count);
-  block.target = read_block<float>(split, Role::kTarget, "vertices", first, count);
-  block.triplet.resize(count, 4);
-  block.triplet << read_block<std::int32_t>(split, Role::kIdentity, "index", first, count),
-      read_block<std::int32_t>(split, Role::kPose, "index", first, count);
-  return block;
+  return naming_memory((split.dir / kIndexName).string(),
+                       "reading " + std::to_string(count) + " triplets of " + split.name,
+                       [&] { return read_triplet_block(split, first, count); });
 }
 
 ParameterBlock read_parameters(const DatasetSplit& split, Role role, std::int64_t first,

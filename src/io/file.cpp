@@ -43,8 +43,10 @@ std::vector<std::byte> read_prefix(std::ifstream& in, const std::filesystem::pat
 }  // namespace
 
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
-  std::ifstream in = open_regular_file(path);
-  return read_prefix(in, path, static_cast<std::size_t>(-1));
+  return naming_memory(path.string(), "reading it", [&] {
+    std::ifstream in = open_regular_file(path);
+    return read_prefix(in, path, static_cast<std::size_t>(-1));
+  });
 }
 
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count) {

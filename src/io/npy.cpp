@@ -199,10 +199,11 @@ NdArray parse_npy(std::span<const std::byte> bytes, std::string_view where) {
   return array;
 }
 
-std::vector<std::byte> serialize_npy(const NdArray& array) {
-  std::string header = "{'descr': '" + numpy_descr(array.dtype, array.text_width) +
-                       "', 'fortran_order': " + (array.fortran_order ? "True" : "False") +
-                       ", 'shape': " + array.shape_string() + ", }";
+std::vector<std::byte> npy_header(DType dtype, std::span<const std::int64_t> shape,
+                                  bool fortran_order, std::size_t text_width) {
+  std::string header = "{'descr': '" + numpy_descr(dtype, text_width) +
+                       "', 'fortran_order': " + (fortran_order ? "True" : "False") +
+                       ", 'shape': " + shape_string(shape) + ", }";
   // numpy pads with spaces so that the data starts on a 64-byte boundary, ending in '\n'.
   const std::size_t unpadded = kMagic.size() + 4 + header.size() + 1;
   header.append((64 - unpadded % 64) % 64, ' ');
@@ -210,7 +211,7 @@ std::vector<std::byte> serialize_npy(const NdArray& array) {
   SMPLSYNTH_CHECK(header.size() <= 0xFFFF);
 
   std::vector<std::byte> out;
-  out.reserve(kMagic.size() + 4 + header.size() + array.data.size());
+  out.reserve(kMagic.size() + 4 + header.size());
   for (const char c : kMagic)
     out.push_back(static_cast<std::byte>(c));
   out.push_back(std::byte{1});
@@ -219,6 +220,12 @@ std::vector<std::byte> serialize_npy(const NdArray& array) {
   out.push_back(static_cast<std::byte>(header.size() >> 8));
   for (const char c : header)
     out.push_back(static_cast<std::byte>(c));
+  return out;
+}
+
+std::vector<std::byte> serialize_npy(const NdArray& array) {
+  std::vector<std::byte> out =
+      npy_header(array.dtype, array.shape, array.fortran_order, array.text_width);
   out.insert(out.end(), array.data.begin(), array.data.end());
   return out;
 }

@@ -1,5 +1,9 @@
 #include "smplsynth/io/npz.hpp"
 
+#include <cstdint>
+#include <fstream>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "smplsynth/core/error.hpp"
@@ -28,23 +32,84 @@ NpzArrays read_members(const detail::ZipReader& zip) {
 }  // namespace
 
 NpzArrays read_npz(const std::filesystem::path& path) {
-  return read_members(detail::ZipReader::open_file(path));
+  return naming_memory(path.string(), "reading it",
+                       [&] { return read_members(detail::ZipReader::open_file(path)); });
 }
 
 NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view where) {
   return read_members(detail::ZipReader::open_memory(bytes, std::string(where)));
 }
 
-void write_npz(const std::filesystem::path& path, const NpzArrays& arrays,
-               NpzCompression compression) {
-  std::vector<std::vector<std::byte>> members;  // alive until commit(): libzip reads them then
-  members.reserve(arrays.size());
-  detail::ZipWriter zip(path);
-  for (const auto& [key, array] : arrays) {
-    members.push_back(serialize_npy(array));
-    zip.add(key + std::string(kSuffix), members.back(), compression == NpzCompression::kDeflate);
+struct NpzWriter::Spool {
+  std::string key;
+  std::filesystem::path file;
+  std::ofstream stream;
+  std::uint64_t bytes_left = 0;  // of the member's elements still to come
+};
+
+NpzWriter::NpzWriter(std::filesystem::path path, NpzCompression compression)
+    : path_(std::move(path)), compression_(compression) {}
+
+NpzWriter::~NpzWriter() {
+  for (const auto& spool : spools_) {
+    spool->stream.close();
+    std::error_code ignored;
+    std::filesystem::remove(spool->file, ignored);
+  }
+}
+
+void NpzWriter::add(const std::string& key, const NdArray& array) {
+  whole_.emplace_back(key + std::string(kSuffix), serialize_npy(array));
+}
+
+std::size_t NpzWriter::spool(const std::string& key, DType dtype, std::vector<std::int64_t> shape) {
+  const std::optional<std::uint64_t> bytes = byte_count(dtype, shape);
+  SMPLSYNTH_CHECK(bytes.has_value());
+  auto spool = std::make_unique<Spool>();
+  spool->key = key;
+  spool->file = path_.string() + "." + key + std::string(kSuffix) + ".partial";
+  spool->bytes_left = *bytes;
+  spool->stream.open(spool->file, std::ios::binary | std::ios::trunc);
+  const std::vector<std::byte> header = npy_header(dtype, shape);
+  spool->stream.write(reinterpret_cast<const char*>(header.data()),
+                      static_cast<std::streamsize>(header.size()));
+  spools_.push_back(std::move(spool));
+  if (!spools_.back()->stream) fail(spools_.back()->file.string(), "cannot write");
+  return spools_.size() - 1;
+}
+
+void NpzWriter::append(std::size_t index, std::span<const std::byte> elements) {
+  Spool& spool = *spools_.at(index);
+  SMPLSYNTH_CHECK(elements.size() <= spool.bytes_left);
+  spool.stream.write(reinterpret_cast<const char*>(elements.data()),
+                     static_cast<std::streamsize>(elements.size()));
+  if (!spool.stream) fail(spool.file.string(), "cannot write (is the disk full?)");
+  spool.bytes_left -= elements.size();
+}
+
+void NpzWriter::commit() {
+  const bool deflate = compression_ == NpzCompression::kDeflate;
+  detail::ZipWriter zip(path_);  // reads the members at zip.commit()
+  for (const auto& [member, bytes] : whole_)
+    zip.add(member, bytes, deflate);
+  for (const auto& spool : spools_) {
+    const std::string member = spool->key + std::string(kSuffix);
+    if (spool->bytes_left != 0)
+      fail(join_context(path_.string(), member),
+           std::to_string(spool->bytes_left) + " bytes of the array were never written");
+    spool->stream.close();
+    if (!spool->stream) fail(spool->file.string(), "cannot write (is the disk full?)");
+    zip.add_file(member, spool->file, deflate);
   }
   zip.commit();
+}
+
+void write_npz(const std::filesystem::path& path, const NpzArrays& arrays,
+               NpzCompression compression) {
+  NpzWriter writer(path, compression);
+  for (const auto& [key, array] : arrays)
+    writer.add(key, array);
+  writer.commit();
 }
 
 }  // namespace smplsynth::io

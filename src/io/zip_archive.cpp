@@ -116,7 +116,16 @@ ZipWriter::~ZipWriter() {
 }
 
 void ZipWriter::add(const std::string& name, std::span<const std::byte> bytes, bool deflate) {
-  zip_source_t* source = zip_source_buffer(archive_, bytes.data(), bytes.size(), 0);
+  add_source(name, zip_source_buffer(archive_, bytes.data(), bytes.size(), 0), deflate);
+}
+
+void ZipWriter::add_file(const std::string& name, const std::filesystem::path& source,
+                         bool deflate) {
+  // Length 0: to the end of the file, as it is at commit().
+  add_source(name, zip_source_file(archive_, source.c_str(), 0, 0), deflate);
+}
+
+void ZipWriter::add_source(const std::string& name, zip_source_t* source, bool deflate) {
   if (source == nullptr)
     fail(where_, "cannot add " + name + " (" + archive_error_text(archive_) + ")");
   const zip_int64_t index = zip_file_add(archive_, name.c_str(), source, ZIP_FL_ENC_UTF_8);

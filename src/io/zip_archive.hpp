@@ -46,9 +46,13 @@ class ZipWriter {
   // Adds a member; `bytes` must stay alive until commit(). Members get a fixed timestamp so the
   // archive's bytes depend only on its contents.
   void add(const std::string& name, std::span<const std::byte> bytes, bool deflate);
+  // Adds the whole of file `source` as a member, read at commit(): members larger than memory.
+  void add_file(const std::string& name, const std::filesystem::path& source, bool deflate);
   void commit();
 
  private:
+  // Takes ownership of `source` (freed here on failure); sets the fixed timestamp.
+  void add_source(const std::string& name, zip_source_t* source, bool deflate);
   zip_t* archive_ = nullptr;
   std::string where_;
 };

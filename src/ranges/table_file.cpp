@@ -656,7 +656,8 @@ RangeTable table_or_throw(Validation v) {
 }  // namespace
 
 RangeTable load_table(const std::filesystem::path& table) {
-  return table_or_throw(validate_table_file(table));
+  return naming_memory(table.string(), "reading it",
+                       [&] { return table_or_throw(validate_table_file(table)); });
 }
 
 RangeTable parse_table(std::string_view toml_text, std::string_view source_name) {

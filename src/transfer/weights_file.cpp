@@ -83,7 +83,9 @@ io::StateDict read_weights_state_dict(const std::filesystem::path& path) {
 }
 
 NptWeights load_npt_weights(const std::filesystem::path& path) {
-  return npt_weights_from_state_dict(read_weights_state_dict(path), path.string());
+  return naming_memory(path.string(), "reading it", [&] {
+    return npt_weights_from_state_dict(read_weights_state_dict(path), path.string());
+  });
 }
 
 void write_hdf5_weights(const std::filesystem::path& path, const NptWeights& weights,

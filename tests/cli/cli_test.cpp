@@ -1,11 +1,14 @@
 // The `smplsynth` command, run in-process exactly as main() runs it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "cli/run_smplsynth.hpp"
-#include "smplsynth/core/threading.hpp"
+#include "smplsynth/body/forward.hpp"
+#include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/sha256.hpp"
+#include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
 #include "support/test_data.hpp"
@@ -64,6 +67,42 @@ TEST(Cli, ForwardWritesVerticesJointsAndFaces) {
   const auto want = io::to_c_order<double>(ref.at("vertices"), "");
   for (std::size_t i = 0; i < got.size(); ++i)
     ASSERT_NEAR(got[i], want[i], 1e-5) << i;
+}
+
+// forward streams its bodies to the archive a chunk at a time; the chunks join into what one
+// batch of all of them gives (the forward pass is batch-independent bit for bit).
+TEST(Cli, ForwardStreamsManyBodiesInChunksThatJoinUp) {
+  ScratchDir dir;
+  constexpr int B = 150;  // more than two chunks, the last one partial
+  RowMatrixXf betas(B, 10), pose(B, 72), transl(B, 3);
+  for (int b = 0; b < B; ++b) {
+    for (int k = 0; k < 10; ++k)
+      betas(b, k) = std::sin(0.3f * static_cast<float>(b + 7 * k));
+    for (int k = 0; k < 72; ++k)
+      pose(b, k) = 0.4f * std::cos(0.11f * static_cast<float>(b * 72 + k));
+    for (int k = 0; k < 3; ++k)
+      transl(b, k) = 0.01f * static_cast<float>(b - k);
+  }
+  io::NpzArrays params;
+  params["betas"] = io::make_ndarray<float>(std::span(betas.data(), betas.size()), {B, 10});
+  params["pose"] = io::make_ndarray<float>(std::span(pose.data(), pose.size()), {B, 72});
+  params["transl"] = io::make_ndarray<float>(std::span(transl.data(), transl.size()), {B, 3});
+  io::write_npz(dir / "p.npz", params);
+  const std::string model = data_path("tiny_model.npz").string();
+  const Result r = smplsynth({"forward", "--model", model, "--params", (dir / "p.npz").string(),
+                              "--out", (dir / "o.npz").string(), "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+
+  const body::BodyBatch all = body::forward_batch(body::load_model(model), betas, pose, transl);
+  const io::NpzArrays out = io::read_npz(dir / "o.npz");
+  EXPECT_EQ(io::to_c_order<float>(out.at("vertices"), ""),
+            std::vector<float>(all.vertices.data(), all.vertices.data() + all.vertices.size()));
+  EXPECT_EQ(io::to_c_order<float>(out.at("joints"), ""),
+            std::vector<float>(all.joints.data(), all.joints.data() + all.joints.size()));
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    ++files;
+  EXPECT_EQ(files, 2);  // p.npz and o.npz: no spool file is left behind
 }
 
 TEST(Cli, TheDefaultBodyIsUsedWhenNoModelIsGiven) {

@@ -15,6 +15,7 @@
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
 #include "smplsynth/io/file.hpp"
+#include "smplsynth/ranges/shipped.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -330,6 +331,24 @@ TEST(Generate, UnwritableFoldersGiveClearErrors) {
   EXPECT_FALSE(dataset::read_manifest(dir / "d/manifest.json").complete);
   EXPECT_FALSE(fs::exists(dir / "d/dataset.h5"));
   EXPECT_EQ(testing::read_text(dir / "d/train"), "in the way of the split's folder");
+}
+
+TEST(Generate, APlanTheModelCannotMakeLeavesTheFolderUntouched) {
+  ScratchDir dir;
+  // A table drawing 16 betas for a model with 10: refused before anything is written.
+  std::string table = testing::read_text(ranges::shipped_tables_dir() / "npt-code.toml");
+  const std::string count = "[betas]\ncount = 10";
+  ASSERT_NE(table.find(count), std::string::npos);
+  table.replace(table.find(count), count.size(), "[betas]\ncount = 16");
+  testing::write_bytes(dir / "sixteen.toml", table);
+  const Result r = smplsynth({"generate", "--out", (dir / "d").string(), "--model",
+                              testing::data_path("tiny_model.npz").string(), "--ranges",
+                              (dir / "sixteen.toml").string() + ":7", "--identities", "5",
+                              "--triplets", "10", "--quiet"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("draws 16 components"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "d/manifest.json"));
+  EXPECT_FALSE(fs::exists(dir / "d/dataset.h5"));
 }
 
 }  // namespace

@@ -326,6 +326,65 @@ TEST(NpzWrite, FailedWriteLeavesTheExistingFileUntouched) {
   EXPECT_EQ(directory_listing(dir.path()), (std::vector<std::string>{"model.npz"}));
 }
 
+// The spooled members of NpzWriter, appended in parts and interleaved, read back as the arrays
+// they are, beside a whole member; numpy's order and dtype come from the shape given.
+TEST(NpzWrite, SpooledMembersAppendedInPartsReadBackWhole) {
+  ScratchDir dir;
+  const fs::path path = dir / "streamed.npz";
+  std::vector<float> a(5 * 4 * 3), b(5 * 2);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    a[i] = 0.5f * static_cast<float>(i);
+  for (std::size_t i = 0; i < b.size(); ++i)
+    b[i] = -static_cast<float>(i);
+  {
+    NpzWriter writer(path);
+    const std::size_t first = writer.spool("a", DType::kFloat32, {5, 4, 3});
+    const std::size_t second = writer.spool("b", DType::kFloat32, {5, 2});
+    for (std::size_t row = 0; row < 5; ++row) {  // one body of each at a time
+      writer.append(first, std::span<const float>(a).subspan(row * 12, 12));
+      writer.append(second, std::span<const float>(b).subspan(row * 2, 2));
+    }
+    writer.add("c", float_array({2}, 7.0f));
+    writer.commit();
+  }
+  const NpzArrays back = read_npz(path);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back.at("a").shape, (std::vector<std::int64_t>{5, 4, 3}));
+  EXPECT_EQ(to_c_order<float>(back.at("a"), ""), a);
+  EXPECT_EQ(to_c_order<float>(back.at("b"), ""), b);
+  EXPECT_EQ(to_c_order<float>(back.at("c"), ""), (std::vector<float>{7.0f, 7.25f}));
+  // The spool files are gone: only the archive is left.
+  EXPECT_EQ(directory_listing(dir.path()), (std::vector<std::string>{"streamed.npz"}));
+}
+
+TEST(NpzWrite, ASpoolLeftShortIsAnErrorAndLeavesNothing) {
+  ScratchDir dir;
+  const fs::path path = dir / "short.npz";
+  {
+    NpzWriter writer(path);
+    const std::size_t member = writer.spool("vertices", DType::kFloat32, {3, 2});
+    const std::vector<float> four(4, 1.0f);
+    writer.append(member, std::span<const float>(four));
+    EXPECT_TRUE(
+        throws_error_with([&] { writer.commit(); },
+                          {"short.npz: vertices.npy: 8 bytes of the array were never written"}));
+  }
+  EXPECT_TRUE(directory_listing(dir.path()).empty());
+}
+
+TEST(OutOfMemory, NamesWhatWasBeingReadOrMade) {
+  const auto allocate = [] { return std::vector<int>(1); };
+  EXPECT_EQ(naming_memory("x.npz", "reading it", allocate).size(), 1u);
+  try {
+    naming_memory("--out d", "making the dataset", [] {
+      return naming_memory("d/model.pkl", "reading it", []() -> int { throw std::bad_alloc(); });
+    });
+    FAIL() << "expected OutOfMemory";
+  } catch (const OutOfMemory& e) {
+    EXPECT_STREQ(e.what(), "d/model.pkl: out of memory while reading it");  // the innermost
+  }
+}
+
 // -- malformed archives --------------------------------------------------------------------------
 
 TEST(NpzMalformed, TruncatedArchive) {
