@@ -372,6 +372,26 @@ TEST(NpzWrite, ASpoolLeftShortIsAnErrorAndLeavesNothing) {
   EXPECT_TRUE(directory_listing(dir.path()).empty());
 }
 
+TEST(NpzWrite, AFullDiskWhileSpoolingIsAnErrorAndLeavesNothing) {
+  ScratchDir dir;
+  const fs::path path = dir / "full.npz";
+  const std::vector<float> rows(3000, 0.5f);  // 12 KB a part: past the limit below
+  {
+    NpzWriter writer(path);
+    const std::size_t member = writer.spool("vertices", DType::kFloat32, {10, 3000});
+    testing::FileSizeLimit limit(4096);
+    ASSERT_TRUE(limit.ok());
+    EXPECT_TRUE(throws_error_with(
+        [&] {
+          for (int part = 0; part < 10; ++part)
+            writer.append(member, std::span<const float>(rows));
+          writer.commit();
+        },
+        {"full.npz.vertices.npy.partial", "cannot write"}));
+  }
+  EXPECT_TRUE(directory_listing(dir.path()).empty());
+}
+
 TEST(OutOfMemory, NamesWhatWasBeingReadOrMade) {
   const auto allocate = [] { return std::vector<int>(1); };
   EXPECT_EQ(naming_memory("x.npz", "reading it", allocate).size(), 1u);
