@@ -83,6 +83,7 @@ add_executable(smplsynth_tests
   unit/body/reference_forward_test.cpp
   unit/ranges/released_sampler_test.cpp
   unit/dataset/protocol_test.cpp
+  unit/io/mesh_readers_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

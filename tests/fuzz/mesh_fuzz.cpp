@@ -1,5 +1,5 @@
 // libFuzzer target: body::read_checked_mesh, the one reader of meshes a user brings (OBJ, PLY,
-// OFF through OpenMesh, then the defect counts).
+// OFF through the checked readers of src/io/*_reader.cpp, then the defect counts).
 //
 // Input: byte 0 picks the format ('o' OBJ, 'p' PLY, anything else OFF), the rest is the file.
 // The readers take a path (the format comes from its extension), so the bytes go to a file of

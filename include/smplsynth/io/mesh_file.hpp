@@ -1,9 +1,10 @@
-// Triangle meshes in OBJ, PLY and OFF files, read and written through OpenMesh.
+// Triangle meshes in OBJ, PLY and OFF files: read by checked readers of our own
+// (src/io/*_reader.cpp), written through OpenMesh.
 //
 // The arrays pass through unchanged: vertices keep the file's order and count, and faces keep
-// theirs (OpenMesh's own mesh types would split non-manifold faces off onto copied vertices, which
-// would break the vertex correspondence that pose transfer relies on). Only positions and faces
-// are kept; normals, colours and texture coordinates are dropped.
+// theirs, collapsed ones too (OpenMesh's own mesh types would split non-manifold faces off onto
+// copied vertices, which would break the vertex correspondence that pose transfer relies on).
+// Only positions and faces are kept; normals, colours and texture coordinates are dropped.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,12 +30,17 @@ std::string_view to_string(MeshFormat format);  // "obj", "ply", "off"
 // From the file name's extension (case-insensitive); nullopt for any other.
 std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path);
 
-// Reads an .obj, .ply (ASCII or binary) or .off file. Polygons with more than three corners are
-// split into fans (corner 0 with each later pair). Refuses, naming the file: an unknown extension,
-// a file OpenMesh cannot parse, no faces, a non-finite vertex coordinate, with the count ("vertex
-// 12 has a non-finite coordinate (3 of 6890 vertices have ...)"; in text files "mesh.obj:7:
-// non-finite number 'nan' ... (3 non-finite numbers in the file)"), a face naming a
-// vertex outside [0, V).
+// Reads an .obj, .ply (ascii, binary_little_endian or binary_big_endian) or ASCII .off file.
+// Polygons with more than three corners are split into fans (corner 0 with each later pair).
+// Only the file itself is read: never an OBJ's `mtllib`, and never a FIFO or a device (refused as
+// "not a regular file"); memory stays bounded by the file's size (a 12-byte triangle at most for
+// each byte or two of it), whatever its counts say. Refuses, naming the file, the line (the byte
+// in binary PLY) and what was expected: an unknown extension, a malformed line or header, a count
+// the file cannot hold, a face of fewer than 3 corners or with an index missing or outside the
+// vertices, fewer vertices or faces than an OFF or PLY header promises, no faces, a non-finite
+// vertex coordinate, with the count ("vertex 12 has a non-finite coordinate (3 of 6890 vertices
+// have ...)"; in text files "mesh.obj:7: non-finite number 'nan' ... (3 non-finite numbers in
+// the file)"). Vertices and faces are numbered from 0 in messages, as in the arrays.
 TriangleMesh read_mesh(const std::filesystem::path& path);
 
 // Writes an .obj (ASCII, 9 decimal places: a nanometre) or .ply (binary little-endian, exact)
@@ -61,7 +67,8 @@ inline std::string_view to_string(ExportFormat format) {
 // The format a file name's extension names (any case), or nullopt.
 std::optional<ExportFormat> export_format_of(const std::filesystem::path& path);
 
-// Writes `mesh` with OpenMesh as write_mesh() does, with vertex normals and colours where given:
+// Writes `mesh` with OpenMesh as write_mesh() does, with vertex normals and colours where given
+// (OpenMesh's messages never reach the terminal: a failing writer's go into the Error):
 //   .obj  ASCII, 9 decimals; normals as `vn` lines; no vertex colours (OBJ has none)
 //   .ply  binary little-endian; normals nx ny nz (float32), colours red green blue (uchar)
 //   .off  ASCII (NOFF / COFF / CNOFF); colours as integers 0..255

@@ -2,7 +2,7 @@
 // meshes: the face lines, the same for every mesh of one topology, are formatted once, and the
 // coordinates are written in the shortest form that reads back as the same float32.
 //
-// (OpenMesh's OBJ writer, which reads and writes everything else, takes ~18 ms per SMPL mesh —
+// (OpenMesh's OBJ writer, which writes every other mesh file, takes ~18 ms per SMPL mesh —
 // slower than the Python generators smplsynth replaces; this takes ~1 ms. OpenMesh reads these
 // files back in the tests.)
 #pragma once

@@ -13,9 +13,8 @@ namespace {
 using namespace smplsynth::testing;
 
 // A tetrahedron (closed, 4 faces) plus: a fin — vertex 4 with a face on edge (0, 1), which makes
-// that edge non-manifold (three faces) —, a collapsed face (1, 1, 2), which OpenMesh's OBJ reader
-// drops itself (a face needs three distinct corners), a zero-area face of three collinear points
-// 5, 6, 7, and an unreferenced vertex 8.
+// that edge non-manifold (three faces) —, a collapsed face (1, 1, 2), a zero-area face of three
+// collinear points 5, 6, 7, and an unreferenced vertex 8.
 constexpr std::string_view kDefective =
     "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 0.5 -1 0.5\n"
     "v 2 0 0\nv 3 0 0\nv 4 0 0\nv 9 9 9\n"
@@ -30,13 +29,13 @@ TEST(CheckedMesh, CountsEachDefect) {
   const CheckedMesh checked = read_checked_mesh(dir / "bad.obj");
   EXPECT_EQ(checked.mesh.vertices.rows(), 9);
   EXPECT_EQ(checked.defects.non_manifold_edges, 1);
-  EXPECT_EQ(checked.mesh.faces.rows(), 6);  // the collapsed face did not arrive
-  EXPECT_EQ(checked.defects.degenerate_faces, 1);
+  EXPECT_EQ(checked.mesh.faces.rows(), 7);  // the reader keeps every face, the collapsed one too
+  EXPECT_EQ(checked.defects.degenerate_faces, 2);
   EXPECT_EQ(checked.defects.unreferenced_vertices, 1);
   const auto warnings = checked.defects.warnings();
   ASSERT_EQ(warnings.size(), 3u);
   EXPECT_NE(warnings[0].find("1 non-manifold edges"), std::string::npos);
-  EXPECT_NE(warnings[1].find("1 degenerate faces"), std::string::npos);
+  EXPECT_NE(warnings[1].find("2 degenerate faces"), std::string::npos);
   EXPECT_NE(warnings[2].find("1 unreferenced vertices"), std::string::npos);
 
 }

@@ -1,4 +1,4 @@
-// Tests for smplsynth/io/mesh_file.hpp: OBJ/PLY/OFF through OpenMesh, arrays unchanged in order
+// Tests for smplsynth/io/mesh_file.hpp: OBJ/PLY/OFF read and written, arrays unchanged in order
 // and count, and clear errors for files a transfer cannot use.
 #include "smplsynth/io/mesh_file.hpp"
 
@@ -80,7 +80,7 @@ TEST(MeshFile, NonFiniteCoordinatesAreNamed) {
                                 {"nan.obj:2", "non-finite number 'nan'"}));
   write_bytes(dir / "inf.off", "OFF\n3 1 0\n0 0 0\n1 -INF 0\n0 1 0\n3 0 1 2\n");
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "inf.off"); }, {"inf.off:4", "'-INF'"}));
-  // Binary PLY stores the NaN itself; OpenMesh reads it and the check after reading finds it.
+  // Binary PLY stores the NaN itself; the reader passes it on and the check after reading finds it.
   TriangleMesh mesh = tetrahedron_with_fin();
   mesh.vertices(3, 1) = std::numeric_limits<float>::quiet_NaN();
   write_mesh(dir / "nan.ply", mesh);
@@ -117,7 +117,7 @@ TEST(MeshFile, OtherBadInput) {
   ScratchDir dir;
   write_bytes(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "range.obj"); },
-                                {"range.obj", "face 0 names vertex 6, expected [0, 3)"}));
+                                {"range.obj:4", "face 0 names vertex 7; expected 1 to 3"}));
   write_bytes(dir / "mesh.stl", "solid\n");
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "mesh.stl"); },
                                 {"mesh.stl", "expected .obj, .ply or .off"}));
@@ -127,7 +127,7 @@ TEST(MeshFile, OtherBadInput) {
   EXPECT_TRUE(
       throws_error_with([&] { read_mesh(dir / "junk.ply"); },
                         {"junk.ply", "not a PLY file: expected its first line to be 'ply'"}));
-  // A header cut short before end_header (found by mesh_fuzz: OpenMesh's reader would loop).
+  // A header cut short before end_header (found by mesh_fuzz: OpenMesh's reader looped).
   write_bytes(dir / "cut.ply",
               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n0\n0 1 0\n3 0 2 1\n");
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "cut.ply"); },
@@ -148,8 +148,9 @@ TEST(MeshFile, OtherBadInput) {
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "negative.off"); },
                                 {"negative.off", "OFF counts line '4': expected VERTICES FACES"}));
   write_bytes(dir / "huge.off", "OFF\n4 99999999 0\n0 0 0\n");
-  EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "huge.off"); },
-                                {"huge.off", "counts that the file can hold"}));
+  EXPECT_TRUE(
+      throws_error_with([&] { read_mesh(dir / "huge.off"); },
+                        {"huge.off:2", "counts ≥ 0 that the 6 bytes after this line can hold"}));
   write_bytes(dir / "endless.ply", "ply\nformat ascii 1.0\ncomment no end\n");
   EXPECT_TRUE(throws_error_with([&] { read_mesh(dir / "endless.ply"); },
                                 {"endless.ply", "PLY header has no 'end_header' line"}));
