@@ -18,40 +18,56 @@ namespace smplsynth::io {
 
 namespace {
 
-std::ifstream open_regular_file(const std::filesystem::path& path) {
-  std::error_code status;
-  if (!std::filesystem::is_regular_file(path, status))
-    fail(path.string(),
-         std::filesystem::exists(path, status) ? "not a regular file" : "no such file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in)
-    fail(path.string(), std::string("cannot open for reading (") + std::strerror(errno) + ")");
-  return in;
-}
+// An open file descriptor, closed when it goes.
+class Descriptor {
+ public:
+  explicit Descriptor(int fd) : fd_(fd) {}
+  ~Descriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  int get() const { return fd_; }
 
-std::vector<std::byte> read_prefix(std::ifstream& in, const std::filesystem::path& path,
-                                   std::size_t limit) {
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail(path.string(), "cannot determine the file size");
-  std::vector<std::byte> bytes(std::min(static_cast<std::size_t>(size), limit));
-  in.seekg(0);
-  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (in.gcount() != static_cast<std::streamsize>(bytes.size())) fail(path.string(), "read error");
+ private:
+  int fd_;
+};
+
+// At most the first `limit` bytes of the regular file at `path`. The check is made on the opened
+// descriptor (fstat), and the open does not wait (O_NONBLOCK), so a FIFO or a device, even one
+// swapped in after a check by name, is refused rather than read for ever.
+std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std::size_t limit) {
+  const Descriptor file(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
+  if (file.get() < 0) {
+    if (errno == ENOENT) fail(path.string(), "no such file");
+    fail(path.string(), std::string("cannot open for reading (") + std::strerror(errno) + ")");
+  }
+  struct stat info {};
+  if (::fstat(file.get(), &info) != 0)
+    fail(path.string(), std::string("cannot stat (") + std::strerror(errno) + ")");
+  if (!S_ISREG(info.st_mode)) fail(path.string(), "not a regular file");
+  std::vector<std::byte> bytes(std::min(static_cast<std::size_t>(info.st_size), limit));
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t got = ::pread(file.get(), bytes.data() + done, bytes.size() - done,
+                                static_cast<off_t>(done));
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail(path.string(), std::string("read error (") + std::strerror(errno) + ")");
+    if (got == 0) fail(path.string(), "read error (the file shrank while it was read)");
+    done += static_cast<std::size_t>(got);
+  }
   return bytes;
 }
 
 }  // namespace
 
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
-  return naming_memory(path.string(), "reading it", [&] {
-    std::ifstream in = open_regular_file(path);
-    return read_prefix(in, path, static_cast<std::size_t>(-1));
-  });
+  return naming_memory(path.string(), "reading it",
+                       [&] { return read_regular_file(path, static_cast<std::size_t>(-1)); });
 }
 
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count) {
-  std::ifstream in = open_regular_file(path);
-  return read_prefix(in, path, count);
+  return read_regular_file(path, count);
 }
 
 namespace {
