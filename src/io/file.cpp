@@ -49,8 +49,8 @@ std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std:
   std::vector<std::byte> bytes(std::min(static_cast<std::size_t>(info.st_size), limit));
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t got = ::pread(file.get(), bytes.data() + done, bytes.size() - done,
-                                static_cast<off_t>(done));
+    const ssize_t got =
+        ::pread(file.get(), bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) fail(path.string(), std::string("read error (") + std::strerror(errno) + ")");
     if (got == 0) fail(path.string(), "read error (the file shrank while it was read)");
