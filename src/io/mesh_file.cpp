@@ -204,39 +204,70 @@ TriangleMesh read_mesh(const std::filesystem::path& path) {
 namespace {
 
 // OpenMesh's writers speak on its streams omlog(), omout() and omerr(), which OpenMesh sends to
-// clog, cout and cerr as unprefixed lines. They are sent here instead, for the life of the
-// process: what a writer says is kept for the error message when it fails, and dropped when it
-// succeeds (the log only announces each file: "[OBJWriter] : write file").
-class OpenMeshMessages {
+// clog, cout and cerr as unprefixed lines. For the life of the process the three streams write
+// into buffers of ours instead: what omout and omerr say is kept for the error message when a
+// writer fails, and dropped when it succeeds; the log (it only announces each file: "[OBJWriter]
+// : write file") is dropped. The streams' own buffers are swapped, not their targets: OpenMesh's
+// disconnect() leaks the target it removes.
+class OpenMeshMessages : public std::streambuf {
  public:
-  void operator<<(const std::string& said) {
-    const std::lock_guard lock(mutex_);  // omout and omerr may deliver at once
-    if (text_.size() < kKept) text_ += said;
-  }
+  explicit OpenMeshMessages(bool keep) : keep_(keep) {}
   std::string take() {
     const std::lock_guard lock(mutex_);
     return std::exchange(text_, {});
   }
 
+ protected:
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) {
+      const char said = traits_type::to_char_type(c);
+      xsputn(&said, 1);
+    }
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* said, std::streamsize count) override {
+    const std::lock_guard lock(mutex_);  // omout and omerr may deliver at once
+    if (keep_ && text_.size() < kKept)
+      text_.append(said, static_cast<std::size_t>(std::min<std::streamsize>(
+                             count, static_cast<std::streamsize>(kKept - text_.size()))));
+    return count;
+  }
+
  private:
   static constexpr std::size_t kKept = 4096;  // enough for an error message; never grows past
+  bool keep_;
   std::mutex mutex_;
   std::string text_;
 };
 
+// Made after OpenMesh's streams (its constructor is their first use), so destroyed before them:
+// their own buffers are back in place when they go.
+class OpenMeshRouting {
+ public:
+  OpenMeshRouting()
+      : log_(omlog().rdbuf(&dropped_)),
+        out_(omout().rdbuf(&messages_)),
+        err_(omerr().rdbuf(&messages_)) {}
+  ~OpenMeshRouting() {
+    omlog().rdbuf(log_);
+    omout().rdbuf(out_);
+    omerr().rdbuf(err_);
+  }
+  OpenMeshRouting(const OpenMeshRouting&) = delete;
+  OpenMeshRouting& operator=(const OpenMeshRouting&) = delete;
+  OpenMeshMessages& messages() { return messages_; }
+
+ private:
+  OpenMeshMessages messages_{true};
+  OpenMeshMessages dropped_{false};
+  std::streambuf* log_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+};
+
 OpenMeshMessages& openmesh_messages() {
-  static OpenMeshMessages messages;
-  static const bool routed = [] {
-    omlog().disconnect(std::clog);
-    omout().disconnect(std::cout);
-    omerr().disconnect(std::cerr);
-    omlog().disable();
-    omout().connect(messages);
-    omerr().connect(messages);
-    return true;
-  }();
-  static_cast<void>(routed);
-  return messages;
+  static OpenMeshRouting routing;
+  return routing.messages();
 }
 
 // At start-up, so that OpenMesh is quiet from the first message (its decimater speaks too).
