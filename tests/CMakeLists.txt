@@ -7,13 +7,15 @@ target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
-  support/weights_files.cpp)
+  support/weights_files.cpp support/hostile_hdf5.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(smplsynth_test_support PUBLIC
   SMPLSYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 target_link_libraries(smplsynth_test_support PUBLIC smplsynth smplsynth_npt_table5 GTest::gtest)
+# hostile_hdf5.cpp makes what io::hdf5 never writes (external links and storage), with HDF5 itself.
+target_link_libraries(smplsynth_test_support PRIVATE PkgConfig::HDF5)
 
 add_executable(smplsynth_tests
   unit/core/suggest_test.cpp
@@ -83,6 +85,7 @@ add_executable(smplsynth_tests
   unit/body/reference_forward_test.cpp
   unit/ranges/released_sampler_test.cpp
   unit/dataset/protocol_test.cpp
+  unit/io/hdf5_sources_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

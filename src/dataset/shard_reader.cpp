@@ -7,8 +7,11 @@ namespace {
 
 namespace h5 = io::hdf5;
 
-h5::File open_checked(const std::filesystem::path& path) {
-  h5::File file = h5::File::open(path);
+// A shard holds its own values; dataset.h5's split groups map the shards beside it.
+h5::File open_checked(const std::filesystem::path& path, std::string_view split) {
+  h5::File file =
+      h5::File::open(path, h5::File::Mode::kRead,
+                     split.empty() ? h5::Sources::kThisFile : h5::Sources::kFilesBesideIt);
   const h5::Group root = file.root();
   const std::string where = path.string();
   if (!root.has_attribute("format"))
@@ -27,7 +30,7 @@ h5::File open_checked(const std::filesystem::path& path) {
 
 ShardReader::ShardReader(const std::filesystem::path& path, std::string_view split)
     : path_(path),
-      file_(open_checked(path)),
+      file_(open_checked(path, split)),
       root_(split.empty() ? file_.root() : file_.root().open_group(split)),
       top_(file_.root()),
       index_split_(split) {}

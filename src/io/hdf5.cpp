@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <utility>
 
 #include "smplsynth/core/error.hpp"
@@ -268,15 +270,81 @@ std::int64_t product(std::span<const std::int64_t> shape) {
   return count;
 }
 
-// Opens child `name` (a "group" or "dataset", opened by Open) of the object `parent` at `where`;
-// Error naming it when it is missing (`present` false) or cannot be opened.
+// The external link HDF5 was about to follow when refuse_external_link stopped it, for the error.
+thread_local std::string refused_link;
+
+// Called by HDF5 before it opens the file of an external link anywhere on a path (a soft link
+// may lead through one); refusing keeps every read inside the file that was opened.
+herr_t refuse_external_link(const char*, const char*, const char* file, const char* object,
+                            unsigned*, hid_t, void*) {
+  refused_link = std::string(file) + ":" + object;
+  return -1;
+}
+
+// Opens child `name` (a "group" or "dataset", opened by Open with an access property list of
+// class `access`) of the object `parent` at `where`; Error naming it when it is missing
+// (`present` false), is or passes through an external link, or cannot be opened.
 template <hid_t (*Open)(hid_t, const char*, hid_t)>
 hid_t open_child(hid_t parent, bool present, const std::string& where, std::string_view name,
-                 std::string_view kind) {
+                 std::string_view kind, hid_t access) {
   if (!present) fail(where, "missing " + std::string(kind) + " '" + std::string(name) + "'");
-  const hid_t id = Open(parent, std::string(name).c_str(), H5P_DEFAULT);
-  if (id < 0) fail_hdf5(child_where(where, name), "cannot open " + std::string(kind));
+  const std::string child = child_where(where, name);
+  const Plist plist(create_plist(access), child, "cannot create a property list");
+  check(H5Pset_elink_cb(plist.get(), refuse_external_link, nullptr), child,
+        "cannot guard against external links");
+  refused_link.clear();
+  const hid_t id = Open(parent, std::string(name).c_str(), plist.get());
+  if (id < 0 && !refused_link.empty()) {
+    H5Eclear2(H5E_DEFAULT);
+    fail(child, "an external link to " + refused_link +
+                    ": smplsynth follows no link out of the file it reads");
+  }
+  if (id < 0) fail_hdf5(child, "cannot open " + std::string(kind));
   return id;
+}
+
+// A dataset's values must come from its own file: refuses external storage (H5Pset_external),
+// which HDF5 would read from any file the dataset names.
+void refuse_external_storage(hid_t dataset, const std::string& where) {
+  const Plist plist(H5Dget_create_plist(dataset), where, "cannot read the creation properties");
+  const int count = H5Pget_external_count(plist.get());
+  if (count < 0) fail_hdf5(where, "cannot read the external storage");
+  if (count == 0) return;
+  char name[256] = "";
+  off_t offset = 0;
+  hsize_t size = 0;
+  check(H5Pget_external(plist.get(), 0, sizeof name, name, &offset, &size), where,
+        "cannot read the external storage");
+  fail(where, "stores its values in the external file '" + std::string(name) +
+                  "': smplsynth reads values only from the file itself");
+}
+
+// Why a virtual dataset's source file name leads out of the folder of the file holding it (an
+// absolute path, '..', a printf-like pattern HDF5 would expand), or nullopt when it stays there.
+std::optional<std::string> outside_reason(const std::string& file) {
+  const std::filesystem::path path(file);
+  if (path.empty()) return "an empty file name";
+  if (path.is_absolute()) return "an absolute path";
+  for (const std::filesystem::path& part : path)
+    if (part == "..") return "a path through '..'";
+  if (file.find('%') != std::string::npos) return "a file name pattern ('%')";
+  return std::nullopt;
+}
+
+// Refuses a virtual dataset in a file whose values must be its own, and otherwise every source
+// outside the folder of its file.
+void refuse_foreign_sources(const Dataset& dataset, Sources sources) {
+  const std::vector<VirtualSource> mapped = dataset.virtual_sources();
+  if (mapped.empty()) return;
+  if (sources == Sources::kThisFile)
+    fail(dataset.where(), "a virtual dataset (its rows come from " + mapped.front().file + ":" +
+                              mapped.front().dataset + "): expected its values in the file itself");
+  for (const VirtualSource& source : mapped)
+    if (const std::optional<std::string> reason = outside_reason(source.file))
+      fail(dataset.where(), "a virtual dataset mapping " + source.file + ":" + source.dataset +
+                                ", " + *reason +
+                                ": expected a file named relative to the folder "
+                                "of the file holding it");
 }
 
 }  // namespace
@@ -306,7 +374,8 @@ std::int64_t OwnedId::release() {
 
 // --- Group ----------------------------------------------------------------------------------
 
-Group::Group(std::int64_t id, std::string where) : id_(id, H5Gclose), where_(std::move(where)) {}
+Group::Group(std::int64_t id, std::string where, Sources sources)
+    : id_(id, H5Gclose), where_(std::move(where)), sources_(sources) {}
 
 Group Group::create_group(std::string_view name) {
   const std::string where = child_where(where_, name);
@@ -317,12 +386,13 @@ Group Group::create_group(std::string_view name) {
   const hid_t id =
       H5Gcreate2(id_.get(), std::string(name).c_str(), H5P_DEFAULT, plist.get(), H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot create group");
-  return Group(id, where);
+  return Group(id, where, sources_);
 }
 
 Group Group::open_group(std::string_view name) const {
   const std::string where = child_where(where_, name);
-  return Group(open_child<H5Gopen2>(id_.get(), has(name), where_, name, "group"), where);
+  return Group(open_child<H5Gopen2>(id_.get(), has(name), where_, name, "group", H5P_GROUP_ACCESS),
+               where, sources_);
 }
 
 bool Group::has(std::string_view name) const {
@@ -422,7 +492,12 @@ Dataset Group::create_virtual_dataset(std::string_view name, DType dtype,
 
 Dataset Group::open_dataset(std::string_view name) const {
   const std::string where = child_where(where_, name);
-  return Dataset(open_child<H5Dopen2>(id_.get(), has(name), where_, name, "dataset"), where);
+  Dataset dataset(
+      open_child<H5Dopen2>(id_.get(), has(name), where_, name, "dataset", H5P_DATASET_ACCESS),
+      where);
+  refuse_external_storage(dataset.id_.get(), where);
+  refuse_foreign_sources(dataset, sources_);
+  return dataset;
 }
 
 void Group::set_attribute(std::string_view name, std::string_view value) {
@@ -508,6 +583,61 @@ bool Dataset::shuffled() const {
 bool Dataset::is_virtual() const {
   const Plist plist(H5Dget_create_plist(id_.get()), where_, "cannot read the creation properties");
   return H5Pget_layout(plist.get()) == H5D_VIRTUAL;
+}
+
+namespace {
+// The file or dataset name of virtual mapping `index` (Get: H5Pget_virtual_filename or
+// H5Pget_virtual_dsetname), asked for its length first.
+template <ssize_t (*Get)(hid_t, size_t, char*, size_t)>
+std::string mapping_name(hid_t plist, std::size_t index, const std::string& where) {
+  const ssize_t length = Get(plist, index, nullptr, 0);
+  if (length < 0) fail_hdf5(where, "cannot read virtual mapping " + std::to_string(index));
+  std::string name(static_cast<std::size_t>(length) + 1, '\0');
+  if (Get(plist, index, name.data(), name.size()) < 0)
+    fail_hdf5(where, "cannot read virtual mapping " + std::to_string(index));
+  name.resize(static_cast<std::size_t>(length));
+  return name;
+}
+
+// Rows [first_row, first_row + rows) of `mapping` when its selection in the virtual dataset of
+// shape `extent` (vspace) is exactly those whole rows, taken from all of its source (srcspace,
+// whose extent HDF5 learns only from the source itself); Error naming the mapping otherwise.
+VirtualSource whole_rows(hid_t plist, std::size_t index, const std::vector<std::int64_t>& extent,
+                         const std::string& where) {
+  VirtualSource mapping{mapping_name<H5Pget_virtual_filename>(plist, index, where),
+                        mapping_name<H5Pget_virtual_dsetname>(plist, index, where)};
+  const std::string at = where + ": virtual mapping " + std::to_string(index) + " (" +
+                         mapping.file + ":" + mapping.dataset + ")";
+  const Space vspace(H5Pget_virtual_vspace(plist, index), at, "cannot read its selection");
+  const Space srcspace(H5Pget_virtual_srcspace(plist, index), at, "cannot read its source");
+  const std::size_t rank = extent.size();
+  std::vector<hsize_t> start(rank), end(rank);
+  const hssize_t points = H5Sget_select_npoints(vspace.get());
+  if (rank == 0 || points <= 0 || H5Sget_select_bounds(vspace.get(), start.data(), end.data()) < 0)
+    fail(at, "selects no rows of " + shape_string(extent));
+  mapping.first_row = static_cast<std::int64_t>(start[0]);
+  mapping.rows = static_cast<std::int64_t>(end[0] - start[0] + 1);
+  std::vector<std::int64_t> rows_shape = extent;
+  rows_shape[0] = mapping.rows;
+  bool whole = points == product(rows_shape) && H5Sget_select_type(srcspace.get()) == H5S_SEL_ALL;
+  for (std::size_t k = 1; k < rank; ++k)
+    whole = whole && start[k] == 0 && static_cast<std::int64_t>(end[k]) == extent[k] - 1;
+  if (!whole)
+    fail(at, "expected whole rows of " + shape_string(extent) + " taken from all of its source");
+  return mapping;
+}
+}  // namespace
+
+std::vector<VirtualSource> Dataset::virtual_sources() const {
+  const Plist plist(H5Dget_create_plist(id_.get()), where_, "cannot read the creation properties");
+  if (H5Pget_layout(plist.get()) != H5D_VIRTUAL) return {};
+  std::size_t count = 0;
+  check(H5Pget_virtual_count(plist.get(), &count), where_, "cannot count the virtual mappings");
+  const std::vector<std::int64_t> extent = shape();
+  std::vector<VirtualSource> mappings;
+  for (std::size_t index = 0; index < count; ++index)
+    mappings.push_back(whole_rows(plist.get(), index, extent, where_));
+  return mappings;
 }
 
 namespace {
@@ -603,8 +733,8 @@ std::optional<double> Dataset::real_attribute(std::string_view name) const {
 
 // --- File -----------------------------------------------------------------------------------
 
-File::File(std::int64_t id, std::filesystem::path path)
-    : id_(id, H5Fclose), path_(std::move(path)) {}
+File::File(std::int64_t id, std::filesystem::path path, Sources sources)
+    : id_(id, H5Fclose), path_(std::move(path)), sources_(sources) {}
 
 File File::create(const std::filesystem::path& path) {
   ensure_quiet();
@@ -619,10 +749,10 @@ File File::create(const std::filesystem::path& path) {
         "cannot set the format version");
   const hid_t id = H5Fcreate(where.c_str(), H5F_ACC_TRUNC, create.get(), access.get());
   if (id < 0) fail_hdf5(where, "cannot create the file");
-  return File(id, path);
+  return File(id, path, Sources::kThisFile);
 }
 
-File File::open(const std::filesystem::path& path, Mode mode) {
+File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
   std::error_code error;
@@ -631,7 +761,7 @@ File File::open(const std::filesystem::path& path, Mode mode) {
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot open the file");
-  return File(id, path);
+  return File(id, path, sources);
 }
 
 bool File::is_hdf5(const std::filesystem::path& path) {
@@ -645,7 +775,7 @@ bool File::is_hdf5(const std::filesystem::path& path) {
 Group File::root() const {
   const hid_t id = H5Gopen2(id_.get(), "/", H5P_DEFAULT);
   if (id < 0) fail_hdf5(path_.string(), "cannot open the root group");
-  return Group(id, path_.string() + ":/");
+  return Group(id, path_.string() + ":/", sources_);
 }
 
 void File::close() {

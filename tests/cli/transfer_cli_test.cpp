@@ -144,7 +144,10 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
 
   const io::hdf5::Group pred = io::hdf5::File::open(dir / "pred" / "train.h5").root();
   const io::hdf5::Group data =
-      io::hdf5::File::open(dir / "data" / "dataset.h5").root().open_group("train");
+      io::hdf5::File::open(dir / "data" / "dataset.h5", io::hdf5::File::Mode::kRead,
+                           io::hdf5::Sources::kFilesBesideIt)
+          .root()
+          .open_group("train");
   const io::NdArray vertices = pred.open_dataset("vertices").read();
   ASSERT_EQ(vertices.shape, (std::vector<std::int64_t>{5, 6890, 3}));
   const std::vector<float> predicted = io::to_c_order<float>(vertices, "vertices");

@@ -2,6 +2,11 @@
 // Group or Dataset its object handle. Every failure throws Error naming the file, the object
 // path and what was being done, with HDF5's own innermost message; HDF5 never prints to stderr.
 //
+// A file read is never a way to other files: external links (and user-defined links) are
+// refused, as are datasets whose values HDF5 would take from an external file (H5Pset_external)
+// and virtual datasets, except in a file opened with Sources::kFilesBesideIt, whose virtual
+// datasets may map files named relative to its folder (no absolute path, no '..', no '%').
+//
 // What smplsynth writes is reproducible: object modification times are not recorded and the
 // file format bounds are fixed (1.8 objects, readable by h5py and HDF5 ≥ 1.8; virtual datasets
 // need ≥ 1.10), so the same calls in the same order give the same bytes.
@@ -32,7 +37,12 @@ struct VirtualSource {
   std::string dataset;  // absolute object path, "/identity/vertices"
   std::int64_t first_row = 0;
   std::int64_t rows = 0;
+  bool operator==(const VirtualSource&) const = default;
 };
+
+// Where the datasets of a file being read may take their values from: the file itself only, or
+// also the files beside it that its virtual datasets name.
+enum class Sources { kThisFile, kFilesBesideIt };
 
 // An attribute value as smplsynth stores them: UTF-8 string, 64-bit integer or double.
 struct AttributeValue {
@@ -99,9 +109,10 @@ class Group {
  private:
   friend class File;
   friend class Dataset;
-  Group(std::int64_t id, std::string where);
+  Group(std::int64_t id, std::string where, Sources sources);
   detail::OwnedId id_;
   std::string where_;
+  Sources sources_;
 };
 
 // A dataset: a typed array stored in the file, read and written whole or by rows (dimension 0).
@@ -115,6 +126,10 @@ class Dataset {
   int deflate_level() const;                // 0 when not compressed
   bool shuffled() const;                    // the shuffle filter is on
   bool is_virtual() const;
+  // The mappings of a virtual dataset, in order (empty when it is not virtual). Error when one is
+  // not whole rows of its virtual dataset taken from the whole of a source of the same row shape:
+  // smplsynth makes no other.
+  std::vector<VirtualSource> virtual_sources() const;
 
   // Writes rows [first_row, first_row + rows) from C-order `bytes` of dtype(), where rows is
   // bytes.size() / (row size). Error when they do not fit the dataset.
@@ -146,7 +161,8 @@ class File {
   // Creates (truncating) a file for writing.
   static File create(const std::filesystem::path& path);
   // Opens an existing file; Error naming it when it is missing or not HDF5.
-  static File open(const std::filesystem::path& path, Mode mode = Mode::kRead);
+  static File open(const std::filesystem::path& path, Mode mode = Mode::kRead,
+                   Sources sources = Sources::kThisFile);
   // True when the file starts with the HDF5 signature.
   static bool is_hdf5(const std::filesystem::path& path);
 
@@ -156,9 +172,10 @@ class File {
   void close();
 
  private:
-  File(std::int64_t id, std::filesystem::path path);
+  File(std::int64_t id, std::filesystem::path path, Sources sources);
   detail::OwnedId id_;
   std::filesystem::path path_;
+  Sources sources_;
 };
 
 }  // namespace smplsynth::io::hdf5

@@ -92,12 +92,12 @@ TEST(Hdf5, VirtualDatasetJoinsFilesRelativeToItsOwnDirectory) {
     }
     file.close();
   }
+  const std::vector<VirtualSource> sources{{"parts/p0.h5", "/x", 0, 2},
+                                           {"parts/p1.h5", "/x", 2, 3}};
   {
     File file = File::create(dir / "all.h5");
     {
       const std::vector<std::int64_t> shape{5, 2};
-      const std::vector<VirtualSource> sources{{"parts/p0.h5", "/x", 0, 2},
-                                               {"parts/p1.h5", "/x", 2, 3}};
       file.root().create_virtual_dataset("x", DType::kInt32, shape, sources);
     }
     file.close();
@@ -105,9 +105,10 @@ TEST(Hdf5, VirtualDatasetJoinsFilesRelativeToItsOwnDirectory) {
   // Read from elsewhere: the relative names resolve against all.h5's directory.
   const std::filesystem::path cwd = std::filesystem::current_path();
   std::filesystem::current_path("/");
-  const File file = File::open(dir / "all.h5");
+  const File file = File::open(dir / "all.h5", File::Mode::kRead, Sources::kFilesBesideIt);
   const Dataset x = file.root().open_dataset("x");
   EXPECT_TRUE(x.is_virtual());
+  EXPECT_EQ(x.virtual_sources(), sources);
   const std::vector<std::int32_t> values = to_c_order<std::int32_t>(x.read(), "x");
   std::filesystem::current_path(cwd);
   EXPECT_EQ(values, (std::vector<std::int32_t>{0, 1, 2, 3, 100, 101, 102, 103, 104, 105}));

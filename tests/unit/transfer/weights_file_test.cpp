@@ -8,6 +8,7 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/hdf5.hpp"
 #include "smplsynth/io/torch_checkpoint.hpp"
+#include "support/hostile_hdf5.hpp"
 #include "support/test_data.hpp"
 #include "support/weights_files.hpp"
 
@@ -111,6 +112,33 @@ TEST(WeightsFile, ForeignHdf5FilesAreRefused) {
   write_raw_hdf5_weights(dir / "unet.h5", dict, "smplsynth-npt-weights", 1, "unet");
   EXPECT_TRUE(throws_error_with([&] { read_weights_state_dict(dir / "unet.h5"); },
                                 {"architecture: expected \"npt\", got \"unet\""}));
+}
+
+TEST(WeightsFile, ParametersFromOtherFilesAreRefused) {
+  ScratchDir dir;
+  io::StateDict dict = io::read_torch_checkpoint(fixture("small_original.zip.pt"));
+  const io::NamedTensor first = dict.tensors.front();
+  write_raw_hdf5_weights(dir / "linked.h5", dict);
+  testing::put_external_link(dir / "linked.h5", "/parameters/" + first.key, "/etc/passwd", "/x");
+  EXPECT_TRUE(throws_error_with(
+      [&] { read_weights_state_dict(dir / "linked.h5"); },
+      {"linked.h5:/parameters/" + first.key, "an external link to /etc/passwd:/x"}));
+  // The same parameter as a virtual dataset: its rows would come from the file it names.
+  dict.tensors.erase(dict.tensors.begin());
+  write_raw_hdf5_weights(dir / "virtual.h5", dict);
+  {
+    io::hdf5::File file =
+        io::hdf5::File::open(dir / "virtual.h5", io::hdf5::File::Mode::kReadWrite);
+    const std::vector<io::hdf5::VirtualSource> sources{
+        {"/etc/passwd", "/x", 0, first.array.shape.at(0)}};
+    file.root()
+        .open_group(kWeightsGroup)
+        .create_virtual_dataset(first.key, first.array.dtype, first.array.shape, sources);
+    file.close();
+  }
+  EXPECT_TRUE(throws_error_with([&] { read_weights_state_dict(dir / "virtual.h5"); },
+                                {"virtual.h5:/parameters/" + first.key,
+                                 "a virtual dataset (its rows come from /etc/passwd:/x)"}));
 }
 
 TEST(WeightsFile, Hdf5KeysAreCheckedLikeACheckpoints) {
