@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/dataset/index_file.hpp"
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/io/ndarray.hpp"
@@ -44,8 +45,8 @@ RowMatrixXf in_model_order(const DatasetSplit& split, const RowMatrixXf& stored,
 // dataset.h5 reads a split's triplets from its shards through HDF5 virtual datasets, which give
 // zeros for a missing or short source instead of an error; so the shards the manifest lists are
 // checked to be there, whole, before anything is read through it.
-void check_shards_present(const std::filesystem::path& dir, std::string_view split) {
-  const Manifest manifest = read_manifest(dir / kManifestName);
+void check_shards_present(const std::filesystem::path& dir, const Manifest& manifest,
+                          std::string_view split) {
   for (const ShardRecord& shard : manifest.shards) {
     if (shard.split != split) continue;
     const std::filesystem::path path = dir / shard.file;
@@ -60,6 +61,16 @@ void check_shards_present(const std::filesystem::path& dir, std::string_view spl
                               std::to_string(shard.bytes) +
                               " (truncated or replaced?); `smplsynth verify` checks every shard");
   }
+}
+
+// And those shards only: a dataset.h5 mapping any other file, or other rows of them, is refused
+// before it is read.
+void check_index_maps_the_shards(const std::filesystem::path& dir, const Manifest& manifest,
+                                 std::string_view split) {
+  const std::vector<std::string> problems = index_problems(dir, manifest, {std::string(split)});
+  if (!problems.empty())
+    fail((dir / kIndexName).string(),
+         problems.front() + " (`smplsynth verify` lists every problem of the dataset)");
 }
 
 // dir/dataset.h5, or Error naming the folder when it has none.
@@ -91,7 +102,9 @@ DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_vi
   }
   if (triplets == 0 || !top.root().has(split))
     fail(index.string(), "split '" + std::string(split) + "' has no triplets");
-  check_shards_present(dir, split);
+  const Manifest manifest = read_manifest(dir / kManifestName);
+  check_shards_present(dir, manifest, split);
+  check_index_maps_the_shards(dir, manifest, split);
   return {dir, std::string(split), ShardReader(index, split)};
 }
 

@@ -12,6 +12,7 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/sha256.hpp"
+#include "smplsynth/dataset/index_file.hpp"
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/obj_tree.hpp"
 #include "smplsynth/dataset/plan.hpp"
@@ -184,6 +185,37 @@ std::vector<std::int64_t> pick_distinct(const VerifyOptions& options, std::int64
   return picked;
 }
 
+bool selected(const VerifyOptions& options, const std::string& split) {
+  return options.splits.empty() ||
+         std::find(options.splits.begin(), options.splits.end(), split) != options.splits.end();
+}
+
+// dataset.h5 must be there, span each split, and map exactly the manifest's shards.
+void verify_index(const fs::path& dir, const Plan& plan, const Manifest& manifest,
+                  const VerifyOptions& options, Checker& checker) {
+  const std::string index_name(kIndexName);
+  std::error_code error;
+  if (!fs::is_regular_file(dir / kIndexName, error))
+    return checker.problem(index_name,
+                           "missing: the h5 layout reads every split through it (`smplsynth "
+                           "generate ... --resume` with the same plan writes it again)");
+  std::vector<std::string> splits;
+  try {
+    for (const SplitPlan& split : plan.splits) {
+      if (!selected(options, split.name)) continue;
+      splits.push_back(split.name);
+      const ShardReader index(dir / kIndexName, split.name);
+      if (index.num_samples() != split.triplets)
+        checker.problem(index_name, split.name + ": " + std::to_string(index.num_samples()) +
+                                        " samples, the plan has " + std::to_string(split.triplets));
+    }
+    for (const std::string& problem : index_problems(dir, manifest, splits))
+      checker.problem(index_name, problem);
+  } catch (const Error& e) {
+    checker.problem(index_name, e.what());
+  }
+}
+
 void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manifest,
                    const body::Model& model, const VerifyOptions& options, VerifyReport& report) {
   Checker checker(dir, plan, model, report);
@@ -192,10 +224,8 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
   if (!options.splits.empty()) {
     for (const std::string& name : options.splits)
       plan.split(name);  // Error when unknown
-    std::erase_if(spans, [&](const ShardSpan& span) {
-      return std::find(options.splits.begin(), options.splits.end(), span.split->name) ==
-             options.splits.end();
-    });
+    std::erase_if(spans,
+                  [&](const ShardSpan& span) { return !selected(options, span.split->name); });
   }
   for (const ShardSpan& span : spans) {
     const ShardRecord* record = nullptr;
@@ -203,6 +233,7 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
       if (r.file == span.file) record = &r;
     checker.check_shard(span, record, maker.beta_count());
   }
+  verify_index(dir, plan, manifest, options, checker);
   if (!report.ok()) return;  // regenerating broken files says nothing more
   std::int64_t total = 0;
   for (const ShardSpan& span : spans)
@@ -215,21 +246,6 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
       }
       sample -= span.count;
     }
-  }
-  // The index must open and span each split.
-  try {
-    for (const SplitPlan& split : plan.splits) {
-      if (!options.splits.empty() && std::find(options.splits.begin(), options.splits.end(),
-                                               split.name) == options.splits.end())
-        continue;
-      const ShardReader index(dir / kIndexName, split.name);
-      if (index.num_samples() != split.triplets)
-        checker.problem(std::string(kIndexName),
-                        split.name + ": " + std::to_string(index.num_samples()) +
-                            " samples, the plan has " + std::to_string(split.triplets));
-    }
-  } catch (const Error& e) {
-    checker.problem(std::string(kIndexName), e.what());
   }
 }
 

@@ -12,6 +12,7 @@
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/core/sha256.hpp"
+#include "smplsynth/dataset/index_file.hpp"
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
 #include "smplsynth/io/file.hpp"
@@ -265,6 +266,28 @@ TEST(Generate, VerifyCatchesAFlippedByte) {
   const Result forged = smplsynth({"verify", (dir / "d").string(), "--sample", "1000"});
   EXPECT_EQ(forged.status, 1);
   EXPECT_NE(forged.out.find("differs from its regeneration"), std::string::npos) << forged.out;
+}
+
+TEST(Generate, VerifyChecksDatasetH5AgainstTheManifest) {
+  ScratchDir dir;
+  run_ok(small(dir / "d", {"--shard-size", "5"}));
+  const fs::path data = dir / "d";
+  // dataset.h5 mapping a copy of shard 0 in place of shard 1: every shard itself is fine.
+  fs::copy_file(data / "train/shard-00000.h5", data / "train/copy.h5");
+  dataset::Manifest edited = dataset::read_manifest(data / "manifest.json");
+  edited.shards.at(1).file = "train/copy.h5";
+  dataset::write_index_file(data, edited);
+  const Result remapped = smplsynth({"verify", data.string()});
+  EXPECT_EQ(remapped.status, 1);
+  EXPECT_NE(remapped.out.find("dataset.h5: /train/identity/betas: source 1 is "
+                              "train/copy.h5:/identity/betas rows 5..10, expected "
+                              "train/shard-00001.h5:/identity/betas rows 5..10"),
+            std::string::npos)
+      << remapped.out;
+  fs::remove(data / "dataset.h5");
+  const Result missing = smplsynth({"verify", data.string()});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.out.find("dataset.h5: missing"), std::string::npos) << missing.out;
 }
 
 TEST(Generate, BadArgumentsGiveClearErrors) {

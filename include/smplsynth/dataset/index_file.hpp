@@ -3,6 +3,7 @@
 // copy of the topology (/faces) and the plan. The shards must stay beside it.
 #pragma once
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "smplsynth/dataset/manifest.hpp"
@@ -12,5 +13,15 @@ namespace smplsynth::dataset {
 // Writes DIR/dataset.h5 (atomically) over `shards`, which must be complete; shapes and dtypes
 // are taken from each split's first shard.
 void write_index_file(const std::filesystem::path& dir, const Manifest& manifest);
+
+// What is wrong with DIR/dataset.h5 against `manifest`, for `splits`: its root must hold
+// /faces and a group per split of the manifest's shards, nothing else; a split's group the
+// identity/, pose/ and target/ datasets of its first shard, each a virtual dataset mapping
+// exactly the manifest's shards of the split in order (file names, row ranges), each shard
+// holding its rows with the virtual dataset's dtype and row shape. One line per problem
+// ("/train/identity/vertices: source 1 is ..., expected ..."); empty when there is none. Error
+// when dataset.h5 or a shard cannot be read, or maps a file outside the folder (io::hdf5).
+std::vector<std::string> index_problems(const std::filesystem::path& dir, const Manifest& manifest,
+                                        const std::vector<std::string>& splits);
 
 }  // namespace smplsynth::dataset
