@@ -11,7 +11,7 @@ namespace {
 
 constexpr std::string_view kSuffix = ".npy";
 
-NpzArrays read_members(const detail::ZipReader& zip) {
+NpzArrays read_members(detail::ZipReader zip) {
   NpzArrays arrays;
   for (std::size_t i = 0; i < zip.size(); ++i) {
     const std::string member = zip.name(i);

@@ -356,7 +356,7 @@ class LegacyReader {
 
 // -- zip -----------------------------------------------------------------------------------------
 
-StateDict read_zip(const detail::ZipReader& zip) {
+StateDict read_zip(detail::ZipReader zip) {
   const std::string& where = zip.where();
   // 1. The one `data.pkl`, at the top or one folder down (`archive/data.pkl`).
   std::map<std::string, std::size_t> members;
@@ -391,13 +391,15 @@ StateDict read_zip(const detail::ZipReader& zip) {
       const auto index = members.find(member);
       if (index == members.end())
         fail(join_context(where, record.key), "its storage '" + member + "' is not in the archive");
-      std::vector<std::byte> bytes = zip.read(index->second);
-      if (bytes.size() != storage_bytes(record))
-        fail(join_context(where, member), std::to_string(bytes.size()) + " bytes, expected " +
+      // Checked before inflating: the pickle says how many bytes the storage holds.
+      if (const std::uint64_t declared = zip.declared_size(index->second);
+          declared != storage_bytes(record))
+        fail(join_context(where, member), "declares " + std::to_string(declared) +
+                                              " bytes, expected " +
                                               std::to_string(storage_bytes(record)) + " (" +
                                               std::to_string(record.storage_numel) + " " +
                                               std::string(record.type->torch_dtype) + " elements)");
-      found = storages.emplace(record.storage_key, std::move(bytes)).first;
+      found = storages.emplace(record.storage_key, zip.read(index->second)).first;
     }
     dict.tensors.push_back(materialize(record, found->second, where));
   }

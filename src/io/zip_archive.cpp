@@ -13,6 +13,7 @@ namespace {
 constexpr std::uint64_t kMaxExpansion = 1100;
 constexpr std::uint64_t kSmallMemberSlack = 1 << 16;
 constexpr std::size_t kEndRecordBytes = 22;
+constexpr std::size_t kReadChunk = std::size_t{1} << 20;
 
 std::string zip_error_text(int code) {
   zip_error_t error;
@@ -28,15 +29,16 @@ std::string archive_error_text(zip_t* archive) {
 
 }  // namespace
 
-ZipReader ZipReader::open_file(const std::filesystem::path& path) {
+ZipReader ZipReader::open_file(const std::filesystem::path& path, std::uint64_t limit) {
   int code = 0;
   zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code);
   if (archive == nullptr)
     fail(path.string(), "cannot read as a zip archive (" + zip_error_text(code) + ")");
-  return ZipReader(archive, path.string());
+  return ZipReader(archive, path.string(), limit);
 }
 
-ZipReader ZipReader::open_memory(std::span<const std::byte> bytes, std::string where) {
+ZipReader ZipReader::open_memory(std::span<const std::byte> bytes, std::string where,
+                                 std::uint64_t limit) {
   // libzip reads an empty buffer as an empty archive; a real one has at least its 22-byte
   // end-of-central-directory record.
   if (bytes.size() < kEndRecordBytes) fail(where, "not a zip archive (too short)");
@@ -55,11 +57,14 @@ ZipReader ZipReader::open_memory(std::span<const std::byte> bytes, std::string w
     fail(where, "cannot read as a zip archive (" + text + ")");
   }
   zip_error_fini(&error);
-  return ZipReader(archive, std::move(where));
+  return ZipReader(archive, std::move(where), limit);
 }
 
 ZipReader::ZipReader(ZipReader&& other) noexcept
-    : archive_(std::exchange(other.archive_, nullptr)), where_(std::move(other.where_)) {}
+    : archive_(std::exchange(other.archive_, nullptr)),
+      where_(std::move(other.where_)),
+      limit_(other.limit_),
+      inflated_(other.inflated_) {}
 
 ZipReader::~ZipReader() {
   if (archive_ != nullptr) zip_discard(archive_);
@@ -76,32 +81,53 @@ std::string ZipReader::name(std::size_t index) const {
   return name;
 }
 
-std::vector<std::byte> ZipReader::read(std::size_t index) const {
-  const std::string member = name(index);
-  const std::string member_where = join_context(where_, member);
+std::uint64_t ZipReader::declared_size(std::size_t index) const {
+  const std::string member_where = join_context(where_, name(index));
   zip_stat_t stat;
   zip_stat_init(&stat);
   if (zip_stat_index(archive_, index, 0, &stat) != 0 || !(stat.valid & ZIP_STAT_SIZE) ||
-      !(stat.valid & ZIP_STAT_COMP_SIZE))
+      !(stat.valid & ZIP_STAT_COMP_SIZE) || !(stat.valid & ZIP_STAT_COMP_METHOD))
     fail(member_where, "cannot stat zip member (" + archive_error_text(archive_) + ")");
-  const std::uint64_t limit = stat.comp_size * kMaxExpansion + kSmallMemberSlack;
-  if (stat.size > limit)
-    fail(member_where, "zip member claims " + std::to_string(stat.size) + " bytes from " +
-                           std::to_string(stat.comp_size) + " compressed (corrupt or a zip bomb)");
+  const std::string declares = "zip member declares " + std::to_string(stat.size) + " bytes";
+  if (stat.comp_method == ZIP_CM_STORE && stat.size != stat.comp_size)
+    fail(member_where, declares + " but stores " + std::to_string(stat.comp_size) + " (corrupt)");
+  if (stat.size > stat.comp_size * kMaxExpansion + kSmallMemberSlack)
+    fail(member_where, declares + " from " + std::to_string(stat.comp_size) +
+                           " compressed (corrupt or a zip bomb)");
+  if (stat.size > limit_ - inflated_)
+    fail(member_where, declares + ", past the limit of " + std::to_string(limit_) +
+                           " bytes on what one archive's members may inflate to (" +
+                           std::to_string(inflated_) + " inflated before it)");
+  return stat.size;
+}
 
+std::vector<std::byte> ZipReader::read(std::size_t index) {
+  const std::uint64_t size = declared_size(index);
+  const std::string member_where = join_context(where_, name(index));
   zip_file_t* file = zip_fopen_index(archive_, index, 0);
   if (file == nullptr)
     fail(member_where, "cannot open zip member (" + archive_error_text(archive_) + ")");
-  std::vector<std::byte> bytes(stat.size);
-  const zip_int64_t got = zip_fread(file, bytes.data(), bytes.size());
-  // One more read must hit the end: a member longer than its header says is corrupt.
+  // By chunks, so that a header claiming more than the member holds costs no more memory than
+  // the member; then one more read must hit the end: a member longer than declared is corrupt.
+  std::vector<std::byte> bytes;
+  zip_int64_t got = 1;
+  while (bytes.size() < size && got > 0) {
+    const std::size_t start = bytes.size();
+    bytes.resize(start + std::min<std::uint64_t>(kReadChunk, size - start));
+    got = zip_fread(file, bytes.data() + start, bytes.size() - start);
+    bytes.resize(start + static_cast<std::size_t>(std::max<zip_int64_t>(got, 0)));
+  }
   std::byte extra{};
   const zip_int64_t more = got < 0 ? -1 : zip_fread(file, &extra, 1);
   const std::string file_error = zip_error_strerror(zip_file_get_error(file));
   zip_fclose(file);
   if (got < 0 || more < 0) fail(member_where, "cannot read zip member (" + file_error + ")");
-  if (static_cast<std::uint64_t>(got) != stat.size || more != 0)
-    fail(member_where, "zip member is truncated or longer than its header says");
+  if (bytes.size() != size || more != 0)
+    fail(member_where,
+         "zip member inflates to " +
+             (more != 0 ? "more than" : std::to_string(bytes.size()) + " bytes, not") + " the " +
+             std::to_string(size) + " bytes its header declares");
+  inflated_ += size;
   return bytes;
 }
 

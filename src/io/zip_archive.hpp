@@ -4,6 +4,7 @@
 #include <zip.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -11,27 +12,42 @@
 
 namespace smplsynth::io::detail {
 
-// A zip archive opened for reading, from a file or from bytes in memory.
+// The most the members of one archive may inflate to, together: ten times the largest
+// SMPL-family model or network checkpoint (~100 MB uncompressed), and half the memory limit
+// the fuzz targets run under.
+inline constexpr std::uint64_t kMaxInflatedBytes = std::uint64_t{1} << 30;
+
+// A zip archive opened for reading, from a file or from bytes in memory. What its members
+// inflate to is bounded by `limit` bytes in all, checked against their headers before inflating.
 class ZipReader {
  public:
-  static ZipReader open_file(const std::filesystem::path& path);
+  static ZipReader open_file(const std::filesystem::path& path,
+                             std::uint64_t limit = kMaxInflatedBytes);
   // `bytes` must outlive the reader.
-  static ZipReader open_memory(std::span<const std::byte> bytes, std::string where);
+  static ZipReader open_memory(std::span<const std::byte> bytes, std::string where,
+                               std::uint64_t limit = kMaxInflatedBytes);
   ZipReader(ZipReader&& other) noexcept;
   ZipReader& operator=(ZipReader&&) = delete;
   ~ZipReader();
 
   std::size_t size() const;
   std::string name(std::size_t index) const;
-  // The member's uncompressed bytes. CRC is checked; a member whose claimed or actual size is
-  // out of proportion to its compressed size (a zip bomb or a corrupt header) is refused.
-  std::vector<std::byte> read(std::size_t index) const;
+  // The member's uncompressed size as its header declares it, before anything is inflated.
+  // Error naming the member when that is out of proportion to its compressed size (a zip bomb
+  // or a corrupt header) or past what is left of the limit.
+  std::uint64_t declared_size(std::size_t index) const;
+  // The member's uncompressed bytes: exactly declared_size(index) of them, CRC checked; memory
+  // grows with what is inflated, not with what the header claims.
+  std::vector<std::byte> read(std::size_t index);
   const std::string& where() const { return where_; }
 
  private:
-  ZipReader(zip_t* archive, std::string where) : archive_(archive), where_(std::move(where)) {}
+  ZipReader(zip_t* archive, std::string where, std::uint64_t limit)
+      : archive_(archive), where_(std::move(where)), limit_(limit) {}
   zip_t* archive_;
   std::string where_;
+  std::uint64_t limit_;
+  std::uint64_t inflated_ = 0;  // by read(), so far
 };
 
 // A zip archive being written. Nothing appears at `path` until commit() succeeds: libzip writes

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/zip_archive.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/ndarray.hpp"
 #include "smplsynth/io/npy.hpp"
@@ -442,6 +443,52 @@ TEST(NpzMalformed, MemberClaimingMoreBytesThanTheArchiveHolds) {
         {"liar.npz"}))
         << claimed;
   }
+}
+
+}  // namespace
+}  // namespace smplsynth::io
+
+namespace smplsynth::io {
+namespace {
+
+// The archive of one deflated member "v.npy" (a 1000-float array of zeros) whose local and
+// central headers declare `declared` uncompressed bytes instead of the true size.
+std::string deflated_zip_declaring(std::uint32_t declared) {
+  ScratchDir dir;
+  NpzArrays arrays;
+  arrays["v"] = make_ndarray<float>(std::vector<float>(1000, 0.0f), {1000});
+  write_npz(dir / "v.npz", arrays, NpzCompression::kDeflate);
+  std::string bytes = read_text(dir / "v.npz");
+  const auto declare_at = [&](std::string_view signature, std::size_t offset) {
+    const std::size_t header = bytes.find(signature);
+    EXPECT_NE(header, std::string::npos);
+    std::string size;
+    put32(size, declared);
+    bytes.replace(header + offset, 4, size);
+  };
+  declare_at(std::string_view("PK\x03\x04", 4), 22);  // local header: uncompressed size
+  declare_at(std::string_view("PK\x01\x02", 4), 24);  // central header: uncompressed size
+  return bytes;
+}
+
+TEST(NpzMalformed, AMemberInflatingToOtherThanItsDeclaredSizeIsRefused) {
+  const std::string smaller = deflated_zip_declaring(200);
+  EXPECT_TRUE(throws_error_with([&] { read_bytes(smaller, "liar.npz"); }, {"liar.npz: v.npy"}));
+  const std::string larger = deflated_zip_declaring(50000);
+  EXPECT_TRUE(throws_error_with([&] { read_bytes(larger, "liar.npz"); }, {"liar.npz: v.npy"}));
+}
+
+TEST(NpzMalformed, DeclaredSizesPastTheArchiveLimitAreRefusedBeforeInflating) {
+  const std::string npy = npy_text(float_array({300}, 0.0f));
+  const std::string zip = make_zip({{"a.npy", npy}, {"b.npy", npy}});
+  detail::ZipReader reader = detail::ZipReader::open_memory(as_span(zip), "two.npz", 2000);
+  EXPECT_EQ(reader.read(0).size(), npy.size());
+  EXPECT_TRUE(throws_error_with(
+      [&] { reader.declared_size(1); },
+      {"two.npz: b.npy",
+       "declares " + std::to_string(npy.size()) + " bytes, past the limit of 2000 bytes",
+       std::to_string(npy.size()) + " inflated before it"}));
+  EXPECT_EQ(detail::kMaxInflatedBytes, std::uint64_t{1} << 30);
 }
 
 }  // namespace

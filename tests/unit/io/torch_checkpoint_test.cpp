@@ -140,7 +140,7 @@ TEST(TorchCheckpoint, RefusesOtherFiles) {
 // A copy of the zip fixture with one member replaced (or removed, or one added).
 fs::path edited_zip(const ScratchDir& dir, const std::string& member, const std::string* data,
                     const std::string& added = {}) {
-  const detail::ZipReader source = detail::ZipReader::open_file(fixture("small_original.zip.pt"));
+  detail::ZipReader source = detail::ZipReader::open_file(fixture("small_original.zip.pt"));
   std::vector<std::pair<std::string, std::vector<std::byte>>> members;
   for (std::size_t i = 0; i < source.size(); ++i) {
     std::string name = source.name(i);
@@ -172,6 +172,15 @@ TEST(TorchCheckpoint, ZipStoragesMustBeThereWithTheirSize) {
   EXPECT_TRUE(throws_error_with(
       [&] { read_torch_checkpoint(edited_zip(dir, "/version", nullptr, "small/constants.pkl")); },
       {"TorchScript"}));
+}
+
+TEST(TorchCheckpoint, AStorageDeclaringAnotherSizeIsRefusedBeforeItIsInflated) {
+  // 4 MB of zeros deflate to a few KB: before, all of it was inflated, then found to be wrong.
+  ScratchDir dir;
+  const std::string zeros(4 << 20, '\0');
+  EXPECT_TRUE(throws_error_with(
+      [&] { read_torch_checkpoint(edited_zip(dir, "/data/0", &zeros)); },
+      {"edited.pt", "data/0", "declares 4194304 bytes, expected 96 (24 float32 elements)"}));
 }
 
 TEST(TorchCheckpoint, PolicyAllowsOnlyTorchNames) {
