@@ -8,7 +8,7 @@
 #   tools/fuzz.sh --regress    run each target once over every committed seed (-runs=0) and
 #                              over tests/fuzz/crashes/<target>/ if present: a quick regression check.
 #   tools/fuzz.sh TARGET...    only these targets (npy_fuzz, npz_fuzz, pickle_fuzz, ranges_fuzz,
-#                              manifest_fuzz, mesh_fuzz, exr_fuzz).
+#                              manifest_fuzz, mesh_fuzz, exr_fuzz, torch_fuzz, hdf5_fuzz).
 #
 # Environment: FUZZ_SECONDS (default 60), FUZZ_JOBS (parallel fuzzing processes per target,
 # default 1), FUZZ_RSS_MB (default 2048), FUZZ_BUILD_DIR (default build/fuzz), FUZZ_NO_BUILD=1
@@ -28,7 +28,7 @@ for arg in "$@"; do
     *) targets+=("$arg") ;;
   esac
 done
-if [[ ${#targets[@]} -eq 0 ]]; then targets=(npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz mesh_fuzz exr_fuzz); fi
+if [[ ${#targets[@]} -eq 0 ]]; then targets=(npy_fuzz npz_fuzz pickle_fuzz ranges_fuzz manifest_fuzz mesh_fuzz exr_fuzz torch_fuzz hdf5_fuzz); fi
 
 seconds="${FUZZ_SECONDS:-60}"
 jobs="${FUZZ_JOBS:-1}"

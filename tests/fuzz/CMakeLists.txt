@@ -1,13 +1,14 @@
 # libFuzzer targets for the file readers that meet untrusted bytes: .npy, .npz, pickles,
 # pose-range tables (TOML), dataset manifests (JSON, with their plans and embedded tables),
-# imported meshes (OBJ/PLY/OFF) and EXR render passes.
+# imported meshes (OBJ/PLY/OFF), EXR render passes, PyTorch checkpoints (torch) and HDF5 files
+# as dataset shards, dataset.h5 indexes and network weights (hdf5).
 #
 # Two builds use these sources:
 #  * SMPLSYNTH_FUZZ=ON (the `fuzz` preset, clang++-14): the libFuzzer targets, for tools/fuzz.sh.
 #  * Any build with the tests (the ASan one in CI): FORMAT_fuzz_replay, the same target with the
 #    plain main of replay_main.cpp, and a ctest FORMAT_fuzz_replay that runs it once over every
 #    committed seed — what `FORMAT_fuzz -runs=0` does, without a second build of the library.
-set(SMPLSYNTH_FUZZ_FORMATS npy npz pickle ranges manifest mesh exr)
+set(SMPLSYNTH_FUZZ_FORMATS npy npz pickle ranges manifest mesh exr torch hdf5)
 
 if(NOT SMPLSYNTH_FUZZ)
   foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
