@@ -4,6 +4,7 @@
 #include <cctype>
 #include <nlohmann/json.hpp>
 
+#include "json_integer.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/io/file.hpp"
@@ -88,7 +89,7 @@ Manifest parse_manifest(std::string_view text, const std::string& where) {
     };
     if (field("format").get<std::string>() != kManifestFormat)
       fail(where, "format: expected \"" + std::string(kManifestFormat) + "\"");
-    if (field("format_version").get<std::int64_t>() != kManifestFormatVersion)
+    if (json_integer<std::int64_t>(field("format_version")) != kManifestFormatVersion)
       fail(where, "format_version: expected " + std::to_string(kManifestFormatVersion) +
                       " (made by a newer smplsynth?)");
     Manifest manifest;
@@ -100,12 +101,13 @@ Manifest parse_manifest(std::string_view text, const std::string& where) {
     for (const Json& shard : field("shards")) {
       manifest.shards.push_back(
           {shard.at("file").get<std::string>(), shard.at("split").get<std::string>(),
-           shard.at("index").get<std::int64_t>(), shard.at("first_sample").get<std::int64_t>(),
-           shard.at("num_samples").get<std::int64_t>(), shard.at("bytes").get<std::int64_t>(),
-           shard.at("sha256").get<std::string>()});
+           json_integer<std::int64_t>(shard.at("index")),
+           json_integer<std::int64_t>(shard.at("first_sample")),
+           json_integer<std::int64_t>(shard.at("num_samples")),
+           json_integer<std::int64_t>(shard.at("bytes")), shard.at("sha256").get<std::string>()});
       check_record(manifest.shards.back(), where);
     }
-    if (json.contains("files")) manifest.files = json.at("files").get<std::int64_t>();
+    if (json.contains("files")) manifest.files = json_integer<std::int64_t>(json.at("files"));
     return manifest;
   } catch (const nlohmann::json::exception& error) {
     fail(where, key + ": " + error.what());

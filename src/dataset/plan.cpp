@@ -3,6 +3,7 @@
 #include <charconv>
 #include <nlohmann/json.hpp>
 
+#include "json_integer.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/sha256.hpp"
@@ -77,7 +78,8 @@ Json id_set_json(const IdSet& set) {
 IdSet id_set_from(const Json& json) {
   IdSet set;
   for (const Json& range : json)
-    set.ranges.push_back({range.at(0).get<std::int64_t>(), range.at(1).get<std::int64_t>()});
+    set.ranges.push_back(
+        {json_integer<std::int64_t>(range.at(0)), json_integer<std::int64_t>(range.at(1))});
   return set;
 }
 
@@ -447,7 +449,7 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
       key = name;
       return json.at(name);
     };
-    plan.seed = field("seed").get<std::uint64_t>();
+    plan.seed = json_integer<std::uint64_t>(field("seed"));
     plan.preset = field("preset").get<std::string>();
     plan.protocol = json.contains("protocol") ? field("protocol").get<std::string>()
                                               : (plan.preset.empty() ? "" : "npt");
@@ -456,37 +458,37 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
                                  join_context(where, "plan: streams"));
     plan.model_name = field("model").at("name").get<std::string>();
     plan.model_sha256 = field("model").at("sha256").get<std::string>();
-    plan.identities = field("identities").get<std::int64_t>();
-    plan.poses = field("poses").get<std::int64_t>();
+    plan.identities = json_integer<std::int64_t>(field("identities"));
+    plan.poses = json_integer<std::int64_t>(field("poses"));
     for (const Json& source : field("ranges")) {
       PoseSource pose_source;
       pose_source.name = source.at("name").get<std::string>();
       pose_source.text = source.at("toml").get<std::string>();
       pose_source.table = ranges::parse_table(pose_source.text, pose_source.name);
-      pose_source.first_pose = source.at("first_pose").get<std::int64_t>();
-      pose_source.count = source.at("count").get<std::int64_t>();
+      pose_source.first_pose = json_integer<std::int64_t>(source.at("first_pose"));
+      pose_source.count = json_integer<std::int64_t>(source.at("count"));
       plan.pose_sources.push_back(std::move(pose_source));
     }
     for (const Json& split : field("splits")) {
       plan.splits.push_back({split.at("name").get<std::string>(),
                              id_set_from(split.at("identities")),
                              id_set_from(split.at("poses")),
-                             split.at("triplets").get<std::int64_t>(),
+                             json_integer<std::int64_t>(split.at("triplets")),
                              {},
                              {}});
       if (split.contains("list")) {
         plan.splits.back().list = split.at("list").get<std::string>();
         for (const Json& t : split.at("listed"))
           plan.splits.back().listed.push_back(
-              {t.at(0).get<std::int64_t>(), t.at(1).get<std::int64_t>(),
-               t.at(2).get<std::int64_t>(), t.at(3).get<std::int64_t>()});
+              {json_integer<std::int64_t>(t.at(0)), json_integer<std::int64_t>(t.at(1)),
+               json_integer<std::int64_t>(t.at(2)), json_integer<std::int64_t>(t.at(3))});
       }
     }
     plan.layout = parse_layout(field("layout").get<std::string>(), join_context(where, "plan: layout"));
     if (json.contains("obj_names"))
       plan.obj_names = parse_named(kObjNamesNames, field("obj_names").get<std::string>(),
                                    join_context(where, "plan: obj_names"));
-    plan.shard_size = field("shard_size").get<std::int64_t>();
+    plan.shard_size = json_integer<std::int64_t>(field("shard_size"));
     plan.shuffle_vertices = field("shuffle_vertices").get<bool>();
     plan.pose_noise = field("pose_noise").get<double>();
     plan.compression = parse_compression(field("compression").get<std::string>(),

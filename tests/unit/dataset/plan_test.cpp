@@ -102,6 +102,25 @@ TEST(DatasetPlan, JsonRoundTripsAndCommandNamesWhatMatters) {
                                 {"m.json", "expected a JSON object"}));
 }
 
+// An integer field holding a number that is not an integer, or one past int64, is an error naming
+// the key: nlohmann's own conversion casts it, which is undefined for 2.1e74 (a fuzzing finding).
+TEST(DatasetPlan, IntegerFieldsThatAreNotIntegersAreErrors) {
+  PlanRequest request;
+  request.ranges = {"npt-code:4"};
+  request.identities = 2;
+  request.triplets = 5;
+  const std::string json = plan_json(make_plan(request));
+  const std::string poses = "\"poses\": 4,";
+  ASSERT_NE(json.find(poses), std::string::npos) << json;
+  for (const char* value : {"2.1e74", "4.5", "-1e300", "18446744073709551615"}) {
+    std::string bad = json;
+    bad.replace(bad.find(poses), poses.size(), std::string("\"poses\": ") + value + ",");
+    EXPECT_TRUE(throws_error_with([&] { plan_from_json(bad, "m.json"); },
+                                  {"m.json: plan: poses", "expected an integer"}))
+        << value;
+  }
+}
+
 // The library names the request's fields, not the command line's flags (the CLI maps them).
 ::testing::AssertionResult refused(const PlanRequest& request, std::string_view field,
                                    std::initializer_list<std::string_view> fragments) {
