@@ -1,6 +1,7 @@
 #include "app.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <ostream>
 
 #include "commands.hpp"
@@ -26,6 +27,19 @@ CLI::Validator positive_count() {
         return "must be a positive integer, got " + text;
       },
       "COUNT ≥ 1");
+}
+
+void fail_usage(std::string_view option, std::string_view message) {
+  throw CLI::ValidationError(join_context(option, message));
+}
+
+void refuse_output_over_input(std::string_view option, const std::string& out,
+                              std::initializer_list<std::string_view> inputs) {
+  for (const std::string_view input : inputs) {
+    std::error_code ignored;
+    if (!input.empty() && std::filesystem::equivalent(out, input, ignored))
+      fail(option, out + " is the input " + std::string(input) + "; choose another file");
+  }
 }
 
 namespace {

@@ -3,7 +3,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <initializer_list>
 #include <iosfwd>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "smplsynth/core/error.hpp"
 
 namespace smplsynth::cli {
 
@@ -14,6 +20,28 @@ CLI::Option* add_threads_option(CLI::App& command, int& threads);
 // A count of things to make (identities, triplets, ...): an integer ≥ 1, or a usage error
 // "must be a positive integer, got 0".
 CLI::Validator positive_count();
+
+// Refuses an output path that names one of the command's input files (the same file under any
+// name: a link, "./a.obj" and "a.obj"), since writing it would replace an input the user meant to
+// keep: Error "OPTION: OUT is the input IN; choose another file". Inputs that do not exist (or
+// are not paths, such as a shipped table's name) never match.
+void refuse_output_over_input(std::string_view option, const std::string& out,
+                              std::initializer_list<std::string_view> inputs);
+
+// Bad usage found after CLI11's own checks (a combination of options, a value a library parses):
+// exit 2 with "smplsynth: usage error: OPTION: MESSAGE", as CLI11's checks give.
+[[noreturn]] void fail_usage(std::string_view option, std::string_view message);
+
+// Runs `parse`, which turns option values into settings; an Error from it (an unknown name, a
+// value out of range) is bad usage, as fail_usage.
+template <class Parse>
+decltype(auto) parsing_options(Parse&& parse) {
+  try {
+    return std::forward<Parse>(parse)();
+  } catch (const Error& error) {
+    throw CLI::ValidationError(error.what());
+  }
+}
 
 // Where a subcommand prints.
 struct Output {

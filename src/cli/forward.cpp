@@ -28,6 +28,7 @@ struct ForwardOptions {
 
 void run_forward(const ForwardOptions& options, Output& output) {
   set_thread_count(options.threads);
+  refuse_output_over_input("--out", options.out, {options.params, options.model});
   const body::Model model =
       options.model.empty() ? body::load_default_model() : body::load_model(options.model);
   const BodyParams params = read_body_params(options.params, model);

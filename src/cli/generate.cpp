@@ -122,9 +122,12 @@ std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& opti
                                                   const dataset::Communicator* ranks) {
   if (options.shard_range.empty()) return std::nullopt;
   if (ranks != nullptr && ranks->size() > 1)
-    fail("--shard-range", "is for job arrays without MPI; under mpirun each rank takes its share");
-  return dataset::parse_shard_range(options.shard_range,
-                                    static_cast<std::int64_t>(dataset::plan_shards(plan).size()));
+    fail_usage("--shard-range",
+               "is for job arrays without MPI; under mpirun each rank takes its share");
+  return parsing_options([&] {
+    return dataset::parse_shard_range(options.shard_range,
+                                      static_cast<std::int64_t>(dataset::plan_shards(plan).size()));
+  });
 }
 
 // What this process makes, for its progress bar: its piece's or its rank's samples, or all.
@@ -182,12 +185,13 @@ void run_generate(GenerateCliOptions options, Output& output) {
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
   if (options.render && plan.layout != dataset::Layout::kH5)
-    fail("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
+    fail_usage("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
   if (options.render && !options.shard_range.empty())
-    fail("--render",
-         "needs the whole dataset, which a --shard-range piece is not; once "
-         "`smplsynth manifest` has run, `generate --render --resume` renders it");
-  const Views views = parse_views(options.render_views, "render-");  // checked before any work
+    fail_usage("--render",
+               "needs the whole dataset, which a --shard-range piece is not; once "
+               "`smplsynth manifest` has run, `generate --render --resume` renders it");
+  const Views views = parsing_options(  // checked before any work
+      [&] { return parse_views(options.render_views, "render-"); });
   const std::filesystem::path model_path =
       options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
   const body::Model model = body::load_model(model_path);

@@ -15,6 +15,7 @@ struct ModelConvertOptions {
 };
 
 void run_model_convert(const ModelConvertOptions& options, Output& output) {
+  refuse_output_over_input("output", options.output, {options.input});
   const body::Model model = body::load_model(options.input);
   body::save_model_npz(model, options.output);
   if (!options.quiet)

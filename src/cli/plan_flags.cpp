@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "commands.hpp"
 #include "smplsynth/core/error.hpp"
 
 namespace smplsynth::cli {
@@ -28,6 +29,8 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kFlags{{
 }  // namespace
 
 std::string flag_of(std::string_view field) {
+  if (field.starts_with("splits[") && field.find("].") != std::string_view::npos)
+    field.remove_prefix(field.find("].") + 2);  // splits[0].triplets → triplets
   const std::string_view member = field.substr(0, field.find('['));  // ranges[k] → ranges
   for (const auto& [name, flag] : kFlags)
     if (name == member) return std::string(flag);
@@ -40,7 +43,7 @@ dataset::Plan make_plan_from_flags(const dataset::PlanRequest& request,
   try {
     plan = dataset::make_plan(request);
   } catch (const dataset::RequestError& e) {
-    fail(flag_of(e.field()), e.message());
+    fail_usage(flag_of(e.field()), e.message());
   }
   plan.model_name = model_name;
   plan.command = plan_command(plan);

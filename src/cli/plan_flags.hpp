@@ -10,10 +10,12 @@
 
 namespace smplsynth::cli {
 
-// "shard_size" → "--shard-size", "ranges[1]" → "--ranges"; a field without a flag as it is.
+// "shard_size" → "--shard-size", "ranges[1]" → "--ranges", "splits[0].triplets" → "--triplets"; a
+// field without a flag as it is.
 std::string flag_of(std::string_view field);
 
-// dataset::make_plan, its RequestErrors naming flags ("--shard-size: must be a positive ..."),
+// dataset::make_plan, its RequestErrors as usage errors naming flags ("--shard-size: must be a
+// positive ..."; exit 2),
 // with the --model as given (empty: the built-in body) and plan.command set to plan_command.
 dataset::Plan make_plan_from_flags(const dataset::PlanRequest& request,
                                    const std::string& model_name);

@@ -23,6 +23,7 @@ struct RangesClampOptions {
 };
 
 void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
+  refuse_output_over_input("--out", options.out, {options.ranges, options.in});
   const ranges::RangeTable table = ranges::load_table(options.ranges);
   io::NpzArrays arrays = io::read_npz(options.in);
   const std::string where = options.in + ": pose";

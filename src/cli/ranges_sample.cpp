@@ -28,6 +28,7 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
   if (options.count < 1)
     fail("--count", "expected at least 1, got " + std::to_string(options.count));
   set_thread_count(options.threads);
+  refuse_output_over_input("--out", options.out, {options.ranges});
   const ranges::Sampler sampler(ranges::load_table(options.ranges));
   const ranges::SampledBodies bodies =
       ranges::sample_bodies(sampler, options.seed, options.stream, options.count);

@@ -58,9 +58,10 @@ void print_check(const std::string& file, Output& output) {
 
 void run_render(const RenderOptions& options, Output& output) {
   if (!options.check.empty()) return print_check(options.check, output);
-  if (options.out.empty()) fail("--out", "required (or --check FILE.exr)");
+  if (options.out.empty()) fail_usage("--out", "required (or --check FILE.exr)");
   set_thread_count(options.threads);
-  const Views views = parse_views(options.views);  // checked before any work is done
+  const Views views =  // checked before any work is done
+      parsing_options([&] { return parse_views(options.views); });
 
   const body::Model model = load_input_model(options.input);
   const std::vector<NamedMesh> meshes = load_input_meshes(options.input, model, output.err);

@@ -97,8 +97,12 @@ Views parse_views(const ViewOptions& options, const std::string& prefix) {
   for (std::string camera; std::getline(list, camera, ',');) {
     // "custom" is the orbit of --azimuth and --elevation; any other name is a render::View.
     if (camera == "custom") {
-      views.rotations.push_back(render::orbit_rotation(options.azimuth * kRadiansPerDegree,
-                                                       options.elevation * kRadiansPerDegree));
+      try {
+        views.rotations.push_back(render::orbit_rotation(options.azimuth * kRadiansPerDegree,
+                                                         options.elevation * kRadiansPerDegree));
+      } catch (const Error& error) {  // name the options ("camera: expected ..." names none)
+        fail("--" + prefix + "azimuth, --" + prefix + "elevation", error.what());
+      }
     } else {
       std::vector<std::string> known;
       for (const auto& named : render::kViewNames)

@@ -54,13 +54,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The same file under two names (a link, "./a.obj" and "a.obj"): writing --out would replace
-// an input the user meant to keep.
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ignored;
-  return std::filesystem::equivalent(a, b, ignored);
-}
-
 // The identity in the pose mesh's pose, and how that was done (for the summary line).
 struct PairResult {
   RowMatrixXf vertices;  // V×3, metres, the identity's vertex order
@@ -90,9 +83,7 @@ PairResult skeleton_pair(const body::Model& model, const TransferOptions& option
 
 void transfer_pair(const TransferOptions& options, transfer::NptNetwork* network,
                    const body::Model* model, Output& output) {
-  for (const std::string* input : {&options.identity, &options.pose})
-    if (same_file(options.out, *input))
-      fail("--out", options.out + " is the input " + *input + "; choose another file");
+  refuse_output_over_input("--out", options.out, {options.identity, options.pose});
   const auto start = std::chrono::steady_clock::now();
   const io::TriangleMesh identity = read_mesh_with_warnings(options.identity, output.err);
   const io::TriangleMesh pose = read_mesh_with_warnings(options.pose, output.err);

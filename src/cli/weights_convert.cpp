@@ -22,9 +22,7 @@ void run_weights_convert(const WeightsConvertOptions& options, Output& output) {
   const std::filesystem::path out(options.output);
   if (out.extension() != ".h5" && out.extension() != ".hdf5")
     fail(options.output, "the output must end in .h5 or .hdf5 (smplsynth HDF5 weights)");
-  std::error_code error;
-  if (std::filesystem::equivalent(options.input, out, error))
-    fail(options.output, "is the input file; choose another output name");
+  refuse_output_over_input("output", options.output, {options.input});
 
   const transfer::WeightsFormat format = transfer::detect_weights_format(options.input);
   // Loading checks the architecture, so an HDF5 weights file always holds a whole NPT network.

@@ -66,6 +66,13 @@ std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
                        [&] { return read_regular_file(path, static_cast<std::size_t>(-1)); });
 }
 
+void require_regular_file(const std::filesystem::path& path) {
+  std::error_code status;
+  if (!std::filesystem::is_regular_file(path, status))
+    fail(path.string(),
+         std::filesystem::exists(path, status) ? "not a regular file" : "no such file");
+}
+
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count) {
   return read_regular_file(path, count);
 }

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/io/file.hpp"
 
 namespace smplsynth::io::hdf5 {
 namespace {
@@ -755,8 +756,6 @@ File File::create(const std::filesystem::path& path) {
 File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) fail(where, "no such file");
   if (!is_hdf5(path)) fail(where, "not an HDF5 file");
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
@@ -767,9 +766,9 @@ File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
 bool File::is_hdf5(const std::filesystem::path& path) {
   // The signature sits at offset 0 (or 512, 1024, … with a user block; smplsynth writes none).
   static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  std::ifstream in(path, std::ios::binary);
-  char head[8] = {};
-  return in.read(head, sizeof head) && std::memcmp(head, kSignature, sizeof head) == 0;
+  const std::vector<std::byte> head = read_file_head(path, sizeof kSignature);  // no FIFO waits
+  return head.size() == sizeof kSignature &&
+         std::memcmp(head.data(), kSignature, sizeof kSignature) == 0;
 }
 
 Group File::root() const {

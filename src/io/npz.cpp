@@ -1,6 +1,8 @@
 #include "smplsynth/io/npz.hpp"
 
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <utility>
@@ -83,7 +85,8 @@ void NpzWriter::append(std::size_t index, std::span<const std::byte> elements) {
   SMPLSYNTH_CHECK(elements.size() <= spool.bytes_left);
   spool.stream.write(reinterpret_cast<const char*>(elements.data()),
                      static_cast<std::streamsize>(elements.size()));
-  if (!spool.stream) fail(spool.file.string(), "cannot write (is the disk full?)");
+  if (!spool.stream)
+    fail(spool.file.string(), std::string("cannot write (") + std::strerror(errno) + ")");
   spool.bytes_left -= elements.size();
 }
 
@@ -98,7 +101,8 @@ void NpzWriter::commit() {
       fail(join_context(path_.string(), member),
            std::to_string(spool->bytes_left) + " bytes of the array were never written");
     spool->stream.close();
-    if (!spool->stream) fail(spool->file.string(), "cannot write (is the disk full?)");
+    if (!spool->stream)
+      fail(spool->file.string(), std::string("cannot write (") + std::strerror(errno) + ")");
     zip.add_file(member, spool->file, deflate);
   }
   zip.commit();

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/io/file.hpp"
 
 namespace smplsynth::io::detail {
 namespace {
@@ -30,6 +31,7 @@ std::string archive_error_text(zip_t* archive) {
 }  // namespace
 
 ZipReader ZipReader::open_file(const std::filesystem::path& path, std::uint64_t limit) {
+  require_regular_file(path);
   int code = 0;
   zip_t* archive = zip_open(path.c_str(), ZIP_RDONLY | ZIP_CHECKCONS, &code);
   if (archive == nullptr)

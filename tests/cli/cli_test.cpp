@@ -11,6 +11,7 @@
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
+#include "smplsynth/ranges/shipped.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -103,6 +104,32 @@ TEST(Cli, ForwardStreamsManyBodiesInChunksThatJoinUp) {
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir.path()))
     ++files;
   EXPECT_EQ(files, 2);  // p.npz and o.npz: no spool file is left behind
+}
+
+// No command writes over one of its inputs, whatever name the output is given; the input keeps
+// its bytes.
+TEST(Cli, NoCommandWritesOverItsInput) {
+  ScratchDir dir;
+  const std::filesystem::path params = dir / "p.npz", model = dir / "m.npz", table = dir / "t.toml";
+  std::filesystem::copy_file(data_path("tiny_forward_ref.npz"), params);
+  std::filesystem::copy_file(data_path("tiny_model.npz"), model);
+  testing::write_bytes(table, testing::read_text(ranges::shipped_tables_dir() / "npt-code.toml"));
+  const std::string dot_params = (dir.path() / "." / "p.npz").string();
+  const std::vector<std::vector<std::string>> commands = {
+      {"forward", "--model", model.string(), "--params", params.string(), "--out", dot_params},
+      {"forward", "--model", model.string(), "--params", params.string(), "--out", model.string()},
+      {"model", "convert", model.string(), model.string()},
+      {"ranges", "sample", "--ranges", table.string(), "--count", "2", "--seed", "0", "--out",
+       table.string()},
+      {"ranges", "clamp", "--ranges", "npt-code", "--in", params.string(), "--out", dot_params}};
+  const auto before = testing::file_digests(dir.path());
+  for (const auto& command : commands) {
+    const Result r = smplsynth(command);
+    EXPECT_EQ(r.status, 1) << command[0] << " " << command[1];
+    EXPECT_NE(r.err.find(" is the input "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("; choose another file"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(testing::file_digests(dir.path()), before);
 }
 
 TEST(Cli, TheDefaultBodyIsUsedWhenNoModelIsGiven) {

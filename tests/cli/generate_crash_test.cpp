@@ -32,15 +32,20 @@ struct Child {
   fs::path log;
 };
 
+// What the child does on SIGXFSZ before the binary starts: ignore it (writes past the limit then
+// fail with EFBIG), or leave the default (the signal kills the process, unless it is ignored).
+enum class FileSizeSignal { kIgnored, kDefault };
+
 // Starts the binary with `args`, its stderr in `log`; `file_limit` > 0 caps the bytes any file
-// it writes may have (a full disk), with SIGXFSZ ignored so that writes fail with EFBIG.
-Child spawn(std::vector<std::string> args, const fs::path& log, rlim_t file_limit = 0) {
+// it writes may have (a full disk).
+Child spawn(std::vector<std::string> args, const fs::path& log, rlim_t file_limit = 0,
+            FileSizeSignal xfsz = FileSizeSignal::kIgnored) {
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* err = std::freopen(log.c_str(), "w", stderr);
     (void)err;
     if (file_limit > 0) {
-      signal(SIGXFSZ, SIG_IGN);
+      signal(SIGXFSZ, xfsz == FileSizeSignal::kIgnored ? SIG_IGN : SIG_DFL);
       const rlimit limit{file_limit, file_limit};
       setrlimit(RLIMIT_FSIZE, &limit);
     }
@@ -144,4 +149,21 @@ TEST(GenerateCrash, FullDiskGivesAClearErrorAndNoCompleteLookingFile) {
 }
 
 }  // namespace
+// `ulimit -f` as a shell sets it, SIGXFSZ at its default: the binary ignores the signal, so the
+// write fails, the error names the file and nothing is left (it was killed by the signal, with
+// no message and a partial file left).
+TEST(GenerateCrash, AFileSizeLimitIsAnErrorNotASignal) {
+  ScratchDir dir;
+  fs::create_directories(dir / "out");
+  const Child child = spawn(
+      {SMPLSYNTH_BINARY, "forward", "--params", testing::data_path("tiny_forward_ref.npz").string(),
+       "--out", (dir / "out/o.npz").string()},
+      dir / "forward.log", 65'536, FileSizeSignal::kDefault);
+  EXPECT_EQ(wait_for(child), 1);
+  const std::string log = testing::read_text(dir / "forward.log");
+  EXPECT_NE(log.find("smplsynth: error: "), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  EXPECT_TRUE(fs::is_empty(dir / "out"));
+}
+
 }  // namespace smplsynth

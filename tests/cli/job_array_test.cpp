@@ -81,7 +81,7 @@ TEST(JobArray, ManifestNamesTheMissingShardAndWritesNothing) {
 TEST(JobArray, BadRangesAndCombinationsGiveClearErrors) {
   ScratchDir dir;
   const Result beyond = smplsynth(in_shards(dir / "d", {"--shard-range", "4:6"}));
-  EXPECT_EQ(beyond.status, 1);
+  EXPECT_EQ(beyond.status, 2);  // bad usage
   EXPECT_NE(beyond.err.find("--shard-range: expected A:B (shards A to B-1) with 0 <= A < B <= 5"),
             std::string::npos)
       << beyond.err;
@@ -92,7 +92,7 @@ TEST(JobArray, BadRangesAndCombinationsGiveClearErrors) {
       smplsynth(in_shards(dir / "obj", {"--shard-range", "0:1", "--layout", "npt-obj"}));
   EXPECT_NE(obj.err.find("--layout npt-obj: is made by one process"), std::string::npos) << obj.err;
   const Result render = smplsynth(in_shards(dir / "r", {"--shard-range", "0:1", "--render"}));
-  EXPECT_EQ(render.status, 1);
+  EXPECT_EQ(render.status, 2);
   EXPECT_NE(render.err.find("--render: needs the whole dataset"), std::string::npos) << render.err;
   // A piece of another plan never mixes into the folder.
   run_ok(in_shards(dir / "mixed", {"--shard-range", "0:1"}));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <CLI/CLI.hpp>
 #include <sstream>
 #include <vector>
 
@@ -19,17 +20,26 @@ TEST(PlanFlags, FieldsBecomeFlags) {
   EXPECT_EQ(flag_of("shard_size"), "--shard-size");
   EXPECT_EQ(flag_of("ranges[3]"), "--ranges");
   EXPECT_EQ(flag_of("pose_noise"), "--pose-noise");
-  EXPECT_EQ(flag_of("splits[0].triplets"), "splits[0].triplets");  // no flag: as it is
+  EXPECT_EQ(flag_of("splits[0].triplets"), "--triplets");  // a split's triplets: --triplets
+  EXPECT_EQ(flag_of("model"), "model");                    // no flag: as it is
+  // A request's errors are bad usage (exit 2), naming the flag.
+  const auto usage_error = [](const dataset::PlanRequest& request) -> std::string {
+    try {
+      make_plan_from_flags(request, "");
+    } catch (const CLI::ValidationError& error) {
+      return error.what();
+    }
+    return "accepted";
+  };
   dataset::PlanRequest zero;
   zero.shard_size = 0;
-  EXPECT_TRUE(throws_error_with([&] { make_plan_from_flags(zero, ""); },
-                                {"--shard-size: must be a positive integer, got 0"}));
+  EXPECT_EQ(usage_error(zero), "--shard-size: must be a positive integer, got 0");
   dataset::PlanRequest bad_count;
   bad_count.ranges = {"npt-code:zero"};
-  EXPECT_TRUE(throws_error_with([&] { make_plan_from_flags(bad_count, ""); },
-                                {"--ranges: 'npt-code:zero': COUNT must be a positive integer"}));
+  EXPECT_EQ(usage_error(bad_count),
+            "--ranges: 'npt-code:zero': COUNT must be a positive integer, got 'zero'");
   const Result r = smplsynth({"generate", "--out", "unused", "--identities", "1"});
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--identities: expected 2 to 2^24"), std::string::npos) << r.err;
 }
 

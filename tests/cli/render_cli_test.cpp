@@ -135,11 +135,11 @@ TEST(RenderCli, RefusesBadInput) {
   EXPECT_NE(result.err.find("expected exactly one of"), std::string::npos) << result.err;
   result =
       smplsynth({"render", rest_body_obj(dir), "--size", "12by3", "--out", dir.path().string()});
-  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.status, 2);  // bad usage
   EXPECT_NE(result.err.find("--size"), std::string::npos) << result.err;
   result = smplsynth(
       {"render", "--camera", "front,under", rest_body_obj(dir), "--out", dir.path().string()});
-  EXPECT_EQ(result.status, 1);
+  EXPECT_EQ(result.status, 2);
   EXPECT_NE(result.err.find("--camera: unknown value 'under'; expected front, side, back, top or custom"),
             std::string::npos)
       << result.err;

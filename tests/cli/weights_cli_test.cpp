@@ -101,7 +101,8 @@ TEST(WeightsCli, ConvertRefusesWhatIsNotAnNptNetwork) {
   ASSERT_EQ(smplsynth({"weights", "convert", transfer_fixture("small_original.zip.pt"), out}).status, 0);
   const Result self = smplsynth({"weights", "convert", out, out});
   EXPECT_EQ(self.status, 1);
-  EXPECT_NE(self.err.find("is the input file"), std::string::npos) << self.err;
+  EXPECT_NE(self.err.find("output: " + out + " is the input " + out), std::string::npos)
+      << self.err;
   EXPECT_EQ(transfer::load_npt_weights(out).parameter_count(), 9117);
   EXPECT_FALSE(std::filesystem::exists(dir / "o.pt"));
   EXPECT_EQ(smplsynth({"weights", "convert", transfer_fixture("small_original.zip.pt")}).status, 2);

@@ -11,6 +11,10 @@ namespace smplsynth::io {
 
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path);
 
+// Error naming `path` unless it is a regular file ("no such file", "not a regular file"): for the
+// libraries that open files by name (HDF5, libzip), which would block for ever on a FIFO.
+void require_regular_file(const std::filesystem::path& path);
+
 // At most the first `count` bytes (fewer when the file is shorter).
 std::vector<std::byte> read_file_head(const std::filesystem::path& path, std::size_t count);
 

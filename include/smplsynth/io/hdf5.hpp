@@ -163,7 +163,8 @@ class File {
   // Opens an existing file; Error naming it when it is missing or not HDF5.
   static File open(const std::filesystem::path& path, Mode mode = Mode::kRead,
                    Sources sources = Sources::kThisFile);
-  // True when the file starts with the HDF5 signature.
+  // True when the file starts with the HDF5 signature. Error naming it when it is not a regular
+  // file (a FIFO would block the read) or does not exist.
   static bool is_hdf5(const std::filesystem::path& path);
 
   const std::filesystem::path& path() const { return path_; }

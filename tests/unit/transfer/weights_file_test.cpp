@@ -4,6 +4,7 @@
 #include "smplsynth/transfer/weights_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/hdf5.hpp"
@@ -45,6 +46,14 @@ TEST(WeightsFile, DetectsEachFormatByItsBytes) {
   smplsynth::testing::write_bytes(dir / "notes.txt", "encoder.conv1.weight = 3\n");
   EXPECT_TRUE(throws_error_with([&] { detect_weights_format(dir / "notes.txt"); },
                                 {"notes.txt", "not a weights file"}));
+}
+
+// A weights path that is a FIFO is refused at once: sniffing its format must not wait for a writer.
+TEST(WeightsFile, AFifoIsRefusedNotWaitedOn) {
+  ScratchDir dir;
+  ASSERT_EQ(::mkfifo((dir / "fifo.pt").c_str(), 0600), 0);
+  EXPECT_TRUE(throws_error_with([&] { load_npt_weights(dir / "fifo.pt"); },
+                                {"fifo.pt", "not a regular file"}));
 }
 
 TEST(WeightsFile, Hdf5HoldsTheCheckpointsTensorsBitForBit) {
