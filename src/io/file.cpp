@@ -2,12 +2,15 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -64,6 +67,24 @@ std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std:
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
   return naming_memory(path.string(), "reading it",
                        [&] { return read_regular_file(path, static_cast<std::size_t>(-1)); });
+}
+
+std::string full_disk_note(const std::filesystem::path& file) {
+  constexpr std::uint64_t kNearlyFull = std::uint64_t{1} << 20;  // less than this left: full
+  rlimit limit{};
+  std::error_code ignored;
+  const std::uintmax_t size = std::filesystem::file_size(file, ignored);
+  if (getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      size != static_cast<std::uintmax_t>(-1) && size + 65536 >= limit.rlim_cur)
+    return "; it reached the file-size limit (ulimit -f: " + std::to_string(limit.rlim_cur) +
+           " bytes)";
+  std::filesystem::path folder = file.parent_path();
+  if (folder.empty()) folder = ".";
+  struct statvfs disk {};
+  if (statvfs(folder.c_str(), &disk) != 0) return "";
+  const std::uint64_t free = std::uint64_t{disk.f_bavail} * disk.f_frsize;
+  if (free >= kNearlyFull) return "";
+  return "; the disk holding it is full (" + std::to_string(free / 1024) + " KiB free)";
 }
 
 void require_regular_file(const std::filesystem::path& path) {

@@ -782,7 +782,8 @@ void File::close() {
   const hid_t id = id_.release();
   const herr_t flushed = H5Fflush(id, H5F_SCOPE_GLOBAL);
   const herr_t closed = H5Fclose(id);
-  if (flushed < 0 || closed < 0) fail_hdf5(path_.string(), "cannot write the file");
+  if (flushed < 0 || closed < 0)
+    fail_hdf5(path_.string(), "cannot write the file" + full_disk_note(path_));
 }
 
 }  // namespace smplsynth::io::hdf5

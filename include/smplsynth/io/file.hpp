@@ -5,11 +5,17 @@
 #include <filesystem>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace smplsynth::io {
 
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path);
+
+// Why writing `file` may have failed, for the error of a library that does not say (HDF5 reports
+// a full disk as "slist already enabled?"): "; the disk holding it is full (12 KiB free)", "; it
+// reached the file-size limit (ulimit -f: 65536 bytes)", or "" when neither is the case.
+std::string full_disk_note(const std::filesystem::path& file);
 
 // Error naming `path` unless it is a regular file ("no such file", "not a regular file"): for the
 // libraries that open files by name (HDF5, libzip), which would block for ever on a FIFO.

@@ -141,5 +141,28 @@ TEST(Hdf5, ErrorsNameTheFileTheObjectAndTheProblem) {
                                 {"no/such/dir/x.h5", "cannot create the file"}));
 }
 
+// A write that fails for want of space says so: HDF5's own words for it ("slist already
+// enabled?") name neither the disk nor the limit. A file-size limit stands in for the full disk.
+TEST(Hdf5, AFullDiskIsNamedWhenTheFileCannotBeWritten) {
+  ScratchDir dir;
+  const std::filesystem::path path = dir / "full.h5";
+  testing::FileSizeLimit limit(16384);
+  ASSERT_TRUE(limit.ok());
+  const std::vector<float> values(100000, 0.25f);  // 400 KB: far past the limit
+  EXPECT_TRUE(throws_error_with(
+      [&] {
+        File file = File::create(path);
+        {
+          const std::vector<std::int64_t> shape{100000};
+          // Chunked: the rows wait in HDF5's chunk cache, and the write fails at close.
+          file.root()
+              .create_dataset("x", DType::kFloat32, shape, {.chunk = {100000}})
+              .write_rows(0, std::span(values));
+        }
+        file.close();
+      },
+      {"full.h5: cannot write the file; it reached the file-size limit (ulimit -f: 16384 bytes)"}));
+}
+
 }  // namespace
 }  // namespace smplsynth::io::hdf5
