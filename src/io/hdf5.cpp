@@ -753,10 +753,43 @@ File File::create(const std::filesystem::path& path) {
   return File(id, path, Sources::kThisFile);
 }
 
+namespace {
+
+// The signature sits at offset 0 (or 512, 1024, … with a user block; smplsynth writes none).
+bool has_hdf5_signature(std::span<const std::byte> head) {
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  return head.size() >= sizeof kSignature &&
+         std::memcmp(head.data(), kSignature, sizeof kSignature) == 0;
+}
+
+// The superblock's sizes of file addresses and lengths, checked before the library sees them.
+// HDF5 allows 2, 4, 8, 16 or 32 bytes for each, but a 31-byte file with 2-byte addresses made
+// H5Fopen (HDF5 1.10) take 3 GB and 10 s (a hdf5_fuzz finding); no writer uses them (h5py and
+// HDF5 write 8), so addresses of 2 bytes are refused too.
+void check_superblock(std::span<const std::byte> head, const std::string& where) {
+  const auto byte = [&](std::size_t k) { return std::to_integer<unsigned>(head[k]); };
+  const unsigned version = byte(8);
+  if (version > 3)
+    fail(where, "HDF5 superblock version " + std::to_string(version) + ": expected 0 to 3");
+  // Versions 0 and 1 hold three more version numbers and a reserved byte before the sizes.
+  const std::size_t at = version <= 1 ? 13 : 9;
+  const unsigned addresses = byte(at), lengths = byte(at + 1);
+  if (addresses != 4 && addresses != 8 && addresses != 16 && addresses != 32)
+    fail(where, "HDF5 superblock: addresses of " + std::to_string(addresses) +
+                    " bytes: expected 4, 8, 16 or 32");
+  if (lengths != 2 && lengths != 4 && lengths != 8 && lengths != 16 && lengths != 32)
+    fail(where, "HDF5 superblock: lengths of " + std::to_string(lengths) +
+                    " bytes: expected 2, 4, 8, 16 or 32");
+}
+
+}  // namespace
+
 File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
-  if (!is_hdf5(path)) fail(where, "not an HDF5 file");
+  const std::vector<std::byte> head = read_file_head(path, 16);  // refuses FIFOs and devices
+  if (head.size() < 16 || !has_hdf5_signature(head)) fail(where, "not an HDF5 file");
+  check_superblock(head, where);
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot open the file");
@@ -764,11 +797,7 @@ File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
 }
 
 bool File::is_hdf5(const std::filesystem::path& path) {
-  // The signature sits at offset 0 (or 512, 1024, … with a user block; smplsynth writes none).
-  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  const std::vector<std::byte> head = read_file_head(path, sizeof kSignature);  // no FIFO waits
-  return head.size() == sizeof kSignature &&
-         std::memcmp(head.data(), kSignature, sizeof kSignature) == 0;
+  return has_hdf5_signature(read_file_head(path, 8));  // read_file_head: no FIFO waits
 }
 
 Group File::root() const {

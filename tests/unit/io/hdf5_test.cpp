@@ -164,5 +164,28 @@ TEST(Hdf5, AFullDiskIsNamedWhenTheFileCannotBeWritten) {
       {"full.h5: cannot write the file; it reached the file-size limit (ulimit -f: 16384 bytes)"}));
 }
 
+// A superblock with 2-byte addresses is refused before the library reads it: this 31-byte file (a
+// hdf5_fuzz finding) made H5Fopen take 3 GB and 10 s. So are sizes HDF5 itself does not allow.
+TEST(Hdf5, ASuperblockWithImpossibleSizesIsRefusedBeforeTheLibraryReadsIt) {
+  ScratchDir dir;
+  const std::string bytes(
+      "\x89HDF\r\n\x1a\n\0\0\0\0\0\x02\x08\xb6\x08\0\0\x80\0\0\0\xca"
+      "\xff\xff\xff\xff\xff\xff\xff\x08",
+      31);
+  testing::write_bytes(dir / "two.h5", bytes);
+  EXPECT_TRUE(throws_error_with([&] { File::open(dir / "two.h5"); },
+                                {"two.h5", "addresses of 2 bytes: expected 4, 8, 16 or 32"}));
+  std::string lengths = bytes;
+  lengths[13] = '\x08';
+  lengths[14] = '\xb6';
+  testing::write_bytes(dir / "lengths.h5", lengths);
+  EXPECT_TRUE(
+      throws_error_with([&] { File::open(dir / "lengths.h5"); },
+                        {"lengths.h5", "lengths of 182 bytes: expected 2, 4, 8, 16 or 32"}));
+  testing::write_bytes(dir / "short.h5", bytes.substr(0, 12));
+  EXPECT_TRUE(
+      throws_error_with([&] { File::open(dir / "short.h5"); }, {"short.h5", "not an HDF5 file"}));
+}
+
 }  // namespace
 }  // namespace smplsynth::io::hdf5
