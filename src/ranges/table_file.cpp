@@ -335,6 +335,13 @@ class Validator {
         const int axis = int(a - kAxes.begin());
         const std::string name = *it + "." + *a;
         if (auto b = bound_value(value, name, /*scale=*/1.0, /*allow_fixed=*/true)) {
+          // An Euler angle beyond a full turn is a mistake (1e308 degrees made poses of 3.4e38).
+          if (std::max(std::abs(b->lo), std::abs(b->hi)) * scale > 2 * M_PI + 1e-9) {
+            error(value.source(), name + ": [" + number_text(b->lo) + ", " + number_text(b->hi) +
+                                      "]: expected angles within a full turn (±360 degrees, " +
+                                      "±6.283 radians)");
+            continue;
+          }
           table_.file_bounds[j][axis] = *b;
           table_.bounds[j][axis] = {b->lo * scale, b->hi * scale};
           regions_[j][axis] = value.source();

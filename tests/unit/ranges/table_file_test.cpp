@@ -278,5 +278,17 @@ TEST(RangeTableFile, BetasFarOutsideTheShapeSpaceAreErrors) {
                                 {"u.toml:4:", "betas.range"}));
 }
 
+TEST(RangeTableFile, JointAnglesBeyondAFullTurnAreErrors) {
+  const std::string head = "units = \"degrees\"\nrepresentation = \"axis-angle\"\n[joints]\n";
+  EXPECT_TRUE(throws_error_with(
+      [&] { parse_table(head + "left_knee = { y = [-1e308, 1e308] }\n", "d.toml"); },
+      {"d.toml:4:", "left_knee.y", "within a full turn"}));
+  const std::string radians = "units = \"radians\"\nrepresentation = \"axis-angle\"\n[joints]\n";
+  EXPECT_TRUE(
+      throws_error_with([&] { parse_table(radians + "left_knee = { x = [0, 7] }\n", "r.toml"); },
+                        {"r.toml:4:", "left_knee.x", "±6.283 radians"}));
+  EXPECT_NO_THROW(parse_table(head + "left_knee = { x = [-360, 360] }\n", "full.toml"));
+}
+
 }  // namespace
 }  // namespace smplsynth::ranges
