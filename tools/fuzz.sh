@@ -63,8 +63,12 @@ for target in "${targets[@]}"; do
   crashes="tests/fuzz/crashes/$target"
   if [[ ! -x "$binary" ]]; then echo "fuzz.sh: $binary is not built" >&2; exit 1; fi
   if [[ ! -d "$corpus" ]]; then echo "fuzz.sh: no corpus $corpus" >&2; exit 1; fi
+  # Inputs up to 8 KiB (npy: 2 KiB), or as long as the corpus's largest seed: libFuzzer cuts
+  # every input to -max_len, so a shorter limit would fuzz only truncated copies of the seeds.
   max_len=8192
   if [[ "$format" == npy ]]; then max_len=2048; fi
+  largest=$(find "$corpus" -type f -printf '%s\n' | sort -n | tail -n 1)
+  if [[ -n "$largest" && "$largest" -gt "$max_len" ]]; then max_len=$largest; fi
   dict_flag=()
   if [[ -f "$dict" ]]; then dict_flag=("-dict=$dict"); fi
   log="$scratch/$target.log"
