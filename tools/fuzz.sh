@@ -49,6 +49,8 @@ fi
 
 # Leaks count as failures; UBSan findings already abort (-fno-sanitize-recover=all).
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
+# Leaks inside libraries we cannot fix (each with its finding in the file) are not ours.
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 
 scratch="$(mktemp -d "${TMPDIR:-/tmp}/smplsynth-fuzz.XXXXXX")"
