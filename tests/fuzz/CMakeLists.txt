@@ -18,8 +18,9 @@ if(NOT SMPLSYNTH_FUZZ)
              COMMAND ${format}_fuzz_replay --timeout 25 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
     # libFuzzer's -rss_limit_mb=2048 (and its -malloc_limit_mb, which defaults to it), in the
     # sanitizer's terms; a release build ignores ASAN_OPTIONS.
+    # Leaks inside libraries we cannot fix are suppressed by name (lsan.supp says which and why).
     set_tests_properties(${format}_fuzz_replay PROPERTIES TIMEOUT 300 LABELS fuzz ENVIRONMENT
-      "ASAN_OPTIONS=detect_leaks=1:hard_rss_limit_mb=2048:max_allocation_size_mb=2048:allocator_may_return_null=0")
+      "ASAN_OPTIONS=detect_leaks=1:hard_rss_limit_mb=2048:max_allocation_size_mb=2048:allocator_may_return_null=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   endforeach()
   return()
 endif()
