@@ -187,5 +187,23 @@ TEST(Hdf5, ASuperblockWithImpossibleSizesIsRefusedBeforeTheLibraryReadsIt) {
       throws_error_with([&] { File::open(dir / "short.h5"); }, {"short.h5", "not an HDF5 file"}));
 }
 
+// A global heap (where variable-length strings live) whose walk would not move on is refused
+// before HDF5 reads it: libhdf5 1.10 loops for ever on a free-space object of size 0 (a
+// hdf5_fuzz finding). Here a file of ours has its second heap object made one.
+TEST(Hdf5, ADamagedGlobalHeapIsRefusedNotLoopedOn) {
+  ScratchDir dir;
+  write_example(dir / "a.h5", 0);  // its string attribute is in a global heap
+  std::string bytes = testing::read_text(dir / "a.h5");
+  const std::size_t heap = bytes.find("GCOL\x01");
+  ASSERT_NE(heap, std::string::npos);
+  const std::size_t second =
+      heap + 16 + 16 + (static_cast<unsigned char>(bytes[heap + 24]) + 7) / 8 * 8;
+  bytes.replace(second, 16, std::string(16, '\0'));  // index 0 (free space), size 0
+  testing::write_bytes(dir / "heap.h5", bytes);
+  EXPECT_TRUE(throws_error_with([&] { File::open(dir / "heap.h5"); },
+                                {"heap.h5", "a damaged global heap", "claims 0 bytes"}));
+  EXPECT_NO_THROW(File::open(dir / "a.h5"));
+}
+
 }  // namespace
 }  // namespace smplsynth::io::hdf5
