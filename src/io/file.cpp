@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "smplsynth/core/error.hpp"
 
@@ -25,22 +27,24 @@ namespace {
 class Descriptor {
  public:
   explicit Descriptor(int fd) : fd_(fd) {}
+  Descriptor(Descriptor&& other) noexcept : fd_(std::exchange(other.fd_, -1)) {}
   ~Descriptor() {
     if (fd_ >= 0) ::close(fd_);
   }
   Descriptor(const Descriptor&) = delete;
   Descriptor& operator=(const Descriptor&) = delete;
+  Descriptor& operator=(Descriptor&&) = delete;
   int get() const { return fd_; }
 
  private:
   int fd_;
 };
 
-// At most the first `limit` bytes of the regular file at `path`. The check is made on the opened
+// The regular file at `path`, opened for reading, and its size. The check is made on the opened
 // descriptor (fstat), and the open does not wait (O_NONBLOCK), so a FIFO or a device, even one
 // swapped in after a check by name, is refused rather than read for ever.
-std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std::size_t limit) {
-  const Descriptor file(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
+std::pair<Descriptor, std::size_t> open_regular_file(const std::filesystem::path& path) {
+  Descriptor file(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC));
   if (file.get() < 0) {
     if (errno == ENOENT) fail(path.string(), "no such file");
     fail(path.string(), std::string("cannot open for reading (") + std::strerror(errno) + ")");
@@ -49,7 +53,13 @@ std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std:
   if (::fstat(file.get(), &info) != 0)
     fail(path.string(), std::string("cannot stat (") + std::strerror(errno) + ")");
   if (!S_ISREG(info.st_mode)) fail(path.string(), "not a regular file");
-  std::vector<std::byte> bytes(std::min(static_cast<std::size_t>(info.st_size), limit));
+  return {std::move(file), static_cast<std::size_t>(info.st_size)};
+}
+
+// At most the first `limit` bytes of the regular file at `path` (open_regular_file).
+std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std::size_t limit) {
+  const auto [file, size] = open_regular_file(path);
+  std::vector<std::byte> bytes(std::min(size, limit));
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t got =
@@ -67,6 +77,20 @@ std::vector<std::byte> read_regular_file(const std::filesystem::path& path, std:
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path) {
   return naming_memory(path.string(), "reading it",
                        [&] { return read_regular_file(path, static_cast<std::size_t>(-1)); });
+}
+
+MappedFile::MappedFile(const std::filesystem::path& path) {
+  const auto [file, size] = open_regular_file(path);
+  if (size == 0) return;
+  void* bytes = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, file.get(), 0);
+  if (bytes == MAP_FAILED)
+    fail(path.string(), std::string("cannot map for reading (") + std::strerror(errno) + ")");
+  data_ = static_cast<const std::byte*>(bytes);
+  size_ = size;
+}
+
+MappedFile::~MappedFile() {
+  if (data_ != nullptr) ::munmap(const_cast<std::byte*>(data_), size_);
 }
 
 std::string full_disk_note(const std::filesystem::path& file) {

@@ -1,13 +1,8 @@
 #include "smplsynth/io/hdf5.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -790,63 +785,32 @@ std::size_t check_superblock(std::span<const std::byte> head, const std::string&
   return lengths;
 }
 
-// A file mapped read-only for a scan (empty when it is empty), unmapped when it goes.
-class MappedFile {
- public:
-  explicit MappedFile(const std::filesystem::path& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) fail(path.string(), std::string("cannot open (") + std::strerror(errno) + ")");
-    struct stat info {};
-    if (::fstat(fd, &info) == 0 && S_ISREG(info.st_mode) && info.st_size > 0) {
-      void* bytes =
-          ::mmap(nullptr, static_cast<std::size_t>(info.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
-      if (bytes != MAP_FAILED) {
-        data_ = static_cast<const unsigned char*>(bytes);
-        size_ = static_cast<std::size_t>(info.st_size);
-      }
-    }
-    ::close(fd);
-    if (data_ == nullptr && info.st_size > 0) fail(path.string(), "cannot map for reading");
-  }
-  ~MappedFile() {
-    if (data_ != nullptr) ::munmap(const_cast<unsigned char*>(data_), size_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  const unsigned char* data() const { return data_; }
-  std::size_t size() const { return size_; }
-
- private:
-  const unsigned char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
-std::uint64_t little_endian(const unsigned char* bytes, std::size_t count) {
+std::uint64_t little_endian(const std::byte* bytes, std::size_t count) {
   std::uint64_t value = 0;
   for (std::size_t k = count; k-- > 0;)
-    value = (value << 8) | bytes[k];
+    value = (value << 8) | std::to_integer<std::uint64_t>(bytes[k]);
   return value;
 }
 
 // Every global heap collection ("GCOL", where variable-length strings live) walks to its end:
 // libhdf5 1.10 loops for ever on a free-space object of size 0 when it reads one (a hdf5_fuzz
 // finding: a 15 KB file hung `weights info`). `lengths` is the superblock's size of lengths.
-void check_global_heaps(const std::filesystem::path& path, std::size_t lengths) {
-  static constexpr unsigned char kSignature[4] = {'G', 'C', 'O', 'L'};
-  const MappedFile file(path);
-  const unsigned char* const begin = file.data();
-  const unsigned char* const end = begin + file.size();
+void check_global_heaps(std::span<const std::byte> file, const std::filesystem::path& path,
+                        std::size_t lengths) {
+  static constexpr char kSignature[4] = {'G', 'C', 'O', 'L'};
+  const std::byte* const begin = file.data();
+  const std::byte* const end = begin + file.size();
   const std::size_t header = 8 + lengths;         // signature, version, reserved, size
   const std::size_t object_header = 8 + lengths;  // index, references, reserved, size
-  for (const unsigned char* at = begin; begin != nullptr && at + header <= end; ++at) {
-    at = static_cast<const unsigned char*>(
+  for (const std::byte* at = begin; begin != nullptr && at + header <= end; ++at) {
+    at = static_cast<const std::byte*>(
         std::memchr(at, kSignature[0], static_cast<std::size_t>(end - at)));
     if (at == nullptr || at + header > end) break;
-    if (std::memcmp(at, kSignature, 4) != 0 || at[4] != 1 || at[5] || at[6] || at[7]) continue;
+    if (std::memcmp(at, kSignature, 4) != 0 || little_endian(at + 4, 4) != 1) continue;
     const std::uint64_t size = little_endian(at + 8, lengths);
     if (size < 4096 || size > static_cast<std::uint64_t>(end - at)) continue;  // not a collection
-    const unsigned char* const last = at + size;
-    for (const unsigned char* object = at + header; object + object_header <= last;) {
+    const std::byte* const last = at + size;
+    for (const std::byte* object = at + header; object + object_header <= last;) {
       const auto index = static_cast<unsigned>(little_endian(object, 2));
       const std::uint64_t bytes = little_endian(object + 8, lengths);
       // Free space (index 0) counts its own header; an object is its header and its data,
@@ -867,9 +831,11 @@ void check_global_heaps(const std::filesystem::path& path, std::size_t lengths) 
 File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
-  const std::vector<std::byte> head = read_file_head(path, 16);  // refuses FIFOs and devices
-  if (head.size() < 16 || !has_hdf5_signature(head)) fail(where, "not an HDF5 file");
-  check_global_heaps(path, check_superblock(head, where));
+  // Checked from one mapping before libhdf5 parses the file: its superblock and global heaps.
+  const MappedFile file(path);  // refuses FIFOs and devices
+  const std::span<const std::byte> bytes = file.bytes();
+  if (bytes.size() < 16 || !has_hdf5_signature(bytes)) fail(where, "not an HDF5 file");
+  check_global_heaps(bytes, path, check_superblock(bytes.first(16), where));
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot open the file");

@@ -12,6 +12,21 @@ namespace smplsynth::io {
 
 std::vector<std::byte> read_file_bytes(const std::filesystem::path& path);
 
+// A regular file mapped read-only for the life of the object, for scans of files too large to
+// read whole; empty for an empty file. FIFOs and devices are refused as by read_file_bytes.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::span<const std::byte> bytes() const { return {data_, size_}; }
+
+ private:
+  const std::byte* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 // Why writing `file` may have failed, for the error of a library that does not say (HDF5 reports
 // a full disk as "slist already enabled?"): "; the disk holding it is full (12 KiB free)", "; it
 // reached the file-size limit (ulimit -f: 65536 bytes)", or "" when neither is the case.
