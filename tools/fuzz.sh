@@ -47,8 +47,10 @@ if [[ "${FUZZ_NO_BUILD:-0}" != 1 ]]; then
   cmake --build "$build_dir" --target "${targets[@]}"
 fi
 
-# Leaks count as failures; UBSan findings already abort (-fno-sanitize-recover=all).
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1}"
+# Leaks count as failures; UBSan findings already abort (-fno-sanitize-recover=all). A failed
+# allocation returns null, as malloc does: libhdf5 asks calloc for 1.7e18 bytes on some damaged
+# files and handles the failure (an hdf5_fuzz finding); the RSS limit still bounds what is used.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:symbolize=1:allocator_may_return_null=1}"
 # Leaks inside libraries we cannot fix (each with its finding in the file) are not ours.
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <utility>
 
+#include "hdf5_format.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/file.hpp"
 
@@ -283,6 +283,40 @@ herr_t refuse_external_link(const char*, const char*, const char* file, const ch
   return -1;
 }
 
+// The name the file holding `object` was opened or created by.
+std::string file_name(hid_t object, const std::string& where) {
+  const ssize_t size = H5Fget_name(object, nullptr, 0);
+  if (size < 0) fail_hdf5(where, "cannot name its file");
+  std::string name(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_name(object, name.data(), name.size() + 1) < 0)
+    fail_hdf5(where, "cannot name its file");
+  return name;
+}
+
+// libhdf5 1.10 decodes a virtual dataset's mapping list trusting the ranks and counts in it (a
+// damaged one overflowed a buffer: format::check_virtual_layout), so before H5Dopen2 decodes
+// the layout of dataset `name` of `parent`, the file's bytes are read for it here: from the disk,
+// after a flush when the file is open for writing. Reading where the header is (H5Oget_info)
+// decodes no layout; when it fails, the open that follows says why.
+void check_layout_before_open(hid_t parent, const std::string& name, hid_t access,
+                              const std::string& where) {
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(parent, name.c_str(), &info, H5O_INFO_BASIC, access) < 0 ||
+      info.type != H5O_TYPE_DATASET)
+    return;
+  unsigned intent = 0;
+  {
+    const Handle<H5Fclose> file(H5Iget_file_id(parent), where, "cannot find its file");
+    check(H5Fget_intent(file.get(), &intent), where, "cannot read how its file is open");
+  }
+  if ((intent & H5F_ACC_RDWR) != 0)
+    check(H5Fflush(parent, H5F_SCOPE_LOCAL), where, "cannot write its file");
+  const MappedFile file(file_name(parent, where));
+  const std::span<const std::byte> bytes = file.bytes();
+  if (bytes.size() < 16) return;  // H5Dopen2 will not find it either
+  format::check_virtual_layout(bytes, format::check_superblock(bytes, where), info.addr, where);
+}
+
 // Opens child `name` (a "group" or "dataset", opened by Open with an access property list of
 // class `access`) of the object `parent` at `where`; Error naming it when it is missing
 // (`present` false), is or passes through an external link, or cannot be opened.
@@ -291,11 +325,13 @@ hid_t open_child(hid_t parent, bool present, const std::string& where, std::stri
                  std::string_view kind, hid_t access) {
   if (!present) fail(where, "missing " + std::string(kind) + " '" + std::string(name) + "'");
   const std::string child = child_where(where, name);
+  const std::string path(name);
   const Plist plist(create_plist(access), child, "cannot create a property list");
   check(H5Pset_elink_cb(plist.get(), refuse_external_link, nullptr), child,
         "cannot guard against external links");
   refused_link.clear();
-  const hid_t id = Open(parent, std::string(name).c_str(), plist.get());
+  if constexpr (Open == &H5Dopen2) check_layout_before_open(parent, path, plist.get(), child);
+  const hid_t id = refused_link.empty() ? Open(parent, path.c_str(), plist.get()) : -1;
   if (id < 0 && !refused_link.empty()) {
     H5Eclear2(H5E_DEFAULT);
     fail(child, "an external link to " + refused_link +
@@ -754,88 +790,14 @@ File File::create(const std::filesystem::path& path) {
   return File(id, path, Sources::kThisFile);
 }
 
-namespace {
-
-// The signature sits at offset 0 (or 512, 1024, … with a user block; smplsynth writes none).
-bool has_hdf5_signature(std::span<const std::byte> head) {
-  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  return head.size() >= sizeof kSignature &&
-         std::memcmp(head.data(), kSignature, sizeof kSignature) == 0;
-}
-
-// The superblock's sizes of file addresses and lengths, checked before the library sees them.
-// HDF5 allows 2, 4, 8, 16 or 32 bytes for each, but a 31-byte file with 2-byte addresses made
-// H5Fopen (HDF5 1.10) take 3 GB and 10 s (a hdf5_fuzz finding); no writer uses them (h5py and
-// HDF5 write 8), so addresses of 2 bytes are refused too.
-// Returns the size of lengths.
-std::size_t check_superblock(std::span<const std::byte> head, const std::string& where) {
-  const auto byte = [&](std::size_t k) { return std::to_integer<unsigned>(head[k]); };
-  const unsigned version = byte(8);
-  if (version > 3)
-    fail(where, "HDF5 superblock version " + std::to_string(version) + ": expected 0 to 3");
-  // Versions 0 and 1 hold three more version numbers and a reserved byte before the sizes.
-  const std::size_t at = version <= 1 ? 13 : 9;
-  const unsigned addresses = byte(at), lengths = byte(at + 1);
-  if (addresses != 4 && addresses != 8 && addresses != 16 && addresses != 32)
-    fail(where, "HDF5 superblock: addresses of " + std::to_string(addresses) +
-                    " bytes: expected 4, 8, 16 or 32");
-  if (lengths != 2 && lengths != 4 && lengths != 8 && lengths != 16 && lengths != 32)
-    fail(where, "HDF5 superblock: lengths of " + std::to_string(lengths) +
-                    " bytes: expected 2, 4, 8, 16 or 32");
-  return lengths;
-}
-
-std::uint64_t little_endian(const std::byte* bytes, std::size_t count) {
-  std::uint64_t value = 0;
-  for (std::size_t k = count; k-- > 0;)
-    value = (value << 8) | std::to_integer<std::uint64_t>(bytes[k]);
-  return value;
-}
-
-// Every global heap collection ("GCOL", where variable-length strings live) walks to its end:
-// libhdf5 1.10 loops for ever on a free-space object of size 0 when it reads one (a hdf5_fuzz
-// finding: a 15 KB file hung `weights info`). `lengths` is the superblock's size of lengths.
-void check_global_heaps(std::span<const std::byte> file, const std::filesystem::path& path,
-                        std::size_t lengths) {
-  static constexpr char kSignature[4] = {'G', 'C', 'O', 'L'};
-  const std::byte* const begin = file.data();
-  const std::byte* const end = begin + file.size();
-  const std::size_t header = 8 + lengths;         // signature, version, reserved, size
-  const std::size_t object_header = 8 + lengths;  // index, references, reserved, size
-  for (const std::byte* at = begin; begin != nullptr && at + header <= end; ++at) {
-    at = static_cast<const std::byte*>(
-        std::memchr(at, kSignature[0], static_cast<std::size_t>(end - at)));
-    if (at == nullptr || at + header > end) break;
-    if (std::memcmp(at, kSignature, 4) != 0 || little_endian(at + 4, 4) != 1) continue;
-    const std::uint64_t size = little_endian(at + 8, lengths);
-    if (size < 4096 || size > static_cast<std::uint64_t>(end - at)) continue;  // not a collection
-    const std::byte* const last = at + size;
-    for (const std::byte* object = at + header; object + object_header <= last;) {
-      const auto index = static_cast<unsigned>(little_endian(object, 2));
-      const std::uint64_t bytes = little_endian(object + 8, lengths);
-      // Free space (index 0) counts its own header; an object is its header and its data,
-      // padded to 8 bytes. Either way the walk must move on and stay inside the collection.
-      const std::uint64_t step = index == 0 ? bytes : object_header + (bytes + 7) / 8 * 8;
-      if (step == 0 || step > static_cast<std::uint64_t>(last - object))
-        fail(path.string(), "a damaged global heap (at byte " + std::to_string(at - begin) +
-                                "): its object at byte " + std::to_string(object - begin) +
-                                " claims " + std::to_string(bytes) +
-                                " bytes; expected a size that the collection holds");
-      object += step;
-    }
-  }
-}
-
-}  // namespace
-
 File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
   // Checked from one mapping before libhdf5 parses the file: its superblock and global heaps.
   const MappedFile file(path);  // refuses FIFOs and devices
   const std::span<const std::byte> bytes = file.bytes();
-  if (bytes.size() < 16 || !has_hdf5_signature(bytes)) fail(where, "not an HDF5 file");
-  check_global_heaps(bytes, path, check_superblock(bytes.first(16), where));
+  if (bytes.size() < 16 || !format::has_signature(bytes)) fail(where, "not an HDF5 file");
+  format::check_global_heaps(bytes, where, format::check_superblock(bytes, where));
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot open the file");
@@ -843,7 +805,7 @@ File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
 }
 
 bool File::is_hdf5(const std::filesystem::path& path) {
-  return has_hdf5_signature(read_file_head(path, 8));  // read_file_head: no FIFO waits
+  return format::has_signature(read_file_head(path, 8));  // read_file_head: no FIFO waits
 }
 
 Group File::root() const {
