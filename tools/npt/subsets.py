@@ -86,7 +86,9 @@ class SplitInMemory:
         """(B, count) rows of each item's pose mesh: `count` random vertices in random order, or,
         with probability `aligned`, identity_rows (B, count), the identity's own vertex ids."""
         batch, vertices = identity_rows.shape[0], self.pose.shape[1]
-        pose_rows = torch.rand(batch, vertices, generator=generator).argsort(dim=1)[:, :count]
+        # The `count` smallest of V uniform numbers, in order: a random subset in random order, as
+        # the first `count` of their argsort are, at a fifth of a full sort's cost.
+        pose_rows = torch.rand(batch, vertices, generator=generator).topk(count, dim=1, largest=False).indices
         if aligned:
             if count != identity_rows.shape[1]:
                 raise ValueError(f"aligned pose points need as many pose points as identity points "

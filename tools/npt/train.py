@@ -174,7 +174,9 @@ class Trainer:
         self.model.apply(init_weights)
         if args.init:
             self.model.load_state_dict(torch.load(args.init, map_location=self.device))
-        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=args.lr)
+        # foreach: one call per operation over all the parameters, not a Python loop over them (the
+        # default on a GPU only in PyTorch 1.13; on the CPU, a third of Adam's time at these widths).
+        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=args.lr, foreach=True)
         self.epoch, self.batch_in_epoch, self.steps, self.seconds = 0, 0, 0, 0.0
         if args.resume:
             self.load_state()
@@ -365,7 +367,9 @@ def add_recipe_arguments(ap):
                     help="cosine: decay to 0 at --max-steps")
     ap.add_argument("--warmup", type=int, default=0, help="steps of linear warm-up of the learning rate")
     ap.add_argument("--edge-weight", type=float, default=0.0005)
-    ap.add_argument("--points", type=int, default=510,
+    # 255 by measurement (docs/performance.md): on a CPU, full-resolution PMD per hour of training
+    # at least that of 510 points, at 2.2x the trained triplets a second.
+    ap.add_argument("--points", type=int, default=255,
                     help="points per training mesh (a multiple of 3; 0: whole meshes)")
     ap.add_argument("--pose-points", type=int, default=0,
                     help="maxpool: points of each training pose mesh (0: as many as --points)")
