@@ -26,6 +26,7 @@ import hashlib
 import importlib.util
 import json
 import math
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -377,6 +378,55 @@ class ObjTreeTest(unittest.TestCase):
 # ---------------------------------------------------------------------------------------------
 # examples/torch_dataset.py
 # ---------------------------------------------------------------------------------------------
+
+class IndexWrittenByH5pyTest(unittest.TestCase):
+    """dataset.h5 as another writer makes it: h5py with libver="earliest" writes version-1
+    object headers (smplsynth writes version 2) and encodes the virtual mappings itself. smplsynth
+    reads each dataset's layout from the file's bytes before HDF5 does (io/hdf5_format.cpp), so
+    this is a second implementation's file for that reader: verify and export must take it."""
+
+    def test_verify_and_export_read_an_index_rewritten_by_h5py(self):
+        source = DATA["plain"].root
+        with tempfile.TemporaryDirectory(prefix="smplsynth-h5py-index-") as tmp:
+            root = Path(tmp) / "plain"
+            shutil.copytree(source, root)
+            rewrite_index_with_h5py(source / "dataset.h5", root / "dataset.h5", root)
+            raw = (root / "dataset.h5").read_bytes()
+            self.assertNotIn(b"OHDR", raw)  # version-1 object headers only
+            verified = subprocess.run([BINARY, "verify", str(root)], capture_output=True, text=True)
+            self.assertEqual(verified.returncode, 0, verified.stderr)
+            for folder, data in (("ours", source), ("h5py", root)):
+                subprocess.run([BINARY, "export", "--from", str(data), "--split", "train", "--index", "3",
+                                "--out", str(Path(tmp) / folder)], check=True, capture_output=True)
+            for role in ROLES:
+                name = f"train-000003-{role}.obj"
+                self.assertEqual((Path(tmp) / "h5py" / name).read_bytes(),
+                                 (Path(tmp) / "ours" / name).read_bytes(), name)
+
+
+def rewrite_index_with_h5py(source, out, root):
+    """Copies dataset.h5 `source` to `out` with h5py: groups, attributes, the faces, and each
+    virtual dataset rebuilt from its mappings (whole source datasets at row ranges)."""
+    with h5py.File(source, "r") as src, h5py.File(out, "w", libver="earliest") as dst:
+        def copy(name, obj):
+            if isinstance(obj, h5py.Group):
+                made = dst.require_group(name)
+            elif obj.is_virtual:
+                layout = h5py.VirtualLayout(shape=obj.shape, dtype=obj.dtype)
+                for mapping in obj.virtual_sources():
+                    with h5py.File(root / mapping.file_name, "r") as shard:
+                        shape = shard[mapping.dset_name].shape
+                    (first, *_), (last, *_) = mapping.vspace.get_select_bounds()
+                    layout[first:last + 1] = h5py.VirtualSource(mapping.file_name, mapping.dset_name, shape=shape)
+                made = dst.create_virtual_dataset(name, layout)
+            else:
+                made = dst.create_dataset(name, data=obj[()])
+            for key, value in obj.attrs.items():
+                made.attrs[key] = value
+        for key, value in src.attrs.items():
+            dst.attrs[key] = value
+        src.visititems(copy)
+
 
 def import_torch_dataset():
     """The example module, or None when torch cannot be imported."""
