@@ -317,12 +317,18 @@ void check_layout_before_open(hid_t parent, const std::string& name, hid_t acces
   format::check_virtual_layout(bytes, format::check_superblock(bytes, where), info.addr, where);
 }
 
+// A check of child `name` of `parent` made before it is opened, with the access property list
+// the open will use; Error naming `where` (the child) when it fails.
+using BeforeOpen = void (*)(hid_t parent, const std::string& name, hid_t access,
+                            const std::string& where);
+
 // Opens child `name` (a "group" or "dataset", opened by Open with an access property list of
-// class `access`) of the object `parent` at `where`; Error naming it when it is missing
-// (`present` false), is or passes through an external link, or cannot be opened.
+// class `access`, after `before_open` when given) of the object `parent` at `where`; Error
+// naming it when it is missing (`present` false), is or passes through an external link, or
+// cannot be opened.
 template <hid_t (*Open)(hid_t, const char*, hid_t)>
 hid_t open_child(hid_t parent, bool present, const std::string& where, std::string_view name,
-                 std::string_view kind, hid_t access) {
+                 std::string_view kind, hid_t access, BeforeOpen before_open = nullptr) {
   if (!present) fail(where, "missing " + std::string(kind) + " '" + std::string(name) + "'");
   const std::string child = child_where(where, name);
   const std::string path(name);
@@ -330,7 +336,7 @@ hid_t open_child(hid_t parent, bool present, const std::string& where, std::stri
   check(H5Pset_elink_cb(plist.get(), refuse_external_link, nullptr), child,
         "cannot guard against external links");
   refused_link.clear();
-  if constexpr (Open == &H5Dopen2) check_layout_before_open(parent, path, plist.get(), child);
+  if (before_open != nullptr) before_open(parent, path, plist.get(), child);
   const hid_t id = refused_link.empty() ? Open(parent, path.c_str(), plist.get()) : -1;
   if (id < 0 && !refused_link.empty()) {
     H5Eclear2(H5E_DEFAULT);
@@ -530,9 +536,9 @@ Dataset Group::create_virtual_dataset(std::string_view name, DType dtype,
 
 Dataset Group::open_dataset(std::string_view name) const {
   const std::string where = child_where(where_, name);
-  Dataset dataset(
-      open_child<H5Dopen2>(id_.get(), has(name), where_, name, "dataset", H5P_DATASET_ACCESS),
-      where);
+  Dataset dataset(open_child<H5Dopen2>(id_.get(), has(name), where_, name, "dataset",
+                                       H5P_DATASET_ACCESS, check_layout_before_open),
+                  where);
   refuse_external_storage(dataset.id_.get(), where);
   refuse_foreign_sources(dataset, sources_);
   return dataset;
