@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -200,10 +201,34 @@ std::vector<Message> header_messages(std::span<const std::byte> file, const Size
   return messages;
 }
 
-// --- Virtual dataset mapping lists (format spec III.E, IV.A.2.i) ------------------------------
+// --- Global heaps (format spec III.E) ----------------------------------------------------------
+
+// Calls visit(index, data, at) for each object of the global heap collection `collection` (its
+// bytes, header included, from file byte `at`), stepping as libhdf5 does: free space (index 0)
+// counts its own header in its size; an object is its header and its data, padded to 8 bytes.
+// A step that would not move the walk on (libhdf5 1.10 loops for ever on a free-space object of
+// size 0: a hdf5_fuzz finding) or would leave the collection is an Error naming `where`.
+template <class Visit>
+void walk_heap(std::span<const std::byte> collection, std::uint64_t at, const Sizes& sizes,
+               const std::string& where, Visit visit) {
+  const std::size_t header = 8 + sizes.lengths;  // the collection's and each object's
+  for (std::uint64_t object = header; object + header <= collection.size();) {
+    const std::uint64_t index = little_endian(collection.subspan(object, 2));
+    const std::uint64_t bytes = little_endian(collection.subspan(object + 8, sizes.lengths));
+    const std::uint64_t step = index == 0 ? bytes : header + (bytes + 7) / 8 * 8;
+    if (bytes > collection.size() || step == 0 || step > collection.size() - object)
+      fail(where, "a damaged global heap (at byte " + std::to_string(at) + "): its object at byte " +
+                      std::to_string(at + object) + " claims " + std::to_string(bytes) +
+                      " bytes; expected a size that the collection holds");
+    if (index != 0) visit(index, collection.subspan(object + header, bytes), at + object + header);
+    object += step;
+  }
+}
+
+// --- Virtual dataset mapping lists (format spec IV.A.2.i) -------------------------------------
 
 // Object `index` of the global heap collection at `address`: the last of that index, as libhdf5
-// reads a collection holding one twice. The walk steps as check_global_heaps does.
+// reads a collection holding one twice.
 Cursor heap_object(std::span<const std::byte> file, const Sizes& sizes, std::uint64_t address,
                    std::uint64_t index, const std::string& where) {
   const std::string what = "the global heap at byte " + std::to_string(address) +
@@ -212,33 +237,17 @@ Cursor heap_object(std::span<const std::byte> file, const Sizes& sizes, std::uin
   if (std::memcmp(prefix.take(4).data(), "GCOL", 4) != 0 || prefix.integer(1) != 1)
     prefix.refuse("is not a global heap collection of version 1");
   prefix.skip(3);
-  Cursor heap = file_range(file, address, prefix.integer(sizes.lengths), where, what);
-  heap.skip(8 + sizes.lengths);
-  const std::size_t object_header = 8 + sizes.lengths;
-  std::span<const std::byte> found;
-  std::uint64_t found_at = 0;
-  bool present = false;
-  while (heap.left() >= object_header) {
-    const std::uint64_t id = heap.integer(2);
-    heap.skip(6);  // references, reserved
-    const std::uint64_t bytes = heap.integer(sizes.lengths);
-    if (id == 0) {  // free space, its header counted in its size
-      heap.skip(std::max<std::uint64_t>(bytes, object_header) - object_header);
-      continue;
-    }
-    const std::uint64_t at = heap.offset();
-    const std::span<const std::byte> data = heap.take(bytes);
-    heap.skip(std::min<std::uint64_t>((8 - bytes % 8) % 8, heap.left()));  // padding
-    if (id == index) {
-      found = data;
-      found_at = at;
-      present = true;
-    }
-  }
-  if (!present) prefix.refuse("has no object " + std::to_string(index));
-  return Cursor(found, found_at, where,
-                "the mapping list of a virtual dataset (global heap object " +
-                    std::to_string(index) + " at byte " + std::to_string(found_at) + ")");
+  const Cursor collection = file_range(file, address, prefix.integer(sizes.lengths), where, what);
+  std::optional<Cursor> found;
+  walk_heap(collection.rest(), address, sizes, where,
+            [&](std::uint64_t id, std::span<const std::byte> data, std::uint64_t at) {
+              if (id == index)
+                found.emplace(data, at, where,
+                              "the mapping list of a virtual dataset (global heap object " +
+                                  std::to_string(index) + " at byte " + std::to_string(at) + ")");
+            });
+  if (!found) prefix.refuse("has no object " + std::to_string(index));
+  return *found;
 }
 
 constexpr std::uint64_t kMostRank = 32;  // H5S_MAX_RANK
@@ -368,39 +377,22 @@ Sizes check_superblock(std::span<const std::byte> head, const std::string& where
   return {addresses, lengths};
 }
 
-// libhdf5 1.10 loops for ever on a free-space object of size 0 when it reads a collection (a
-// hdf5_fuzz finding: a 15 KB file hung `weights info`), so each walk must move on.
 void check_global_heaps(std::span<const std::byte> file, const std::string& where,
                         const Sizes& sizes) {
   static constexpr char kSignature[4] = {'G', 'C', 'O', 'L'};
-  const std::byte* const begin = file.data();
-  const std::byte* const end = begin + file.size();
-  const std::size_t header = 8 + sizes.lengths;         // signature, version, reserved, size
-  const std::size_t object_header = 8 + sizes.lengths;  // index, references, reserved, size
-  const auto integer = [](const std::byte* at, std::size_t count) {
-    return little_endian({at, count});
-  };
-  for (const std::byte* at = begin; begin != nullptr && at + header <= end; ++at) {
-    at = static_cast<const std::byte*>(
-        std::memchr(at, kSignature[0], static_cast<std::size_t>(end - at)));
-    if (at == nullptr || at + header > end) break;
-    if (std::memcmp(at, kSignature, 4) != 0 || integer(at + 4, 4) != 1) continue;
-    const std::uint64_t size = integer(at + 8, sizes.lengths);
-    if (size < 4096 || size > static_cast<std::uint64_t>(end - at)) continue;  // not a collection
-    const std::byte* const last = at + size;
-    for (const std::byte* object = at + header; object + object_header <= last;) {
-      const auto index = static_cast<unsigned>(integer(object, 2));
-      const std::uint64_t bytes = integer(object + 8, sizes.lengths);
-      // Free space (index 0) counts its own header; an object is its header and its data,
-      // padded to 8 bytes. Either way the walk must move on and stay inside the collection.
-      const std::uint64_t step = index == 0 ? bytes : object_header + (bytes + 7) / 8 * 8;
-      if (step == 0 || step > static_cast<std::uint64_t>(last - object))
-        fail(where, "a damaged global heap (at byte " + std::to_string(at - begin) +
-                        "): its object at byte " + std::to_string(object - begin) + " claims " +
-                        std::to_string(bytes) +
-                        " bytes; expected a size that the collection holds");
-      object += step;
-    }
+  const std::size_t header = 8 + sizes.lengths;  // signature, version, reserved, size
+  for (std::size_t at = 0; at + header <= file.size(); ++at) {
+    const void* found = std::memchr(file.data() + at, kSignature[0], file.size() - at);
+    if (found == nullptr) break;
+    at = static_cast<std::size_t>(static_cast<const std::byte*>(found) - file.data());
+    if (at + header > file.size()) break;
+    if (std::memcmp(file.data() + at, kSignature, 4) != 0 ||
+        little_endian(file.subspan(at + 4, 4)) != 1)
+      continue;
+    const std::uint64_t size = little_endian(file.subspan(at + 8, sizes.lengths));
+    if (size < 4096 || size > file.size() - at) continue;  // not a collection
+    walk_heap(file.subspan(at, size), at, sizes, where,
+              [](std::uint64_t, std::span<const std::byte>, std::uint64_t) {});
   }
 }
 
