@@ -58,6 +58,26 @@ from pathlib import Path
 # torch's own threads (--threads) split each operation; OpenBLAS's threads beside them would
 # oversubscribe the cores (measured slower on 2 cores: docs/weights.md).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
+def keep_freed_memory():
+    """Make glibc keep the memory of freed tensors for the next step instead of returning it.
+
+    PyTorch allocates every CPU tensor with malloc. By default glibc hands large freed blocks back
+    to the kernel (mmap threshold, heap trimming), so each step faults its activations in anew:
+    about 1,600 page faults a step at 255 points, a third of the step on a virtual machine, where
+    a fault costs 10-25 us (docs/performance.md). Blocks up to 32 MiB (glibc's largest threshold)
+    now come from the heap, and the heap is not trimmed; memory stays at the peak of a step.
+    Without glibc (no mallopt) nothing changes."""
+    import ctypes
+    mallopt = getattr(ctypes.CDLL(None), "mallopt", None)
+    if mallopt is not None:
+        M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3  # glibc's malloc.h
+        mallopt(M_MMAP_THRESHOLD, 32 << 20)
+        mallopt(M_TRIM_THRESHOLD, 1 << 30)
+
+
+keep_freed_memory()
 import torch  # noqa: E402
 from torch.utils.data import DataLoader  # noqa: E402
 
