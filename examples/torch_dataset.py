@@ -24,6 +24,12 @@ Workers. h5py handles must not cross a fork or be pickled, so the file is opened
 process, on the first item; `DataLoader(..., num_workers=N)` works. Random shuffles use torch's
 generator, which DataLoader seeds differently in every worker.
 
+Batches. Pass `collate_fn=collate_triplets`: it batches as DataLoader's default does, except that
+faces every item of a batch shares (meshes in the model's vertex order, not shuffled) become that
+one (F, 3) tensor expanded to (B, F, 3), a read-only view, instead of B copies. The copies were
+the larger part of a batch (13776 x 3 int64 faces are 330 KB an item, the three meshes 248 KB)
+and the larger part of what DataLoader workers hand over (docs/performance.md).
+
 Demo:  /usr/bin/python3 examples/torch_dataset.py DIR [--split train] [--batch 4] [--workers 2]
 """
 
@@ -36,7 +42,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 import torch
-from torch.utils.data import DataLoader, Dataset
+from torch.utils.data import DataLoader, Dataset, default_collate
 
 INDEX_FORMAT = "smplsynth-dataset-index"  # root attribute `format` of DIR/dataset.h5
 
@@ -61,9 +67,9 @@ def centre_on_bbox(vertices):
 
 
 class PerProcess:
-    """A handle opened lazily, once in each process: h5py files (and smplsynth objects) must not
-    cross a fork or be pickled, as DataLoader workers would. `open_handle` () -> handle must be
-    picklable (a functools.partial of a class or function): spawned workers receive it alone."""
+    """A handle opened lazily, once in each process: h5py files must not cross a fork or be
+    pickled, as DataLoader workers would. `open_handle` () -> handle must be picklable (a
+    functools.partial of a class or function): spawned workers receive it alone."""
 
     def __init__(self, open_handle):
         self._open = open_handle
@@ -86,9 +92,11 @@ def npt_item(identity_v, pose_v, target_v, identity_order, faces, shuffle_points
     identity_v, pose_v, target_v  (V, 3) float32 as stored; the target in the identity's order
     identity_order                (V,) int: the model vertex of each stored identity/target row
                                   (identity/permutation), or None when stored in model order
-    faces                         (F, 3) int64, model vertex order
+    faces                         (F, 3) int64, model vertex order; a tensor is the item's own
+                                  (the same object) when the vertices stay in model order
     shuffle_points                shuffle on the fly: identity and target share one permutation
     """
+    faces = torch.as_tensor(faces)  # the same object when it is a tensor
     stored_shuffled = identity_order is not None
     if not stored_shuffled:
         identity_order = np.arange(len(identity_v))
@@ -98,13 +106,24 @@ def npt_item(identity_v, pose_v, target_v, identity_order, faces, shuffle_points
         identity_order = identity_order[shared]
         pose_v = pose_v[torch.randperm(len(pose_v)).numpy()]
     if shuffle_points or stored_shuffled:
-        faces = faces_for_permutation(faces, identity_order)
+        faces = torch.from_numpy(faces_for_permutation(faces.numpy(), identity_order))
     return {
         "identity_vertices": centre_on_bbox(torch.from_numpy(identity_v)),
         "pose_vertices": centre_on_bbox(torch.from_numpy(pose_v)),
         "target_vertices": centre_on_bbox(torch.from_numpy(target_v)),
-        "faces": torch.from_numpy(faces),
+        "faces": faces,
     }
+
+
+def collate_triplets(items):
+    """DataLoader's collate_fn for these items (the module docstring says what it saves): faces
+    that are one tensor in every item -> that tensor expanded to (B, F, 3); else the default."""
+    faces = items[0]["faces"]
+    if any(item["faces"] is not faces for item in items):
+        return default_collate(items)
+    batch = default_collate([{k: v for k, v in item.items() if k != "faces"} for item in items])
+    batch["faces"] = faces.expand(len(items), *faces.shape)
+    return batch
 
 
 class SmplsynthTriplets(Dataset):
@@ -121,7 +140,7 @@ class SmplsynthTriplets(Dataset):
             if split not in f:
                 splits = sorted(k for k in f if k != "faces")
                 raise ValueError(f"{self.path}: no split {split!r}; it has {splits}")
-            self.faces = f["faces"][()].astype(np.int64)  # (F, 3), model vertex order
+            self.faces = torch.from_numpy(f["faces"][()].astype(np.int64))  # (F, 3), model vertex order
             self.length = f[f"{split}/target/vertices"].shape[0]
             self.stored_shuffled = f"{split}/identity/permutation" in f
         self._file = PerProcess(functools.partial(h5py.File, self.path, "r"))
@@ -150,7 +169,8 @@ def add_demo_options(ap):
 
 def print_one_batch(dataset, args, title):
     """The demos' output: `title`, then each tensor of one shuffled batch with its shape."""
-    loader = DataLoader(dataset, batch_size=args.batch, shuffle=True, num_workers=args.workers)
+    loader = DataLoader(dataset, batch_size=args.batch, shuffle=True, num_workers=args.workers,
+                        collate_fn=collate_triplets)
     batch = next(iter(loader))
     print(title)
     for name, tensor in batch.items():

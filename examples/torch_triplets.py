@@ -12,24 +12,26 @@ each mesh centred on its bounding box, with NPT's on-the-fly vertex shuffling wh
 Before centring and shuffling, item k is bit for bit triplet k of `smplsynth generate` with the
 same plan options (`smplsynth.Triplets`).
 
-Workers. A smplsynth.Triplets holds C++ state that is neither pickled nor shared across a fork:
-each process (the main one and every DataLoader worker) builds its own on its first item, from
-the plan options kept here. Building one loads the model and draws the plan's betas and poses
-(well under a second for the default plan).
+Workers. The Triplets built here (which loads the model and draws the plan's betas and poses:
+0.2-0.5 s for the default plan) is inherited by DataLoader workers that are forked (Linux's
+default), so they start at once; items are only read from it, one call at a time. A Triplets is
+not picklable: a dataset pickled for spawned workers carries the plan options instead, and each
+such process builds its own on its first item. Batch with `collate_fn=collate_triplets`
+(examples/torch_dataset.py) so that unshuffled faces are not copied into every item.
 
 Demo:  PYTHONPATH=build/release/python /usr/bin/python3 examples/torch_triplets.py
            [--preset npt] [--split train] [--batch 4] [--workers 2] [--shuffle-points]
 """
 
 import argparse
-import functools
 import sys
 
 import smplsynth
+import torch
 from torch.utils.data import Dataset
 
 # examples/torch_dataset.py, beside this file
-from torch_dataset import PerProcess, add_demo_options, npt_item, print_one_batch
+from torch_dataset import add_demo_options, npt_item, print_one_batch
 
 
 class OnTheFlyTriplets(Dataset):
@@ -38,16 +40,20 @@ class OnTheFlyTriplets(Dataset):
     def __init__(self, split="train", shuffle_points=False, **plan):
         self.options = dict(plan, split=split)
         self.shuffle_points = shuffle_points
-        triplets = smplsynth.Triplets(**self.options)  # checks the options here, in the caller
-        self.length = len(triplets)
-        self.faces = triplets.faces.astype("int64")  # (F, 3), model vertex order
-        self._triplets = PerProcess(functools.partial(smplsynth.Triplets, **self.options))
+        self._triplets = smplsynth.Triplets(**self.options)  # checks the options here, in the caller
+        self.length = len(self._triplets)
+        self.faces = torch.from_numpy(self._triplets.faces.astype("int64"))  # (F, 3), model vertex order
+
+    def __getstate__(self):
+        return dict(self.__dict__, _triplets=None)  # rebuilt from the options where unpickled
 
     def __len__(self):
         return self.length
 
     def __getitem__(self, n):
-        item = self._triplets.get()[n]
+        if self._triplets is None:
+            self._triplets = smplsynth.Triplets(**self.options)
+        item = self._triplets[n]
         identity = item["identity"]
         return npt_item(identity["vertices"], item["pose"]["vertices"], item["target"]["vertices"],
                         identity.get("permutation"), self.faces, self.shuffle_points)

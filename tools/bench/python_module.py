@@ -128,9 +128,11 @@ def bench_lbs(args, tmp):
 def loader_rate(dataset, workers, batch):
     """Triplets/s of one epoch through a DataLoader, worker start-up included."""
     import torch
+    from torch_dataset import collate_triplets
     start = time.perf_counter()
     count = 0
-    for item in torch.utils.data.DataLoader(dataset, batch_size=batch, shuffle=True, num_workers=workers):
+    for item in torch.utils.data.DataLoader(dataset, batch_size=batch, shuffle=True, num_workers=workers,
+                                            collate_fn=collate_triplets):
         count += len(item["faces"])
     seconds = time.perf_counter() - start
     print(f"  {type(dataset).__name__}: {count} triplets in {seconds:.2f} s with {workers} workers")

@@ -10,7 +10,7 @@ import pytest
 import smplsynth
 import torch
 from conftest import TINY_MODEL, run_cli
-from torch_dataset import npt_item
+from torch_dataset import collate_triplets, npt_item
 from torch_triplets import OnTheFlyTriplets
 
 ROLES = ("identity", "pose", "target")
@@ -114,12 +114,15 @@ def test_thread_count_does_not_change_the_bits(shuffled):
         smplsynth.set_threads(earlier)
 
 
-@pytest.mark.parametrize("workers", [0, 2])
-def test_torch_dataset_in_dataloader_workers(shuffled, workers):
-    """The example's items, built in each worker, are the NPT items of the stored triplets."""
+@pytest.mark.parametrize("workers,start", [(0, None), (2, "fork"), (1, "spawn")])
+def test_torch_dataset_in_dataloader_workers(shuffled, workers, start):
+    """The example's items are the NPT items of the stored triplets: in this process, in forked
+    workers (which inherit this process's Triplets) and in a spawned one (which builds its own
+    from the pickled options)."""
     dataset = OnTheFlyTriplets(**SHUFFLED)
-    dataset[0]  # builds this process's Triplets first: the workers must build their own
-    loader = torch.utils.data.DataLoader(dataset, batch_size=2, num_workers=workers)
+    dataset[0]  # this process's Triplets has made an item before the workers start
+    loader = torch.utils.data.DataLoader(dataset, batch_size=2, num_workers=workers,
+                                         multiprocessing_context=start, collate_fn=collate_triplets)
     stored = shuffled.splits["train"]
     faces = shuffled.faces.astype(np.int64)
     items = [{name: tensor[b].numpy() for name, tensor in batch.items()}
@@ -131,3 +134,20 @@ def test_torch_dataset_in_dataloader_workers(shuffled, workers):
                         faces, shuffle_points=False)
         for name, tensor in want.items():
             np.testing.assert_array_equal(item[name], tensor.numpy(), err_msg=f"{workers} workers, item {k} {name}")
+
+
+@pytest.mark.parametrize("shuffle_points", [False, True])
+def test_collate_triplets_batches_as_the_default_collate(shuffle_points):
+    """collate_triplets gives default_collate's values; faces shared by every item (model order)
+    are one (F, 3) tensor seen B times, not B copies."""
+    torch.manual_seed(0)
+    dataset = OnTheFlyTriplets(**NPT_TINY, shuffle_points=shuffle_points)
+    items = [dataset[k] for k in (0, 3, 1)]
+    batch, want = collate_triplets(items), torch.utils.data.default_collate(items)
+    assert batch.keys() == want.keys()
+    for name in want:
+        assert torch.equal(batch[name], want[name]), name
+    shared = batch["faces"].stride(0) == 0
+    assert shared != shuffle_points  # shuffled items have faces of their own
+    if shared:
+        assert batch["faces"].data_ptr() == dataset.faces.data_ptr()
