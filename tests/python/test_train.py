@@ -12,6 +12,8 @@
   * the trainer learns: 200 steps on subsets cut the loss by 8x or more (with the target's points
     shuffled against the identity's, as a broken subset would, it falls only ~3x);
   * --eval-every writes PMDs at full resolution; the benchmark's quick mode prints a ratio;
+  * training steps at the default subset size fault no memory in once train.py has set glibc's
+    allocator (keep_freed_memory), and do without it: the page-fault counts of both;
   * `smplsynth check` loads the checkpoint train.py wrote and reports on it.
 
 usage: test_train.py SMPLSYNTH_BINARY
@@ -89,9 +91,45 @@ def test_learns(data, tmp):
     check(first / last >= 8, f"the trainer learns: MSE {first:.4f} -> {last:.4f} in 200 steps")
 
 
+STEP_FAULTS = """
+import resource, sys, torch
+sys.path.insert(0, {tools!r})
+if {keep}:
+    import train  # noqa: F401 (importing it sets glibc's allocator)
+from npt_model import NPT
+torch.manual_seed(0)
+torch.set_num_threads(1)
+model = NPT((32, 64, 128))
+optimizer = torch.optim.Adam(model.parameters())
+def step():
+    pose, identity = torch.rand(8, 3, 255), torch.rand(8, 3, 255)
+    loss = model(pose, identity).square().mean()
+    optimizer.zero_grad()
+    loss.backward()
+    optimizer.step()
+for _ in range(3):
+    step()
+before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+for _ in range(20):
+    step()
+print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+"""
+
+
+def test_keeps_freed_memory():
+    """Page faults in 20 steps of the widths-32,64,128 network at batch 8 and 255 points (the
+    benchmark's step), with and without train.py's allocator setting."""
+    faults = {keep: int(run(sys.executable, "-c", STEP_FAULTS.format(tools=str(TRAIN.parent), keep=keep)))
+              for keep in (False, True)}
+    # Measured: ~1,850 faults a step without, ~20 with (the first steps' Adam state aside).
+    check(faults[False] >= 5000 and 20 * faults[True] <= faults[False],
+          f"training steps fault memory in only without keep_freed_memory: {faults}")
+
+
 def main():
     binary = Path(sys.argv[1])
     test_edge_loss()
+    test_keeps_freed_memory()
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         data = tmp / "data"

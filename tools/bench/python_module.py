@@ -8,7 +8,8 @@
   triplets  smplsynth.Triplets through examples/torch_triplets.py in a DataLoader vs reading the
             same triplets, generated first, from dataset.h5 through examples/torch_dataset.py (the
             file was just written, so it is read from the page cache: the reader at its best);
-            one epoch each, worker start-up included, items centred, no point shuffling; with the
+            one epoch each, worker start-up included, items centred, no point shuffling, both
+            batched by examples/torch_dataset.py's collate_triplets; with the
             goal's 2 workers and, to show what the worker processes' transfers cost, with none;
             and the workers' ceiling: a Dataset of ready-made items of the same size
   transfer  Transfer.run on one 6890-vertex pair vs `smplsynth bench transfer --batch 1`, both
