@@ -26,9 +26,9 @@ generator, which DataLoader seeds differently in every worker.
 
 Batches. Pass `collate_fn=collate_triplets`: it batches as DataLoader's default does, except that
 faces every item of a batch shares (meshes in the model's vertex order, not shuffled) become that
-one (F, 3) tensor expanded to (B, F, 3), a read-only view, instead of B copies. The copies were
-the larger part of a batch (13776 x 3 int64 faces are 330 KB an item, the three meshes 248 KB)
-and the larger part of what DataLoader workers hand over (docs/performance.md).
+one (F, 3) tensor seen B times (`BatchFaces`, a read-only (B, F, 3) view) instead of B copies.
+The copies were the larger part of a batch (13776 x 3 int64 faces are 330 KB an item, the three
+meshes 248 KB) and the larger part of what DataLoader workers hand over (docs/performance.md).
 
 Demo:  /usr/bin/python3 examples/torch_dataset.py DIR [--split train] [--batch 4] [--workers 2]
 """
@@ -115,14 +115,34 @@ def npt_item(identity_v, pose_v, target_v, identity_order, faces, shuffle_points
     }
 
 
+class BatchFaces(torch.Tensor):
+    """(B, F, 3) int64: one (F, 3) faces tensor that every item of a batch shares, seen B times
+    (stride 0 along B). Operations on it return plain tensors. A worker hands over the (F, 3)
+    alone, and pinning (DataLoader's pin_memory=True) pins it once: pinning copies a tensor into
+    new memory of the same strides, which a plain view seen B times refuses."""
+
+    __torch_function__ = torch._C._disabled_torch_function_impl  # no subclass in results
+
+    def __reduce_ex__(self, protocol):
+        return (faces_of_batch, (self[0], len(self)))
+
+    def pin_memory(self, device=None):
+        return faces_of_batch(self[0].pin_memory(device), len(self))
+
+
+def faces_of_batch(faces, B):
+    """(F, 3) tensor -> BatchFaces (B, F, 3) over the same memory."""
+    return faces.expand(B, *faces.shape).as_subclass(BatchFaces)
+
+
 def collate_triplets(items):
     """DataLoader's collate_fn for these items (the module docstring says what it saves): faces
-    that are one tensor in every item -> that tensor expanded to (B, F, 3); else the default."""
+    that are one tensor in every item -> BatchFaces; else the default."""
     faces = items[0]["faces"]
     if any(item["faces"] is not faces for item in items):
         return default_collate(items)
     batch = default_collate([{k: v for k, v in item.items() if k != "faces"} for item in items])
-    batch["faces"] = faces.expand(len(items), *faces.shape)
+    batch["faces"] = faces_of_batch(faces, len(items))
     return batch
 
 

@@ -16,7 +16,9 @@ Workers. The Triplets built here (which loads the model and draws the plan's bet
 0.2-0.5 s for the default plan) is inherited by DataLoader workers that are forked (Linux's
 default), so they start at once; items are only read from it, one call at a time. A Triplets is
 not picklable: a dataset pickled for spawned workers carries the plan options instead, and each
-such process builds its own on its first item. Batch with `collate_fn=collate_triplets`
+such process builds its own on its first item. DataLoader sets one thread in each worker, which
+smplsynth's OpenMP loops follow; do not raise it there (smplsynth.set_threads in a
+worker_init_fn): GNU OpenMP's thread pool does not survive a fork. Batch with `collate_fn=collate_triplets`
 (examples/torch_dataset.py) so that unshuffled faces are not copied into every item.
 
 Demo:  PYTHONPATH=build/release/python /usr/bin/python3 examples/torch_triplets.py

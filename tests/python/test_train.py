@@ -12,8 +12,9 @@
   * the trainer learns: 200 steps on subsets cut the loss by 8x or more (with the target's points
     shuffled against the identity's, as a broken subset would, it falls only ~3x);
   * --eval-every writes PMDs at full resolution; the benchmark's quick mode prints a ratio;
-  * training steps at the default subset size fault no memory in once train.py has set glibc's
-    allocator (keep_freed_memory), and do without it: the page-fault counts of both;
+  * training steps at the default subset size fault memory in at most 1/20 as often once
+    train.py has set glibc's allocator (keep_freed_memory) as without it (with glibc's default
+    settings: no MALLOC_* or GLIBC_TUNABLES in the environment, no preloaded allocator);
   * `smplsynth check` loads the checkpoint train.py wrote and reports on it.
 
 usage: test_train.py SMPLSYNTH_BINARY
@@ -121,7 +122,7 @@ def test_keeps_freed_memory():
     benchmark's step), with and without train.py's allocator setting."""
     faults = {keep: int(run(sys.executable, "-c", STEP_FAULTS.format(tools=str(TRAIN.parent), keep=keep)))
               for keep in (False, True)}
-    # Measured: ~1,850 faults a step without, ~20 with (the first steps' Adam state aside).
+    # Measured: 33,000-41,000 faults in the 20 steps without, 390-780 with.
     check(faults[False] >= 5000 and 20 * faults[True] <= faults[False],
           f"training steps fault memory in only without keep_freed_memory: {faults}")
 

@@ -142,8 +142,9 @@ def loader_rate(dataset, workers, batch):
 
 class PrebuiltItems:
     """A Dataset whose items cost nothing to make: the same tensors an item of the other two holds
-    (3 meshes (V, 3) float32, faces (F, 3) int64), so that its rate is what a DataLoader's
-    workers can hand over at all: the ceiling of any dataset with items of this size."""
+    (3 meshes (V, 3) float32, faces (F, 3) int64 shared by every item, as unshuffled items'
+    are), so that its rate is what a DataLoader's workers can hand over at all: the ceiling of
+    any dataset with items of this kind (collate_triplets sends shared faces once)."""
 
     def __init__(self, length, V=6890, F=13776):
         import torch

@@ -66,9 +66,10 @@ def keep_freed_memory():
     PyTorch allocates every CPU tensor with malloc. By default glibc hands large freed blocks back
     to the kernel (mmap threshold, heap trimming), so each step faults its activations in anew:
     about 1,600 page faults a step at 255 points, a third of the step on a virtual machine, where
-    a fault costs 10-25 us (docs/performance.md). Blocks up to 32 MiB (glibc's largest threshold)
-    now come from the heap, and the heap is not trimmed; memory stays at the peak of a step.
-    Without glibc (no mallopt) nothing changes."""
+    a fault costs 10-25 us (docs/performance.md). Blocks up to 32 MiB (the ceiling of glibc's own
+    dynamic threshold) now come from the heap, and the heap is not trimmed; memory stays at the
+    peak of a step. This holds for the whole process from the import of this module on (so also
+    for train_gpu.py). Without glibc (no mallopt) nothing changes."""
     import ctypes
     mallopt = getattr(ctypes.CDLL(None), "mallopt", None)
     if mallopt is not None:

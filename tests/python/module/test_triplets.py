@@ -10,7 +10,7 @@ import pytest
 import smplsynth
 import torch
 from conftest import TINY_MODEL, run_cli
-from torch_dataset import collate_triplets, npt_item
+from torch_dataset import BatchFaces, collate_triplets, npt_item
 from torch_triplets import OnTheFlyTriplets
 
 ROLES = ("identity", "pose", "target")
@@ -136,10 +136,18 @@ def test_torch_dataset_in_dataloader_workers(shuffled, workers, start):
             np.testing.assert_array_equal(item[name], tensor.numpy(), err_msg=f"{workers} workers, item {k} {name}")
 
 
+def pin_as_aten_does(tensor, device=None):
+    """Tensor.pin_memory without a GPU: new memory of the same strides, then copy_ (what ATen's
+    _pin_memory does, with the pinned allocator)."""
+    length = 1 + sum((n - 1) * stride for n, stride in zip(tensor.shape, tensor.stride()))
+    memory = torch.empty(length, dtype=tensor.dtype).storage()
+    return torch.empty(0, dtype=tensor.dtype).set_(memory, 0, tensor.shape, tensor.stride()).copy_(tensor)
+
+
 @pytest.mark.parametrize("shuffle_points", [False, True])
-def test_collate_triplets_batches_as_the_default_collate(shuffle_points):
+def test_collate_triplets_batches_as_the_default_collate(shuffle_points, monkeypatch):
     """collate_triplets gives default_collate's values; faces shared by every item (model order)
-    are one (F, 3) tensor seen B times, not B copies."""
+    are one (F, 3) tensor seen B times, not B copies, which DataLoader's pinning still pins."""
     torch.manual_seed(0)
     dataset = OnTheFlyTriplets(**NPT_TINY, shuffle_points=shuffle_points)
     items = [dataset[k] for k in (0, 3, 1)]
@@ -149,5 +157,28 @@ def test_collate_triplets_batches_as_the_default_collate(shuffle_points):
         assert torch.equal(batch[name], want[name]), name
     shared = batch["faces"].stride(0) == 0
     assert shared != shuffle_points  # shuffled items have faces of their own
-    if shared:
-        assert batch["faces"].data_ptr() == dataset.faces.data_ptr()
+    if not shared:
+        return
+    assert batch["faces"].data_ptr() == dataset.faces.data_ptr()
+    assert type(batch["faces"] + 1) is torch.Tensor
+    monkeypatch.setattr(torch.Tensor, "pin_memory", pin_as_aten_does)
+    with pytest.raises(RuntimeError, match="single memory location"):
+        pin_as_aten_does(dataset.faces.expand(3, *dataset.faces.shape))  # why BatchFaces pins itself
+    pinned = torch.utils.data._utils.pin_memory.pin_memory(batch)
+    assert isinstance(pinned["faces"], BatchFaces) and torch.equal(pinned["faces"], want["faces"])
+
+
+def test_shared_faces_cross_from_forked_workers():
+    """Unshuffled batches from 2 forked workers: the faces arrive as one (F, 3) seen B times,
+    with the values of B copies."""
+    dataset = OnTheFlyTriplets(**NPT_TINY)
+    dataset[0]  # this process's Triplets has made an item before the workers fork
+    loader = torch.utils.data.DataLoader(dataset, batch_size=2, num_workers=2, collate_fn=collate_triplets)
+    batches = list(loader)
+    assert [len(batch["faces"]) for batch in batches] == [2, 2, 1]  # 5 triplets
+    for k, batch in enumerate(batches):
+        faces = batch["faces"]
+        assert isinstance(faces, BatchFaces) and (faces.stride(0) == 0 or len(faces) == 1), k
+        assert all(torch.equal(faces[b], dataset.faces) for b in range(len(faces)))
+        for b in range(len(faces)):
+            assert torch.equal(batch["target_vertices"][b], dataset[2 * k + b]["target_vertices"])
