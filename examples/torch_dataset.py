@@ -160,7 +160,7 @@ class SmplsynthTriplets(Dataset):
             if split not in f:
                 splits = sorted(k for k in f if k != "faces")
                 raise ValueError(f"{self.path}: no split {split!r}; it has {splits}")
-            self.faces = torch.from_numpy(f["faces"][()].astype(np.int64))  # (F, 3), model vertex order
+            self.faces = torch.from_numpy(f["faces"][()].astype(np.int64))  # (F, 3), model order
             self.length = f[f"{split}/target/vertices"].shape[0]
             self.stored_shuffled = f"{split}/identity/permutation" in f
         self._file = PerProcess(functools.partial(h5py.File, self.path, "r"))

@@ -18,8 +18,9 @@ default), so they start at once; items are only read from it, one call at a time
 not picklable: a dataset pickled for spawned workers carries the plan options instead, and each
 such process builds its own on its first item. DataLoader sets one thread in each worker, which
 smplsynth's OpenMP loops follow; do not raise it there (smplsynth.set_threads in a
-worker_init_fn): GNU OpenMP's thread pool does not survive a fork. Batch with `collate_fn=collate_triplets`
-(examples/torch_dataset.py) so that unshuffled faces are not copied into every item.
+worker_init_fn): a forked child can hang in GNU OpenMP's thread pool once its parent has run
+one. Batch with `collate_fn=collate_triplets` (examples/torch_dataset.py) so that unshuffled
+faces are not copied into every item.
 
 Demo:  PYTHONPATH=build/release/python /usr/bin/python3 examples/torch_triplets.py
            [--preset npt] [--split train] [--batch 4] [--workers 2] [--shuffle-points]
@@ -42,9 +43,9 @@ class OnTheFlyTriplets(Dataset):
     def __init__(self, split="train", shuffle_points=False, **plan):
         self.options = dict(plan, split=split)
         self.shuffle_points = shuffle_points
-        self._triplets = smplsynth.Triplets(**self.options)  # checks the options here, in the caller
+        self._triplets = smplsynth.Triplets(**self.options)  # checks the options, in the caller
         self.length = len(self._triplets)
-        self.faces = torch.from_numpy(self._triplets.faces.astype("int64"))  # (F, 3), model vertex order
+        self.faces = torch.from_numpy(self._triplets.faces.astype("int64"))  # (F, 3), model order
 
     def __getstate__(self):
         return dict(self.__dict__, _triplets=None)  # rebuilt from the options where unpickled
