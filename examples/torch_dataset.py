@@ -106,7 +106,7 @@ def npt_item(identity_v, pose_v, target_v, identity_order, faces, shuffle_points
         identity_order = identity_order[shared]
         pose_v = pose_v[torch.randperm(len(pose_v)).numpy()]
     if shuffle_points or stored_shuffled:
-        faces = torch.from_numpy(faces_for_permutation(faces.numpy(), identity_order))
+        faces = torch.from_numpy(faces_for_permutation(faces, identity_order))
     return {
         "identity_vertices": centre_on_bbox(torch.from_numpy(identity_v)),
         "pose_vertices": centre_on_bbox(torch.from_numpy(pose_v)),
