@@ -108,21 +108,23 @@ def step():
     optimizer.zero_grad()
     loss.backward()
     optimizer.step()
-for _ in range(3):
+for _ in range(10):
     step()
 before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
-for _ in range(20):
+for _ in range(60):
     step()
 print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
 """
 
 
 def test_keeps_freed_memory():
-    """Page faults in 20 steps of the widths-32,64,128 network at batch 8 and 255 points (the
-    benchmark's step), with and without train.py's allocator setting."""
+    """Page faults in 60 steps (after 10 that grow the heap and Adam's state) of the
+    widths-32,64,128 network at batch 8 and 255 points (the benchmark's step), with and without
+    train.py's allocator setting."""
     faults = {keep: int(run(sys.executable, "-c", STEP_FAULTS.format(tools=str(TRAIN.parent), keep=keep)))
               for keep in (False, True)}
-    # Measured: 33,000-41,000 faults in the 20 steps without, 390-780 with.
+    # Measured: 113,000-155,000 faults in the 60 steps without, 0-915 with (3 runs at once); 20
+    # steps after 3 were too few: a fresh-clone CI run saw 14,853 against 777.
     check(faults[False] >= 5000 and 20 * faults[True] <= faults[False],
           f"training steps fault memory in only without keep_freed_memory: {faults}")
 
