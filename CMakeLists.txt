@@ -145,7 +145,8 @@ smplsynth_module(ranges BELOW body core
 smplsynth_module(dataset BELOW ranges body io core
   SOURCES src/dataset/assemble.cpp src/dataset/generate.cpp src/dataset/generate_pieces.cpp
           src/dataset/index_file.cpp src/dataset/manifest.cpp src/dataset/obj_tree.cpp
-          src/dataset/piece_records.cpp src/dataset/plan.cpp src/dataset/protocol.cpp
+          src/dataset/id_set.cpp src/dataset/piece_records.cpp src/dataset/plan.cpp
+          src/dataset/plan_json.cpp src/dataset/plan_request.cpp src/dataset/protocol.cpp
           src/dataset/samples.cpp
           src/dataset/schema.cpp src/dataset/shard_range.cpp src/dataset/shard_reader.cpp
           src/dataset/shard_writer.cpp src/dataset/triplet.cpp src/dataset/verify.cpp

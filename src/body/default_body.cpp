@@ -73,8 +73,8 @@ std::array<Eigen::Vector3d, kSmplJointCount> default_body_skeleton(std::uint64_t
 std::filesystem::path default_model_path() {
   return find_data_path("share/smplsynth/default_body.npz", "SMPLSYNTH_DEFAULT_MODEL",
                         "default body model file",
-                        "build it with `smplsynth model synth --out FILE` and set "
-                        "SMPLSYNTH_DEFAULT_MODEL=FILE, or pass --model");
+                        "build it with `smplsynth model synth` and set "
+                        "SMPLSYNTH_DEFAULT_MODEL to the file it writes, or pass `model`");
 }
 
 Model load_default_model() {

@@ -91,7 +91,9 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
   out.joints.resize(B, 3 * J);
   out.transforms.resize(B, 16 * J);
 
-  // 1. Betas padded to K, translations (zero when absent).
+  // The steps carry the numbers of docs/design.md §4. The pose blend (5) comes after the chain
+  // (3–7), so that one product serves the whole batch.
+  // Inputs: betas padded to K, translations (zero when absent).
   for (int b = 0; b < B; ++b) {
     float* row = w.betas.data() + static_cast<std::ptrdiff_t>(b) * K;
     std::fill_n(row, K, 0.0f);
@@ -101,10 +103,11 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
       w.translation.data()[3 * b + c] = transl.size() ? transl(b, c) : 0;
   }
 
-  // 2. Shape blend: v_shaped = v_template + shapedirs · betas            (B×K)·(K×3V) → B×3V
+  // 1. Shape blend: v_shaped = v_template + shapedirs · betas            (B×K)·(K×3V) → B×3V
   d.shape_basis.apply(B, w.betas.data(), K, d.template_flat.data(), 0, w.shaped.data(), padded);
 
-  // 3–5. Per body: rest joints, rotations, pose feature and the kinematic chain.
+  // 2–4, 6, 7, 9. Per body: rest joints, rotations, pose feature, the kinematic chain, the
+  // skinning transforms and the posed joints.
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < B; ++b) {
     const float* shaped = w.shaped.data() + b * padded;
@@ -115,7 +118,7 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
     float* joints_out = out.joints.row(b).data();
     float* transforms_out = out.transforms.row(b).data();
 
-    // 3. Rest joints J = J_regressor · v_shaped                           (J×V)·(V×3) → J×3
+    // 2. Rest joints J = J_regressor · v_shaped                           (J×V)·(V×3) → J×3
     Eigen::Vector3d* rest = w.rest.data() + static_cast<std::ptrdiff_t>(b) * J;
     Rigid* chain = w.chain.data() + static_cast<std::ptrdiff_t>(b) * J;
     for (int j = 0; j < J; ++j) {
@@ -125,9 +128,9 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
           rest[j][c] += double(it.value()) * shaped[3 * it.col() + c];
     }
 
-    // 4. Chain: G_0 = [R_0 | J_0], G_j = G_parent · [R_j | J_j − J_parent]; with R_j from
-    //    Rodrigues, and 5. pose feature (R_j − I) flattened row-major for j = 1..J−1 (only
-    //    for models with pose correctives: it has no other use).
+    // 3. R_j = Rodrigues(pose_j); 4. the pose feature (R_j − I) flattened row-major for
+    //    j = 1..J−1 (only for models with pose correctives: it has no other use); 6. the chain
+    //    G_0 = [R_0 | J_0], G_j = G_parent · [R_j | J_j − J_parent].
     for (int j = 0; j < J; ++j) {
       const Eigen::Vector3d axis_angle(pose(b, 3 * j), pose(b, 3 * j + 1), pose(b, 3 * j + 2));
       const Eigen::Matrix3d r = rodrigues(axis_angle);
@@ -143,7 +146,8 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
       }
     }
 
-    // 6. Skinning transforms A_j = [R_j | t_j − R_j J_j], stored as A_j − I; outputs G_j.
+    // 7. Skinning transforms A_j = [R_j | t_j − R_j J_j], stored as A_j − I; outputs G_j and
+    //    9. the posed joints, G_j's translations + transl.
     for (int j = 0; j < J; ++j) {
       const Rigid& g = chain[j];
       const Eigen::Vector3d moved = g.translation - g.rotation * rest[j];
@@ -162,14 +166,15 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
     }
   }
 
-  // 7. Pose blend: v_posed = v_shaped + posedirs · feature               (B×P)·(P×3V) → B×3V
+  // 5. Pose blend: v_posed = v_shaped + posedirs · feature               (B×P)·(P×3V) → B×3V
   const float* posed = w.shaped.data();
   if (d.has_pose_blend) {
     d.pose_basis.apply(B, w.feature.data(), P, w.shaped.data(), padded, w.posed.data(), padded);
     posed = w.posed.data();
   }
 
-  // 8. Linear blend skinning, in blocks of vertices.
+  // 8. Linear blend skinning, T = Σ_j w_vj A_j and v = T · [v_posed; 1] + transl, in blocks of
+  //    vertices.
   const int blocks = (V + kVertexBlock - 1) / kVertexBlock;
 #pragma omp parallel for collapse(2) schedule(static)
   for (int b = 0; b < B; ++b) {

@@ -96,7 +96,7 @@ ReferenceBody reference_forward(const ReferenceModel& model, std::span<const dou
     for (int c = 0; c < 3; ++c)
       joints[w.row][c] += w.value * shaped(w.col, c);
 
-  // 3. Rotations, then v_posed = v_shaped + posedirs.dot(R[1:] − I).
+  // 3–5. Rotations, the pose feature R[1:] − I, then v_posed = v_shaped + posedirs.dot(feature).
   std::vector<Matrix3> rotations(J);
   for (int j = 0; j < J; ++j)
     rotations[j] = rodrigues(&pose[3 * j]);
@@ -115,7 +115,8 @@ ReferenceBody reference_forward(const ReferenceModel& model, std::span<const dou
     }
   }
 
-  // 4. The chain G_j = G_parent · [R_j | J_j − J_parent], then G_j − pack(G_j · [J_j; 0]).
+  // 6. The chain G_j = G_parent · [R_j | J_j − J_parent]; 9. its translations are the posed
+  // joints; 7. A_j = G_j − pack(G_j · [J_j; 0]).
   std::vector<Matrix4> chain(J);
   chain[0] = rigid(rotations[0], joints[0].data());
   for (int j = 1; j < J; ++j) {
@@ -137,7 +138,7 @@ ReferenceBody reference_forward(const ReferenceModel& model, std::span<const dou
                      g[r][3] * 0.0);
   }
 
-  // 5. T = tensordot(weights, G), v = T · [v_posed; 1] + trans (trans = 0, as the authors pass).
+  // 8. T = tensordot(weights, A), v = T · [v_posed; 1] + trans (trans = 0, as the authors pass).
   RowMatrixXd& vertices = body.vertices;
   vertices.resize(V, 3);
   for (Eigen::Index v = 0; v < V; ++v) {

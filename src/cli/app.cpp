@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "plan_flags.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -61,8 +62,8 @@ std::string suggestion(const CLI::App& app, const std::vector<std::string>& args
   if (i == args.size() || args[i].starts_with("-")) return {};
   for (const CLI::App* sub : scope->get_subcommands({}))
     names.push_back(sub->get_name());
-  const auto match = closest_match(args[i], names);
-  return match ? " (did you mean '" + *match + "'?)" : std::string();
+  const std::string suggestion = did_you_mean(args[i], names);
+  return suggestion.empty() ? suggestion : " (" + suggestion + ")";
 }
 
 // The subcommands that ran: "smplsynth model info".
@@ -127,14 +128,14 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e, out, err);
   } catch (const CLI::ParseError& e) {
-    err << "smplsynth: usage error: " << e.what() << suggestion(app, args) << "\n"
+    err << "smplsynth: usage error: " << with_flags(e.what()) << suggestion(app, args) << "\n"
         << "Run 'smplsynth --help' for the commands and their options.\n";
     return kExitUsage;
   } catch (const Interrupted& e) {
-    err << "smplsynth: error: " << e.what() << "\n";
+    err << "smplsynth: error: " << with_flags(e.what()) << "\n";
     return kExitInterrupted;
   } catch (const Error& e) {
-    err << "smplsynth: error: " << e.what() << "\n";
+    err << "smplsynth: error: " << with_flags(e.what()) << "\n";
     return kExitFailure;
   } catch (const std::bad_alloc&) {
     // Readers and makers name what they were doing (OutOfMemory, an Error, above); this is the

@@ -72,7 +72,7 @@ class InterruptScope {
 
 dataset::Plan plan_from(const GenerateCliOptions& options) {
   dataset::PlanRequest request;
-  request.preset = options.preset;
+  request.preset = parse_named(dataset::kPresetNames, options.preset, "--preset");
   request.protocol = options.protocol;
   request.ranges = options.ranges;
   request.identities = options.identities;
@@ -239,7 +239,8 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_option("--preset", options->preset,
                       "npt: the NPT protocol (30 identities × 800 poses; train, test-seen and "
                       "test-unseen splits); npt-released: the same bodies drawn by the NPT "
-                      "authors' own generator, bit for bit (docs/protocols.md)");
+                      "authors' own generator, bit for bit (docs/protocols.md)")
+      ->check(one_of(dataset::kPresetNames));
   command->add_option("--protocol", options->protocol,
                       "the splits of a paper on NPT's data: npt, 3d-corenet, mapconnet, "
                       "x-dualnet or ff-ptnet (implies --preset npt when none is given)");

@@ -15,8 +15,8 @@ namespace smplsynth::cli {
 template <class E, std::size_t N>
 CLI::Validator one_of(const std::array<NamedValue<E>, N>& names) {
   std::string choices;
-  for (const NamedValue<E>& named : names)
-    choices.append(choices.empty() ? "" : "|").append(named.name);
+  for (const NamedValue<E>& named : names)  // an unnamed "none" is the option left out
+    if (!named.name.empty()) choices.append(choices.empty() ? "" : "|").append(named.name);
   return CLI::Validator(
       [names](std::string& value) -> std::string {
         try {

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdio>
+#include <optional>
 #include <utility>
 
 #include "commands.hpp"
@@ -10,8 +11,8 @@
 namespace smplsynth::cli {
 namespace {
 
-// PlanRequest's fields and their flags.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kFlags{{
+// PlanRequest's fields, then the other options library messages name, and their flags.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 19> kFlags{{
     {"preset", "--preset"},
     {"protocol", "--protocol"},
     {"obj_names", "--obj-names"},
@@ -24,7 +25,20 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 12> kFlags{{
     {"layout", "--layout"},
     {"shuffle_vertices", "--shuffle-vertices"},
     {"pose_noise", "--pose-noise"},
+    {"out", "--out"},
+    {"resume", "--resume"},
+    {"force", "--force"},
+    {"shard_range", "--shard-range"},
+    {"model", "--model"},
+    {"weights", "--weights"},
+    {"variant", "--variant"},
 }};
+
+std::optional<std::string_view> exact_flag(std::string_view field) {
+  for (const auto& [name, flag] : kFlags)
+    if (name == field) return flag;
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -32,9 +46,23 @@ std::string flag_of(std::string_view field) {
   if (field.starts_with("splits[") && field.find("].") != std::string_view::npos)
     field.remove_prefix(field.find("].") + 2);  // splits[0].triplets → triplets
   const std::string_view member = field.substr(0, field.find('['));  // ranges[k] → ranges
-  for (const auto& [name, flag] : kFlags)
-    if (name == member) return std::string(flag);
-  return std::string(field);
+  return std::string(exact_flag(member).value_or(field));
+}
+
+std::string with_flags(std::string_view message) {
+  std::string text;
+  text.reserve(message.size());
+  while (!message.empty()) {
+    const std::size_t open = message.find('`');
+    const std::size_t close = open == std::string_view::npos ? open : message.find('`', open + 1);
+    if (close == std::string_view::npos) break;
+    text.append(message.substr(0, open));
+    const std::string_view quoted = message.substr(open, close + 1 - open);
+    const std::optional<std::string_view> flag = exact_flag(quoted.substr(1, quoted.size() - 2));
+    text.append(flag.value_or(quoted));
+    message.remove_prefix(close + 1);
+  }
+  return text.append(message);
 }
 
 dataset::Plan make_plan_from_flags(const dataset::PlanRequest& request,
@@ -55,10 +83,11 @@ std::string plan_command(const dataset::Plan& plan) {
   const auto add = [&](std::string_view option, std::string_view value) {
     command.append(" ").append(option).append(" ").append(value);
   };
-  if (!plan.preset.empty()) add("--preset", plan.preset);
+  if (plan.preset != dataset::Preset::kNone)
+    add("--preset", name_of(dataset::kPresetNames, plan.preset));
   if (!plan.protocol.empty() && plan.protocol != "npt") add("--protocol", plan.protocol);
   if (!plan.model_name.empty()) add("--model", plan.model_name);
-  if (plan.preset.empty()) {
+  if (plan.preset == dataset::Preset::kNone) {
     for (const dataset::PoseSource& source : plan.pose_sources)
       add("--ranges", source.name + ":" + std::to_string(source.count));
     add("--identities", std::to_string(plan.identities));

@@ -1,6 +1,7 @@
-// `generate`'s flags for a dataset plan, in one place: the flag of each PlanRequest field (for
-// the library's errors, which name fields), and the canonical command line that makes a plan
-// again (recorded in its manifest and shards).
+// The command line's names for what the library calls fields, in one place: the flag of each
+// PlanRequest field and of every option a library message names (core/error.hpp: "pass
+// `resume`" is "pass --resume" here), and the canonical command line that makes a plan again
+// (recorded in its manifest and shards).
 #pragma once
 
 #include <string>
@@ -13,6 +14,11 @@ namespace smplsynth::cli {
 // "shard_size" → "--shard-size", "ranges[1]" → "--ranges", "splits[0].triplets" → "--triplets"; a
 // field without a flag as it is.
 std::string flag_of(std::string_view field);
+
+// `message` with every backquoted field that has a flag written as the flag: "`out` data: pass
+// `resume` to finish it" → "--out data: pass --resume to finish it". Other backquoted text
+// (`smplsynth verify`, a file name) stays as it is.
+std::string with_flags(std::string_view message);
 
 // dataset::make_plan, its RequestErrors as usage errors naming flags ("--shard-size: must be a
 // positive ..."; exit 2),

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "commands.hpp"
+#include "plan_flags.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
@@ -28,7 +29,7 @@ void run_verify(const VerifyCliOptions& options, Output& output) {
   const dataset::VerifyReport report =
       dataset::verify_dataset(options.dir, model, {options.sample, options.seed, options.splits});
   for (const std::string& problem : report.problems)
-    output.out << problem << "\n";
+    output.out << with_flags(problem) << "\n";
   if (!report.ok())
     fail(options.dir, std::to_string(report.problems.size()) + " problem" +
                           (report.problems.size() == 1 ? "" : "s") + " found");

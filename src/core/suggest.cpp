@@ -39,14 +39,27 @@ std::optional<std::string> closest_match(std::string_view word,
   return best;
 }
 
+std::string did_you_mean(std::string_view word, std::span<const std::string> candidates) {
+  const std::optional<std::string> close = closest_match(word, candidates);
+  return close ? "did you mean '" + *close + "'?" : std::string();
+}
+
+std::string unknown_name(std::string_view kind, std::string_view name,
+                         std::span<const std::string> known) {
+  std::vector<std::string_view> listed;
+  for (const std::string& candidate : known)
+    if (!candidate.empty()) listed.push_back(candidate);
+  std::string message = "unknown " + std::string(kind) + " '" + std::string(name) + "'; expected ";
+  for (std::size_t i = 0; i < listed.size(); ++i)
+    message.append(i == 0 ? "" : i + 1 == listed.size() ? " or " : ", ").append(listed[i]);
+  if (const std::string suggestion = did_you_mean(name, known); !suggestion.empty())
+    message.append("; ").append(suggestion);
+  return message;
+}
+
 void fail_unknown_name(std::string_view field, std::string_view name,
                        std::span<const std::string> known) {
-  std::string message = "unknown value '" + std::string(name) + "'; expected ";
-  for (std::size_t i = 0; i < known.size(); ++i)
-    message.append(i == 0 ? "" : i + 1 == known.size() ? " or " : ", ").append(known[i]);
-  if (const auto close = closest_match(name, known))
-    message.append("; did you mean '").append(*close).append("'?");
-  fail(field, message);
+  fail(field, unknown_name("value", name, known));
 }
 
 }  // namespace smplsynth

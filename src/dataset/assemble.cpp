@@ -33,12 +33,12 @@ ShardRecord checked_shard(const fs::path& dir, const Manifest& recorded, const S
   const ShardRecord* record = record_of(recorded, span.file);
   std::error_code error;
   if (record == nullptr || !fs::is_regular_file(path, error))
-    refuse("missing", "run the piece whose --shard-range holds it");
+    refuse("missing", "run the piece whose `shard_range` holds it");
   if (record->first_sample != span.first_sample || record->num_samples != span.count)
     refuse("recorded with other samples than the plan's", "run its piece again");
   if (static_cast<std::int64_t>(fs::file_size(path)) != record->bytes ||
       sha256_file(path) != record->sha256)
-    refuse("size or SHA-256 differs from its piece's record", "run its piece again with --resume");
+    refuse("size or SHA-256 differs from its piece's record", "run its piece again with `resume`");
   return *record;
 }
 
@@ -55,7 +55,7 @@ AssembleResult assemble_dataset(const fs::path& dir) {
   const std::optional<Manifest> recorded = read_recorded_dataset(dir);
   if (!recorded)
     fail(dir.string(), "holds neither manifest.json nor " + std::string(kPiecesFolder) +
-                           "/ records: expected the folder of a generate --shard-range job");
+                           "/ records: expected the folder of a job of pieces (`shard_range`)");
   if (recorded->layout != Layout::kH5)
     fail(dir.string(), "layout " + std::string(to_string(recorded->layout)) +
                            ": only the h5 layout is made in pieces");

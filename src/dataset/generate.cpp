@@ -73,7 +73,7 @@ Manifest fresh_manifest(const Plan& plan) {
 }
 
 void create_output_folder(const fs::path& dir) {
-  const std::string where = "--out " + dir.string();
+  const std::string where = "`out` " + dir.string();
   std::error_code error;
   if (fs::exists(dir, error) && !fs::is_directory(dir, error))
     fail(where, "exists and is not a folder");
@@ -83,7 +83,7 @@ void create_output_folder(const fs::path& dir) {
 
 Manifest prepare_output(const Plan& plan, const GenerateOptions& options) {
   const fs::path& dir = options.out;
-  const std::string where = "--out " + dir.string();
+  const std::string where = "`out` " + dir.string();
   create_output_folder(dir);
   std::error_code error;
 
@@ -107,10 +107,10 @@ Manifest prepare_output(const Plan& plan, const GenerateOptions& options) {
       if (same_plan)
         fail(where, std::string("already holds this dataset (") +
                         (old->complete ? "complete" : "incomplete") +
-                        "); pass --resume to finish it or --force to make it again");
+                        "); pass `resume` to finish it or `force` to make it again");
       fail(where, "holds a dataset of another plan (" +
                       first_difference(old->plan_json, manifest.plan_json) +
-                      " differs); it is never overwritten without --force");
+                      " differs); it is never overwritten without `force`");
     }
     if (old) remove_known_files(dir, *old);
     fs::remove(dir / kManifestName, error);
@@ -118,7 +118,7 @@ Manifest prepare_output(const Plan& plan, const GenerateOptions& options) {
   } else if (!is_empty_folder(dir) && !options.force) {
     fail(where, options.resume ? "has no manifest.json to resume from"
                                : "is not empty and holds no smplsynth dataset; choose an empty "
-                                 "folder or pass --force");
+                                 "folder or pass `force`");
   }
   return manifest;
 }
@@ -267,8 +267,8 @@ GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
   const io::FolderLock lock(
       options.out, scaled_out ? io::FolderLock::Mode::kShared : io::FolderLock::Mode::kExclusive);
   if (plan.layout == Layout::kNptObj && scaled_out)
-    fail("--layout npt-obj", "is made by one process; --shard-range and mpirun need --layout h5");
-  return naming_memory("--out " + options.out.string(), "making the dataset", [&] {
+    fail("`layout` npt-obj", "is made by one process; `shard_range` and mpirun need `layout` h5");
+  return naming_memory("`out` " + options.out.string(), "making the dataset", [&] {
     if (plan.layout == Layout::kNptObj) return generate_obj_tree(plan, model, options);
     if (options.ranks && options.ranks->size() > 1)
       return generate_across_ranks(plan, model, options);

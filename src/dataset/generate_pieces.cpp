@@ -34,10 +34,10 @@ bool holds_only_pieces_files(const fs::path& dir, const Plan& plan) {
 // expected there (and are candidates to keep with --resume); anything else is refused.
 Manifest prepare_piece_output(const Plan& plan, const GenerateOptions& options) {
   const fs::path& dir = options.out;
-  const std::string where = "--out " + dir.string();
+  const std::string where = "`out` " + dir.string();
   if (options.force)
-    fail("--force",
-         "cannot be combined with --shard-range: the pieces of a job share the folder "
+    fail("`force`",
+         "cannot be combined with `shard_range`: the pieces of a job share the folder "
          "(empty it before the job instead)");
   create_output_folder(dir);
 
@@ -48,7 +48,7 @@ Manifest prepare_piece_output(const Plan& plan, const GenerateOptions& options) 
                       first_difference(old->plan_json, manifest.plan_json) +
                       " differs); a piece never replaces it (empty the folder first)");
     if (old->complete && !options.resume)
-      fail(where, "already holds this dataset (complete); pass --resume to keep its shards");
+      fail(where, "already holds this dataset (complete); pass `resume` to keep its shards");
     manifest.shards = old->shards;
   } else if (!holds_only_pieces_files(dir, plan)) {
     fail(where, "is not empty and holds no smplsynth dataset; choose an empty folder");
@@ -165,7 +165,7 @@ GenerateResult generate_across_ranks(const Plan& plan, const body::Model& model,
     manifest.shards.insert(manifest.shards.end(), piece.shards.begin(), piece.shards.end());
   }
   if (const std::string failed = failed_ranks(failures); !failed.empty())
-    fail(where, failed + "; no manifest.json written (the ranks' shards are kept for --resume)");
+    fail(where, failed + "; no manifest.json written (the ranks' shards are kept for `resume`)");
   finish_dataset(options.out, manifest);
   return job;
 }

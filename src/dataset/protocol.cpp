@@ -81,13 +81,7 @@ const Protocol& find_protocol(std::string_view name) {
     if (protocol.name == name) return protocol;
     names.push_back(protocol.name);
   }
-  std::string message = std::string(name) + ": unknown protocol (known: ";
-  for (std::size_t k = 0; k < names.size(); ++k)
-    message += (k ? ", " : "") + names[k];
-  message += ")";
-  if (const auto close = closest_match(name, names))
-    message.append("; did you mean '").append(*close).append("'?");
-  throw RequestError("protocol", message);
+  throw RequestError("protocol", unknown_name("protocol", name, names));
 }
 
 std::filesystem::path protocol_lists_dir() {

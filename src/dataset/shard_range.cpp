@@ -9,7 +9,7 @@
 namespace smplsynth::dataset {
 namespace {
 
-constexpr std::string_view kOption = "--shard-range";
+constexpr std::string_view kOption = "`shard_range`";
 
 std::optional<std::int64_t> parse_count(std::string_view text) {
   std::int64_t value = 0;
@@ -37,8 +37,8 @@ ShardRange slurm_piece(std::int64_t shards) {
   const auto count = variable("SLURM_ARRAY_TASK_COUNT");
   if (!id || !count)
     fail(std::string(kOption) + " slurm",
-         "expected SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT in the environment (an sbatch "
-         "--array job)");
+         "expected SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT in the environment (a Slurm "
+         "job array)");
   const auto min = variable("SLURM_ARRAY_TASK_MIN");
   const std::optional<std::int64_t> first =
       min ? parse_count(*min) : std::optional<std::int64_t>{0};

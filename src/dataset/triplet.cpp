@@ -55,7 +55,7 @@ void check_shards_present(const std::filesystem::path& dir, const Manifest& mani
     if (error)
       fail(path.string(), "missing (" + error.message() + "); " + std::string(kIndexName) +
                               " reads split '" + std::string(split) +
-                              "' from it: regenerate it with `smplsynth generate ... --resume`");
+                              "' from it: regenerate it (generate the same plan with `resume`)");
     if (bytes != static_cast<std::uintmax_t>(shard.bytes))
       fail(path.string(), std::to_string(bytes) + " bytes, the manifest says " +
                               std::to_string(shard.bytes) +
@@ -79,7 +79,7 @@ ShardReader open_index(const std::filesystem::path& dir) {
   if (!std::filesystem::is_regular_file(dir / kIndexName, error))
     fail(dir.string(), "no " + std::string(kIndexName) +
                            ": expected a complete dataset made by `smplsynth generate` with "
-                           "--layout h5");
+                           "`layout` h5");
   return ShardReader(dir / kIndexName);
 }
 

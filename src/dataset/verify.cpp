@@ -197,8 +197,8 @@ void verify_index(const fs::path& dir, const Plan& plan, const Manifest& manifes
   std::error_code error;
   if (!fs::is_regular_file(dir / kIndexName, error))
     return checker.problem(index_name,
-                           "missing: the h5 layout reads every split through it (`smplsynth "
-                           "generate ... --resume` with the same plan writes it again)");
+                           "missing: the h5 layout reads every split through it (generating "
+                           "the same plan with `resume` writes it again)");
   std::vector<std::string> splits;
   try {
     for (const SplitPlan& split : plan.splits) {
@@ -290,7 +290,7 @@ VerifyReport verify_dataset(const fs::path& dir, const fs::path& model_path,
   if (!manifest.complete)
     report.problems.push_back(std::string(kManifestName) +
                               ": the dataset is incomplete (interrupted?); run the generate "
-                              "command again with --resume");
+                              "command again with `resume`");
   if (const std::string digest = sha256_file(model_path); digest != plan.model_sha256) {
     report.problems.push_back(model_path.string() + ": not the model of this dataset (SHA-256 " +
                               digest + ", the dataset was made with " + plan.model_sha256 + ")");

@@ -72,18 +72,6 @@ Imf::Slice float_slice(const std::vector<float>& values, const Imath::Box2i& win
 
 }  // namespace
 
-std::string_view to_string(ExrPixelType type) {
-  switch (type) {
-    case ExrPixelType::kUint:
-      return "uint32";
-    case ExrPixelType::kHalf:
-      return "half";
-    case ExrPixelType::kFloat:
-      return "float32";
-  }
-  return "unknown";
-}
-
 const ExrChannel* ExrImage::find(std::string_view name) const {
   for (const ExrChannel& channel : channels)
     if (channel.name == name) return &channel;

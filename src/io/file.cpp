@@ -233,7 +233,7 @@ FolderLock::FolderLock(const std::filesystem::path& dir, Mode mode) {
     fail(where, std::string("cannot lock the folder (") + std::strerror(error) + ")");
   fail(where, "another run is writing this folder (" +
                   (holder.empty() ? std::string("its process could not be named") : holder) +
-                  "); wait for it to finish, or choose another --out");
+                  "); wait for it to finish, or choose another folder");
 }
 
 FolderLock::~FolderLock() {

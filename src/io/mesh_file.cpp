@@ -15,6 +15,7 @@
 
 #include "mesh_reader.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/suggest.hpp"
 #include "smplsynth/io/file.hpp"
 
 namespace smplsynth::io {
@@ -141,25 +142,15 @@ std::string lower_case_extension(const std::filesystem::path& path) {
 
 MeshFormat format_or_fail(const std::filesystem::path& path, bool writing) {
   const auto format = mesh_format_of(path);
-  if (!format || (writing && *format == MeshFormat::kOff))
-    fail(path.string(), writing ? "unknown mesh extension; expected .obj or .ply"
-                                : "unknown mesh extension; expected .obj, .ply or .off");
+  if (!format || (writing && *format == MeshFormat::kOff)) {
+    static const std::vector<std::string> kWritten{".obj", ".ply"}, kRead{".obj", ".ply", ".off"};
+    fail(path.string(),
+         unknown_name("mesh extension", lower_case_extension(path), writing ? kWritten : kRead));
+  }
   return *format;
 }
 
 }  // namespace
-
-std::string_view to_string(MeshFormat format) {
-  switch (format) {
-    case MeshFormat::kObj:
-      return "obj";
-    case MeshFormat::kPly:
-      return "ply";
-    case MeshFormat::kOff:
-      return "off";
-  }
-  return "?";
-}
 
 std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path) {
   const std::string extension = lower_case_extension(path);
@@ -341,7 +332,10 @@ void export_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
                  const VertexAttributes& attributes) {
   const std::string where = path.string();
   const auto format = export_format_of(path);
-  if (!format) fail(where, "unknown mesh extension; expected .obj, .ply, .off or .stl");
+  if (!format) {
+    static const std::vector<std::string> kExported{".obj", ".ply", ".off", ".stl"};
+    fail(where, unknown_name("mesh extension", lower_case_extension(path), kExported));
+  }
   const Eigen::Index V = mesh.vertices.rows();
   check_attribute_rows(where, "normals", attributes.normals.rows(), attributes.normals.cols(), V);
   check_attribute_rows(where, "colours", attributes.colours.rows(), attributes.colours.cols(), V);

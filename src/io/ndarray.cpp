@@ -16,30 +16,6 @@ namespace smplsynth::io {
 static_assert(std::endian::native == std::endian::little,
               "smplsynth reads little-endian files into memory as they are");
 
-std::string_view to_string(DType dtype) {
-  switch (dtype) {
-    case DType::kBool:
-      return "bool";
-    case DType::kUInt8:
-      return "uint8";
-    case DType::kInt32:
-      return "int32";
-    case DType::kInt64:
-      return "int64";
-    case DType::kUInt32:
-      return "uint32";
-    case DType::kUInt64:
-      return "uint64";
-    case DType::kFloat32:
-      return "float32";
-    case DType::kFloat64:
-      return "float64";
-    case DType::kUnicode:
-      return "str";
-  }
-  return "?";
-}
-
 std::size_t item_size(DType dtype) {
   switch (dtype) {
     case DType::kBool:

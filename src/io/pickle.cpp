@@ -11,38 +11,6 @@
 
 namespace smplsynth::io {
 
-std::string_view to_string(PickleKind kind) {
-  switch (kind) {
-    case PickleKind::kNone:
-      return "None";
-    case PickleKind::kBool:
-      return "bool";
-    case PickleKind::kInt:
-      return "int";
-    case PickleKind::kFloat:
-      return "float";
-    case PickleKind::kBytes:
-      return "bytes";
-    case PickleKind::kText:
-      return "str";
-    case PickleKind::kTuple:
-      return "tuple";
-    case PickleKind::kList:
-      return "list";
-    case PickleKind::kDict:
-      return "dict";
-    case PickleKind::kSet:
-      return "set";
-    case PickleKind::kGlobal:
-      return "global";
-    case PickleKind::kObject:
-      return "object";
-    case PickleKind::kPersistentId:
-      return "persistent id";
-  }
-  return "?";
-}
-
 std::string_view PickleGraph::class_name(PickleRef ref) const {
   const PickleObject& object = at(ref);
   if (object.kind != PickleKind::kObject || object.callable == kNoPickleRef) return {};

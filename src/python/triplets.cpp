@@ -42,7 +42,7 @@ std::vector<std::string> range_arguments(const py::object& ranges) {
 // fields as generate records them.
 dataset::Plan plan_of(const TripletsOptions& options, const std::filesystem::path& model_path) {
   dataset::PlanRequest request;
-  request.preset = options.preset;
+  request.preset = parse_named(dataset::kPresetNames, options.preset, "preset");
   request.protocol = options.protocol;
   request.ranges = options.ranges;
   request.identities = options.identities.value_or(-1);

@@ -30,13 +30,7 @@ std::filesystem::path resolve_table_path(std::string_view argument) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ignored))
     if (entry.path().extension() == ".toml") shipped.push_back(entry.path().stem().string());
   std::sort(shipped.begin(), shipped.end());
-  std::string message = "no such file, and no shipped table of that name (shipped: ";
-  for (std::size_t i = 0; i < shipped.size(); ++i)
-    message.append(i ? ", " : "").append(shipped[i]);
-  message += ")";
-  if (const auto close = closest_match(given.stem().string(), shipped))
-    message.append("; did you mean '").append(*close).append("'?");
-  fail(argument, message);
+  fail(argument, "no such file; " + unknown_name("shipped table", given.stem().string(), shipped));
 }
 
 }  // namespace smplsynth::ranges

@@ -43,18 +43,6 @@ std::string bound_text(Bound b, double scale) {
   return "[" + number_text(b.lo / scale) + ", " + number_text(b.hi / scale) + "]";
 }
 
-std::string quoted_list(std::span<const std::string> names) {
-  std::string text;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + ("'" + names[i] + "'");
-  return text;
-}
-
-std::string suggestion(std::string_view word, std::span<const std::string> candidates) {
-  const auto match = closest_match(word, candidates);
-  return match ? " (did you mean " + *match + "?)" : std::string();
-}
-
 std::string_view type_name(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::table:
@@ -229,9 +217,7 @@ class Validator {
 
   void unknown_key(const toml::key& key, std::string_view where,
                    std::span<const std::string> known) {
-    error(key.source(), "unknown key '" + std::string(key.str()) + "'" +
-                            (where.empty() ? "" : " in " + std::string(where)) +
-                            suggestion(key.str(), known) + "; expected " + quoted_list(known));
+    error(key.source(), join_context(where, unknown_name("key", key.str(), known)));
   }
 
   // The value of an enum-valued key (`what` names its kind in the message); an error with the
@@ -246,8 +232,7 @@ class Validator {
       if (named.name == *s) return named.value;
       known.emplace_back(named.name);
     }
-    error(n.source(), key + ": unknown " + std::string(what) + " '" + *s + "'" +
-                          suggestion(*s, known) + "; expected " + quoted_list(known));
+    error(n.source(), key + ": " + unknown_name(what, *s, known));
     return std::nullopt;
   }
 
@@ -313,9 +298,7 @@ class Validator {
     for (auto&& [key, node] : joints) {
       const auto it = std::find(names.begin(), names.end(), key.str());
       if (it == names.end()) {
-        error(key.source(), "unknown joint '" + std::string(key.str()) + "'" +
-                                suggestion(key.str(), names) +
-                                "; SMPL's 24 joints are listed in docs/ranges.md");
+        error(key.source(), unknown_name("joint", key.str(), names));
         continue;
       }
       const int j = int(it - names.begin());
@@ -361,8 +344,8 @@ class Validator {
     const std::span<const std::string> names = body::smpl_joint_names();
     const auto it = std::find(names.begin(), names.end(), joint);
     if (it == names.end()) {
-      error(node.source(), std::string(tie) + ": unknown joint '" + joint + "' in member '" +
-                               *text + "'" + suggestion(joint, names));
+      error(node.source(), std::string(tie) + ": member '" + *text +
+                               "': " + unknown_name("joint", joint, names));
       return {};
     }
     const int j = int(it - names.begin());
@@ -370,8 +353,9 @@ class Validator {
     const std::string_view axis = member.substr(dot + 1);
     for (int a = 0; a < 3; ++a)
       if (axis == kAxisNames[a]) return {{j, a}};
-    error(node.source(), std::string(tie) + ": unknown axis '" + std::string(axis) +
-                             "' in member '" + *text + "' (expected x, y or z)");
+    static const std::vector<std::string> kAxes(std::begin(kAxisNames), std::end(kAxisNames));
+    error(node.source(), std::string(tie) + ": member '" + *text +
+                             "': " + unknown_name("axis", axis, kAxes));
     return {};
   }
 

@@ -251,7 +251,7 @@ std::string check_markdown(const CheckReport& report) {
     out << "Network: " << network_label(*report.network) << ", " << report.network->widths
         << ", SHA-256 " << report.network->weights_sha256.substr(0, 12) << "…\n";
   else
-    out << "Network: none (no `--weights`): the baselines alone\n";
+    out << "Network: none: the baselines alone\n";
   out << "Model: `" << report.model << "` (the skeleton method's joints and weights, D.3)\n"
       << "Dataset: `" << report.dataset << "`; ";
   for (std::size_t s = 0; s < report.splits.size(); ++s)

@@ -108,7 +108,7 @@ void check_meshes(const Eigen::Ref<const RowMatrixXf>& identity,
          "the original variant needs identity and pose meshes with the same vertex "
          "count (identity " +
              std::to_string(identity.cols() / 3) + ", pose " + std::to_string(pose.cols() / 3) +
-             "); --variant maxpool accepts different counts");
+             "); `variant` maxpool accepts different counts");
 }
 
 }  // namespace

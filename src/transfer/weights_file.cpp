@@ -48,18 +48,6 @@ io::StateDict read_hdf5_state_dict(const std::filesystem::path& path) {
 
 }  // namespace
 
-std::string_view to_string(WeightsFormat format) {
-  switch (format) {
-    case WeightsFormat::kTorchLegacy:
-      return "PyTorch legacy (< 1.6)";
-    case WeightsFormat::kTorchZip:
-      return "PyTorch zip (>= 1.6)";
-    case WeightsFormat::kHdf5:
-      return "smplsynth HDF5";
-  }
-  return "?";
-}
-
 WeightsFormat detect_weights_format(const std::filesystem::path& path) {
   if (h5::File::is_hdf5(path)) return WeightsFormat::kHdf5;
   // Both PyTorch formats are told apart by their first bytes (a zip's "PK", a pickle's protocol).

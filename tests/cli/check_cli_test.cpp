@@ -234,7 +234,7 @@ TEST_F(CheckCli, NamesWhatIsWrong) {
                          1, {"--split: the dataset has no split but train"}));
   EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
                                     "--data", data().string(), "--split", "test-seen"}),
-                         1, {"test-seen: unknown split (the dataset has train)"}));
+                         1, {"dataset.h5: unknown split 'test-seen'; expected train"}));
   EXPECT_TRUE(fails_with(smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
                                     "--data", dir.path().string(), "--split", "train"}),
                          1, {"no dataset.h5"}));

@@ -299,7 +299,8 @@ TEST(Generate, BadArgumentsGiveClearErrors) {
     return r.err;
   };
   const std::string out = (dir / "d").string();
-  EXPECT_NE(error_of({"generate", "--out", out, "--preset", "nptt"}).find("unknown preset"),
+  EXPECT_NE(error_of({"generate", "--out", out, "--preset", "nptt"})
+                .find("--preset: unknown value 'nptt'; expected npt or npt-released"),
             std::string::npos);
   EXPECT_NE(error_of({"generate", "--out", out, "--shard-size", "0"})
                 .find("--shard-size: must be a positive integer, got 0"),
@@ -315,7 +316,7 @@ TEST(Generate, BadArgumentsGiveClearErrors) {
 
   run_ok(small(dir / "d"));
   EXPECT_NE(error_of({"verify", out, "--split", "trains"})
-                .find("unknown split (the dataset has train); did you mean 'train'?"),
+                .find("unknown split 'trains'; expected train; did you mean 'train'?"),
             std::string::npos);
   // An existing dataset is never overwritten without --force, and a different plan is named.
   EXPECT_NE(error_of(small(dir / "d")).find("already holds this dataset (complete)"),

@@ -21,7 +21,7 @@ TEST(PlanFlags, FieldsBecomeFlags) {
   EXPECT_EQ(flag_of("ranges[3]"), "--ranges");
   EXPECT_EQ(flag_of("pose_noise"), "--pose-noise");
   EXPECT_EQ(flag_of("splits[0].triplets"), "--triplets");  // a split's triplets: --triplets
-  EXPECT_EQ(flag_of("model"), "model");                    // no flag: as it is
+  EXPECT_EQ(flag_of("streams"), "streams");                // no flag: as it is
   // A request's errors are bad usage (exit 2), naming the flag.
   const auto usage_error = [](const dataset::PlanRequest& request) -> std::string {
     try {
@@ -41,6 +41,28 @@ TEST(PlanFlags, FieldsBecomeFlags) {
   const Result r = smplsynth({"generate", "--out", "unused", "--identities", "1"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--identities: expected 2 to 2^24"), std::string::npos) << r.err;
+}
+
+// Library messages name fields in backquotes; the command line shows its flags there, and leaves
+// other backquoted text alone.
+TEST(PlanFlags, MessagesShowFlagsForFields) {
+  EXPECT_EQ(with_flags("`out` data: pass `resume` to finish it or `force` to make it again"),
+            "--out data: pass --resume to finish it or --force to make it again");
+  EXPECT_EQ(with_flags("`layout` npt-obj: `shard_range` needs `layout` h5"),
+            "--layout npt-obj: --shard-range needs --layout h5");
+  EXPECT_EQ(with_flags("see `smplsynth verify` and `a.obj`"), "see `smplsynth verify` and `a.obj`");
+  EXPECT_EQ(with_flags("an odd ` quote and `resume`"), "an odd ` quote and `resume`");
+  EXPECT_EQ(with_flags("no quotes"), "no quotes");
+  // End to end: a library error (generate into a folder that holds another file) names the flags.
+  const smplsynth::testing::ScratchDir scratch;
+  const std::string dir = scratch.path().string();
+  smplsynth::testing::write_bytes(scratch / "other.txt", "not a dataset");
+  const Result r = smplsynth(
+      {"generate", "--out", dir, "--identities", "2", "--poses", "2", "--triplets", "1", "--quiet"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--out " + dir + ": is not empty"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("or pass --force"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('`'), std::string::npos) << r.err;
 }
 
 // The command is the plan's: parsed back into a request, it makes the same plan_json.

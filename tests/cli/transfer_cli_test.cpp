@@ -172,7 +172,7 @@ TEST(TransferCli, DatasetSplitGetsPredictionsAndPmd) {
   const Result split =
       smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "test", "--out", (dir / "pred").string()});
-  EXPECT_TRUE(fails_with(split, 1, {"test: unknown split (the dataset has train)"}));
+  EXPECT_TRUE(fails_with(split, 1, {"dataset.h5: unknown split 'test'; expected train"}));
   const Result into_dataset =
       smplsynth({"transfer", "--weights", transfer_fixture("small_original.zip.pt"), "--from",
                  (dir / "data").string(), "--split", "train", "--out", (dir / "data").string()});

@@ -9,13 +9,19 @@
 #    plain main of replay_main.cpp, and a ctest FORMAT_fuzz_replay that runs it once over every
 #    committed seed — what `FORMAT_fuzz -runs=0` does, without a second build of the library.
 set(SMPLSYNTH_FUZZ_FORMATS npy npz pickle ranges manifest mesh exr torch hdf5)
+# The seeds of each format: its corpus folder, and for range tables the shipped ones where they
+# live (a copy in the corpus would drift from ranges/; tools/fuzz.sh reads the same folders).
+foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
+  set(SMPLSYNTH_FUZZ_SEEDS_${format} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
+endforeach()
+list(APPEND SMPLSYNTH_FUZZ_SEEDS_ranges ${PROJECT_SOURCE_DIR}/ranges)
 
 if(NOT SMPLSYNTH_FUZZ)
   foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
     add_executable(${format}_fuzz_replay ${format}_fuzz.cpp replay_main.cpp)
     target_link_libraries(${format}_fuzz_replay PRIVATE smplsynth)
     add_test(NAME ${format}_fuzz_replay
-             COMMAND ${format}_fuzz_replay --timeout 25 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
+             COMMAND ${format}_fuzz_replay --timeout 25 ${SMPLSYNTH_FUZZ_SEEDS_${format}})
     # libFuzzer's -rss_limit_mb=2048 (and its -malloc_limit_mb, which defaults to it), in the
     # sanitizer's terms; a release build ignores ASAN_OPTIONS.
     # Leaks inside libraries we cannot fix are suppressed by name (lsan.supp says which and why).
@@ -64,5 +70,5 @@ enable_testing()
 foreach(format IN LISTS SMPLSYNTH_FUZZ_FORMATS)
   add_test(NAME ${format}_fuzz_regress
            COMMAND ${format}_fuzz -runs=0 -rss_limit_mb=2048 -timeout=25
-                   ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${format})
+                   ${SMPLSYNTH_FUZZ_SEEDS_${format}})
 endforeach()

@@ -37,3 +37,7 @@ add_test(NAME layering_probes
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/build_probes.cmake)
 # The probes run the build tool in the build folder: nothing else may build there meanwhile.
 set_tests_properties(layering_probes PROPERTIES RUN_SERIAL ON TIMEOUT 300)
+
+# Library messages name fields, not the command line's flags (core/error.hpp).
+add_test(NAME library_messages_name_fields
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/messages_name_fields.py ${PROJECT_SOURCE_DIR})

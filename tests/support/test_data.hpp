@@ -28,7 +28,7 @@ inline std::span<const std::byte> as_span(const std::string& bytes) {
 // A file under tests/data/ (the small committed fixtures; see tests/data/README.md).
 std::filesystem::path data_path(std::string_view name);
 
-// A file under tests/data/transfer/ (the NPT fixtures of tools/npt/make_fixtures.py), as a string.
+// A file under tests/data/transfer/ (the NPT fixtures of tools/fixtures/make_npt_fixtures.py), as a string.
 inline std::string transfer_fixture(std::string_view name) {
   return (data_path("transfer") / name).string();
 }

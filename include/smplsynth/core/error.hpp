@@ -13,6 +13,11 @@ namespace smplsynth {
 // where the problem is and what was expected, e.g.
 //   "model.pkl: posedirs: expected (6890,3,207), got (6890,3,200)".
 // Internal invariants are not Errors: they are CHECKs (a bug, not bad input).
+//
+// The library does not know how its caller spells an option, so a message names the option by
+// its field in backquotes, "pass `resume` to finish it": the Python module's keyword arguments are
+// those fields, and the command line writes its flags in their place (cli/plan_flags.hpp,
+// "pass --resume"). No library message writes a flag (tests/layering/messages_name_fields.py).
 class Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -10,28 +10,11 @@
 #include <vector>
 
 #include "smplsynth/core/named_values.hpp"
+#include "smplsynth/dataset/id_set.hpp"
 #include "smplsynth/dataset/layout.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::dataset {
-
-// A set of ids (identities or poses) as sorted, disjoint half-open ranges [first, last).
-struct IdSet {
-  struct Range {
-    std::int64_t first = 0, last = 0;
-    bool operator==(const Range&) const = default;
-  };
-  std::vector<Range> ranges;
-
-  static IdSet interval(std::int64_t first, std::int64_t last);
-  std::int64_t size() const;
-  // The k-th smallest id, 0 ≤ k < size().
-  std::int64_t at(std::int64_t k) const;
-  bool contains(std::int64_t id) const;
-  // "0-15", "0-199,600-799" (inclusive bounds, as the NPT protocol is written).
-  std::string to_string() const;
-  bool operator==(const IdSet&) const = default;
-};
 
 // One range table and the poses it supplies: global pose ids [first_pose, first_pose + count).
 struct PoseSource {
@@ -71,6 +54,15 @@ enum class Streams {
 inline constexpr std::array<NamedValue<Streams>, 2> kStreamsNames{
     {{Streams::kCounter, "smplsynth"}, {Streams::kNptReleased, "npt-released"}}};
 
+// What a preset fixes of a plan.
+enum class Preset {
+  kNone,         // "": the request's own tables, identities and poses
+  kNpt,          // "npt": the NPT protocol (docs/design.md §5): 30 identities × 800 poses
+  kNptReleased,  // "npt-released": the same, drawn by the NPT authors' own streams
+};
+inline constexpr std::array<NamedValue<Preset>, 3> kPresetNames{
+    {{Preset::kNone, ""}, {Preset::kNpt, "npt"}, {Preset::kNptReleased, "npt-released"}}};
+
 // How the npt-obj layout names its files.
 enum class ObjNames {
   kId,     // "id": id{i}_{p}.obj, as NPT's released data and the follow-ups' loaders read them
@@ -82,7 +74,7 @@ inline constexpr std::array<NamedValue<ObjNames>, 2> kObjNamesNames{
 
 struct Plan {
   std::uint64_t seed = 0;
-  std::string preset;    // "", "npt" or "npt-released"
+  Preset preset = Preset::kNone;
   std::string protocol;  // "" or a protocol's name (protocol.hpp): the splits are its
   Streams streams = Streams::kCounter;
   std::string model_name;    // the --model argument; empty for the built-in default body
@@ -115,13 +107,13 @@ TripletDraw draw_triplet(const Plan& plan, const SplitPlan& split, std::int64_t 
 
 // What the user asks for; make_plan checks it and fills in a Plan (without the model's fields).
 struct PlanRequest {
-  std::string preset;    // "", "npt" or "npt-released"
-  std::string protocol;  // "": npt's splits for a preset; a name implies --preset npt
+  Preset preset = Preset::kNone;
+  std::string protocol;  // "": npt's splits for a preset; a name implies the preset npt
   ObjNames obj_names = ObjNames::kId;
   std::vector<std::string> ranges;  // "TABLE[:COUNT]", resolved with resolve_table_path
-  std::int64_t identities = -1;     // -1: the preset's (npt: 30) or 16
-  std::int64_t poses = -1;          // -1: the sum of the COUNTs (npt: 800), or 400
-  std::int64_t triplets = -1;       // train triplets; -1: 4000 (npt) or 1000
+  std::int64_t identities = -1;     // -1: the preset's (kNptIdentities) or kDefaultIdentities
+  std::int64_t poses = -1;          // -1: the sum of the COUNTs (npt: 800), or kDefaultPoses
+  std::int64_t triplets = -1;       // train triplets; -1: kNptTrainTriplets or kDefaultTrainTriplets
   std::int64_t shard_size = 1000;
   std::uint64_t seed = 0;
   Layout layout = Layout::kH5;
@@ -150,6 +142,11 @@ Plan make_plan(const PlanRequest& request);
 // test triplets like the published lists.
 inline constexpr std::int64_t kNptTrainTriplets = 4000;
 inline constexpr std::int64_t kNptTestTriplets = 72;
+inline constexpr std::int64_t kNptIdentities = 30;
+// What a request without a preset gets for a count it leaves out (-1).
+inline constexpr std::int64_t kDefaultIdentities = 16;
+inline constexpr std::int64_t kDefaultPoses = 400;  // when a table leaves out its COUNT
+inline constexpr std::int64_t kDefaultTrainTriplets = 1000;
 
 // The plan as canonical JSON (fixed key order, 2-space indentation): the manifest's "plan".
 // Two plans are the same dataset exactly when these strings are equal.

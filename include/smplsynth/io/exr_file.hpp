@@ -2,16 +2,25 @@
 // back with their statistics in mind: the render passes' file format (docs/render.md).
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/core/named_values.hpp"
+
 namespace smplsynth::io {
 
 // How a channel is stored in the file. write_exr() stores every channel as kFloat.
 enum class ExrPixelType { kUint, kHalf, kFloat };
-std::string_view to_string(ExrPixelType type);  // "uint32", "half", "float32"
+inline constexpr std::array<NamedValue<ExrPixelType>, 3> kExrPixelTypeNames{
+    {{ExrPixelType::kUint, "uint32"},
+     {ExrPixelType::kHalf, "half"},
+     {ExrPixelType::kFloat, "float32"}}};
+inline std::string_view to_string(ExrPixelType type) {
+  return name_of(kExrPixelTypeNames, type);
+}  // "uint32", "half", "float32"
 
 // One channel of an image: W·H values, row-major, row 0 at the top (index = row · W + column).
 struct ExrChannel {

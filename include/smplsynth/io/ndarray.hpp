@@ -1,6 +1,7 @@
 // A typed n-dimensional buffer as it crosses a file boundary (npy, npz, pickle).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -9,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/core/named_values.hpp"
+
 namespace smplsynth::io {
 
 // The element types smplsynth reads and writes; all little-endian. kUnicode is numpy's '<U<n>':
@@ -16,7 +19,18 @@ namespace smplsynth::io {
 enum class DType { kBool, kUInt8, kInt32, kInt64, kUInt32, kUInt64, kFloat32, kFloat64, kUnicode };
 
 // numpy's name for the type: "float32", "uint32", "bool", ...
-std::string_view to_string(DType dtype);
+inline constexpr std::array<NamedValue<DType>, 9> kDTypeNames{{{DType::kBool, "bool"},
+                                                               {DType::kUInt8, "uint8"},
+                                                               {DType::kInt32, "int32"},
+                                                               {DType::kInt64, "int64"},
+                                                               {DType::kUInt32, "uint32"},
+                                                               {DType::kUInt64, "uint64"},
+                                                               {DType::kFloat32, "float32"},
+                                                               {DType::kFloat64, "float64"},
+                                                               {DType::kUnicode, "str"}}};
+inline std::string_view to_string(DType dtype) {
+  return name_of(kDTypeNames, dtype);
+}
 // Bytes per element; for kUnicode, per code point (4).
 std::size_t item_size(DType dtype);
 // From numpy's type code: kind 'f' | 'i' | 'u' | 'b' and the size in bytes ("<f4" → 'f', 4).

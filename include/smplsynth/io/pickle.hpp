@@ -12,6 +12,7 @@
 // base, state) (an instance of cls, as protocols 0 and 1 spell it).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -20,6 +21,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "smplsynth/core/named_values.hpp"
 
 namespace smplsynth::io {
 
@@ -42,7 +45,23 @@ enum class PickleKind {
   kObject,        // callable(arguments), then state from BUILD
   kPersistentId,  // a persistent id (PERSID/BINPERSID); items[0] is the id object
 };
-std::string_view to_string(PickleKind kind);
+inline constexpr std::array<NamedValue<PickleKind>, 13> kPickleKindNames{
+    {{PickleKind::kNone, "None"},
+     {PickleKind::kBool, "bool"},
+     {PickleKind::kInt, "int"},
+     {PickleKind::kFloat, "float"},
+     {PickleKind::kBytes, "bytes"},
+     {PickleKind::kText, "str"},
+     {PickleKind::kTuple, "tuple"},
+     {PickleKind::kList, "list"},
+     {PickleKind::kDict, "dict"},
+     {PickleKind::kSet, "set"},
+     {PickleKind::kGlobal, "global"},
+     {PickleKind::kObject, "object"},
+     {PickleKind::kPersistentId, "persistent id"}}};
+inline std::string_view to_string(PickleKind kind) {
+  return name_of(kPickleKindNames, kind);
+}
 
 struct PickleObject {
   PickleKind kind = PickleKind::kNone;

@@ -3,11 +3,13 @@
 // first bytes, not by its name.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
 
+#include "smplsynth/core/named_values.hpp"
 #include "smplsynth/io/state_dict.hpp"
 #include "smplsynth/transfer/npt_weights.hpp"
 
@@ -22,7 +24,13 @@ inline constexpr std::string_view kWeightsGroup = "parameters";
 
 enum class WeightsFormat { kTorchLegacy, kTorchZip, kHdf5 };
 // "PyTorch legacy (< 1.6)", "PyTorch zip (>= 1.6)", "smplsynth HDF5".
-std::string_view to_string(WeightsFormat format);
+inline constexpr std::array<NamedValue<WeightsFormat>, 3> kWeightsFormatNames{
+    {{WeightsFormat::kTorchLegacy, "PyTorch legacy (< 1.6)"},
+     {WeightsFormat::kTorchZip, "PyTorch zip (>= 1.6)"},
+     {WeightsFormat::kHdf5, "smplsynth HDF5"}}};
+inline std::string_view to_string(WeightsFormat format) {
+  return name_of(kWeightsFormatNames, format);
+}
 
 // The format of `path`; Error naming the file when it is none of them.
 WeightsFormat detect_weights_format(const std::filesystem::path& path);

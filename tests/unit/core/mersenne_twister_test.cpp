@@ -1,5 +1,5 @@
 // The MT19937 streams against numpy and Python's `random` (tests/data/npt_streams.npz, written
-// by tools/npt/make_stream_fixtures.py from the interpreters themselves).
+// by tools/fixtures/make_stream_fixtures.py from the interpreters themselves).
 #include "smplsynth/core/mersenne_twister.hpp"
 
 #include <gtest/gtest.h>

@@ -6,8 +6,13 @@
 #include <string>
 #include <vector>
 
+#include "smplsynth/core/named_values.hpp"
+#include "support/test_data.hpp"
+
 namespace smplsynth {
 namespace {
+
+using testing::throws_error_with;
 
 TEST(EditDistance, KnownValues) {
   EXPECT_EQ(edit_distance("", ""), 0u);
@@ -62,6 +67,25 @@ TEST(ClosestMatch, TiesGoToTheEarliestCandidate) {
   EXPECT_EQ(closest_match("mat", candidates), std::optional<std::string>("cat"));
   const std::vector<std::string> reversed = {"hat", "bat", "cat"};
   EXPECT_EQ(closest_match("mat", reversed), std::optional<std::string>("hat"));
+}
+
+// Every lookup words an unknown name the same way (the lookups' own tests check that they use it).
+TEST(UnknownName, OneWordingForEveryLookup) {
+  const std::vector<std::string> splits = {"train", "test-seen", "test-unseen"};
+  EXPECT_EQ(unknown_name("split", "trin", splits),
+            "unknown split 'trin'; expected train, test-seen or test-unseen; did you mean 'train'?");
+  EXPECT_EQ(unknown_name("split", "xyzzy", splits),
+            "unknown split 'xyzzy'; expected train, test-seen or test-unseen");
+  const std::vector<std::string> one = {"h5"};
+  EXPECT_EQ(unknown_name("layout", "h55", one), "unknown layout 'h55'; expected h5; did you mean 'h5'?");
+  // An enum's unnamed "none" is a valid value but not listed.
+  const std::vector<std::string> presets = {"", "npt", "npt-released"};
+  EXPECT_EQ(unknown_name("value", "nptt", presets),
+            "unknown value 'nptt'; expected npt or npt-released; did you mean 'npt'?");
+  EXPECT_EQ(did_you_mean("trin", splits), "did you mean 'train'?");
+  EXPECT_EQ(did_you_mean("xyzzy", splits), "");
+  EXPECT_TRUE(throws_error_with([&] { fail_unknown_name("--layout", "h55", one); },
+                                {"--layout: unknown value 'h55'; expected h5; did you mean 'h5'?"}));
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ using testing::throws_error_with;
 
 Plan npt_plan(std::int64_t train = -1) {
   PlanRequest request;
-  request.preset = "npt";
+  request.preset = Preset::kNpt;
   request.triplets = train;
   return make_plan(request);
 }
@@ -135,9 +135,9 @@ TEST(DatasetPlan, IntegerFieldsThatAreNotIntegersAreErrors) {
 }
 
 TEST(DatasetPlan, BadRequestsNameTheField) {
-  PlanRequest unknown;
-  unknown.preset = "nptt";
-  EXPECT_TRUE(refused(unknown, "preset", {"preset: nptt", "unknown preset", "did you mean 'npt'"}));
+  EXPECT_TRUE(throws_error_with([] { parse_named(kPresetNames, "nptt", "preset"); },
+                                {"preset: unknown value 'nptt'; expected npt or npt-released; "
+                                 "did you mean 'npt'?"}));
   PlanRequest zero;
   zero.shard_size = 0;
   EXPECT_TRUE(refused(zero, "shard_size", {"shard_size: must be a positive integer, got 0"}));
@@ -150,7 +150,7 @@ TEST(DatasetPlan, BadRequestsNameTheField) {
   mismatch.poses = 6;
   EXPECT_TRUE(refused(mismatch, "poses", {"poses: 6", "add up to 5"}));
   PlanRequest fixed;
-  fixed.preset = "npt";
+  fixed.preset = Preset::kNpt;
   fixed.identities = 4;
   EXPECT_TRUE(refused(fixed, "preset", {"preset: npt fixes", "leave them out"}));
   PlanRequest noisy_tree;
@@ -160,9 +160,9 @@ TEST(DatasetPlan, BadRequestsNameTheField) {
   PlanRequest missing;
   missing.ranges = {"npt-cod"};
   EXPECT_TRUE(throws_error_with([&] { make_plan(missing); },
-                                {"npt-cod", "no shipped table", "did you mean 'npt-code'"}));
+                                {"npt-cod: no such file; unknown shipped table 'npt-cod'", "did you mean 'npt-code'"}));
   EXPECT_TRUE(throws_error_with([] { npt_plan().split("tset"); },
-                                {"tset", "unknown split", "train, test-seen, test-unseen"}));
+                                {"unknown split 'tset'; expected train, test-seen or test-unseen"}));
   PlanRequest lonely;
   lonely.identities = 1;
   EXPECT_TRUE(

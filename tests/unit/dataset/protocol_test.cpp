@@ -12,7 +12,7 @@
 namespace smplsynth::dataset {
 namespace {
 
-Plan protocol_plan(const std::string& protocol, const std::string& preset = "") {
+Plan protocol_plan(const std::string& protocol, Preset preset = Preset::kNone) {
   PlanRequest request;
   request.preset = preset;
   request.protocol = protocol;
@@ -84,7 +84,7 @@ TEST(Protocols, PublishedListsAreCarriedLineForLine) {
 }
 
 TEST(Protocols, AProtocolOnTheAuthorsStreamsAndItsJsonRoundTrip) {
-  const Plan plan = protocol_plan("x-dualnet", "npt-released");
+  const Plan plan = protocol_plan("x-dualnet", Preset::kNptReleased);
   EXPECT_EQ(plan.streams, Streams::kNptReleased);
   const std::string json = plan_json(plan);
   EXPECT_NE(json.find("\"protocol\": \"x-dualnet\""), std::string::npos);
@@ -98,7 +98,7 @@ TEST(Protocols, AProtocolOnTheAuthorsStreamsAndItsJsonRoundTrip) {
 TEST(Protocols, ThePlainNptPresetKeepsItsFirstFormatJson) {
   // Datasets made before protocols existed must keep their plan (and so --resume and verify).
   PlanRequest request;
-  request.preset = "npt";
+  request.preset = Preset::kNpt;
   const std::string json = plan_json(make_plan(request));
   EXPECT_EQ(json.find("protocol"), std::string::npos);
   EXPECT_EQ(json.find("streams"), std::string::npos);

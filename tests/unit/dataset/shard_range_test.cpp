@@ -41,16 +41,16 @@ TEST(ShardRange, ParsesTheThreeForms) {
 TEST(ShardRange, BadRangesNameTheOptionAndWhatWasExpected) {
   for (const char* bad : {"5:3", "0:13", "x", "1:", "-1:2", "2:2"})
     EXPECT_TRUE(throws_error_with([&] { parse_shard_range(bad, 12); },
-                                  {"--shard-range", "expected A:B", "<= 12", bad}));
+                                  {"`shard_range`", "expected A:B", "<= 12", bad}));
   for (const char* bad : {"3/3", "1/0", "a/3"})
     EXPECT_TRUE(throws_error_with([&] { parse_shard_range(bad, 12); },
-                                  {"--shard-range", "expected piece K/N with 0 <= K < N", bad}));
+                                  {"`shard_range`", "expected piece K/N with 0 <= K < N", bad}));
   EXPECT_TRUE(throws_error_with([] { parse_shard_range("slurm", 12); },
-                                {"--shard-range slurm", "SLURM_ARRAY_TASK_ID"}));
+                                {"`shard_range` slurm", "SLURM_ARRAY_TASK_ID"}));
   setenv("SLURM_ARRAY_TASK_ID", "4", 1);
   setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
   EXPECT_TRUE(throws_error_with([] { parse_shard_range("slurm", 12); },
-                                {"--shard-range slurm", "SLURM_ARRAY_TASK_ID=4"}));
+                                {"`shard_range` slurm", "SLURM_ARRAY_TASK_ID=4"}));
   unsetenv("SLURM_ARRAY_TASK_ID");
   unsetenv("SLURM_ARRAY_TASK_COUNT");
 }

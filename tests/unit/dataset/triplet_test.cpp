@@ -27,7 +27,7 @@ void generate_small(bool shuffle, const std::filesystem::path& dir) {
 TEST(DatasetTriplet, BadFoldersAndSplitsAreNamed) {
   ScratchDir dir;
   EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir.path(), "train"); },
-                                {dir.path().string(), "no dataset.h5", "--layout h5"}));
+                                {dir.path().string(), "no dataset.h5", "`layout` h5"}));
   generate_small(false, dir / "data");
   EXPECT_TRUE(throws_error_with([&] { open_dataset_split(dir / "data", "trian"); },
                                 {"dataset.h5", "trian", "unknown split", "train"}));

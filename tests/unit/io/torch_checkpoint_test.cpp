@@ -1,5 +1,5 @@
 // Tests for smplsynth/io/torch_checkpoint.hpp on checkpoints that PyTorch 1.13 wrote in both
-// formats (tests/data/transfer/, made by tools/npt/make_fixtures.py): tensor values against the
+// formats (tests/data/transfer/, made by tools/fixtures/make_npt_fixtures.py): tensor values against the
 // numpy copies numpy itself wrote, and malformed files made by editing those bytes.
 #include "smplsynth/io/torch_checkpoint.hpp"
 

@@ -1,5 +1,5 @@
 // The NPT authors' betas and poses, from the shipped npt-code tables, against a Python re-run of
-// their generator (tests/data/npt_streams.npz, tools/npt/make_stream_fixtures.py).
+// their generator (tests/data/npt_streams.npz, tools/fixtures/make_stream_fixtures.py).
 #include "smplsynth/ranges/released_sampler.hpp"
 
 #include <gtest/gtest.h>

@@ -113,8 +113,15 @@ TEST(RangeTableFile, RadiansAndNormalBetas) {
 struct BadFile {
   const char* file;
   Severity severity;
-  const char* message;  // the whole "file:line:column: severity: message" tail after the dir
+  std::string message;  // the whole "file:line:column: severity: message" tail after the dir
 };
+
+// SMPL's joints as an unknown joint's message lists them.
+const std::string kJoints =
+    "pelvis, left_hip, right_hip, spine1, left_knee, right_knee, spine2, left_ankle, "
+    "right_ankle, spine3, left_foot, right_foot, neck, left_collar, right_collar, head, "
+    "left_shoulder, right_shoulder, left_elbow, right_elbow, left_wrist, right_wrist, left_hand "
+    "or right_hand";
 
 class RangeTableBadFile : public ::testing::TestWithParam<BadFile> {};
 
@@ -151,11 +158,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "duplicate_key.toml:6:5: error: Error while parsing key-value pair: cannot "
                 "redefine existing array 'x' (duplicate key)"},
         BadFile{"unknown_joint.toml", kError,
-                "unknown_joint.toml:4:9: error: unknown joint 'left_elbw' (did you mean "
-                "left_elbow?); SMPL's 24 joints are listed in docs/ranges.md"},
+                "unknown_joint.toml:4:9: error: unknown joint 'left_elbw'; expected " + kJoints +
+                    "; did you mean 'left_elbow'?"},
         BadFile{"unknown_axis.toml", kError,
-                "unknown_axis.toml:5:1: error: unknown key 'w' in joints.left_hip (did you mean "
-                "x?); expected 'x', 'y' or 'z'"},
+                "unknown_axis.toml:5:1: error: joints.left_hip: unknown key 'w'; expected x, y or "
+                "z; did you mean 'x'?"},
         BadFile{"lo_above_hi.toml", kError,
                 "lo_above_hi.toml:5:5: error: left_hip.x: lo > hi in [10, -10]"},
         BadFile{"bad_bound.toml", kError,
@@ -168,16 +175,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "anatomy_knee.toml:5:5: warning: left_knee.x: [-10, 100]° leaves the anatomical "
                 "range [0, 120]° (Rajagopal et al. 2016, knee_angle_l [0, 120])"},
         BadFile{"unknown_units.toml", kError,
-                "unknown_units.toml:1:9: error: units: unknown units 'degree' (did you mean "
-                "degrees?); expected 'degrees' or 'radians'"},
+                "unknown_units.toml:1:9: error: units: unknown units 'degree'; expected degrees or "
+                "radians; did you mean 'degrees'?"},
         BadFile{"missing_units.toml", kError,
                 "missing_units.toml: error: missing key 'units' (\"degrees\" or \"radians\")"},
         BadFile{"tie_unknown_joint.toml", kError,
-                "tie_unknown_joint.toml:9:24: error: tie 'spine': unknown joint 'spin2' in member "
-                "'spin2.x' (did you mean spine2?)"},
+                "tie_unknown_joint.toml:9:24: error: tie 'spine': member 'spin2.x': unknown joint "
+                "'spin2'; expected " + kJoints + "; did you mean 'spine2'?"},
         BadFile{"tie_unknown_axis.toml", kError,
-                "tie_unknown_axis.toml:10:24: error: tie 'spine': unknown axis 'w' in member "
-                "'spine1.w' (expected x, y or z)"},
+                "tie_unknown_axis.toml:10:24: error: tie 'spine': member 'spine1.w': unknown axis "
+                "'w'; expected x, y or z; did you mean 'x'?"},
         BadFile{"tie_mixed.toml", kError,
                 "tie_mixed.toml:10:29: error: tie 'collar': mixes fixed and ranged members: "
                 "left_collar.y [-30, 30]° vs left_collar.x 0°"},
@@ -192,7 +199,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "betas_count.toml:5:9: error: betas.count: expected an integer in [1, 300], got 0"},
         BadFile{"betas_distribution.toml", kError,
                 "betas_distribution.toml:5:16: error: betas.distribution: unknown distribution "
-                "'normall' (did you mean normal?); expected 'uniform' or 'normal'"},
+                "'normall'; expected uniform or normal; did you mean 'normal'?"},
         BadFile{"betas_range.toml", kError,
                 "betas_range.toml:6:9: error: betas.range: lo > hi in [4, -4]"},
         BadFile{"betas_std.toml", kError,
@@ -209,7 +216,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(RangeTableFile, CollectsEveryFindingInFileOrder) {
   const Validation v = validate_table_file(bad("many_findings.toml"));
   ASSERT_EQ(v.findings.size(), 3u);
-  EXPECT_NE(v.findings[0].message.find("did you mean left_elbow?"), std::string::npos);
+  EXPECT_NE(v.findings[0].message.find("did you mean 'left_elbow'?"), std::string::npos);
   EXPECT_TRUE(v.findings[0].where.ends_with("many_findings.toml:4:9"));
   EXPECT_TRUE(v.findings[1].where.ends_with(":8:5"));
   EXPECT_EQ(v.findings[2].severity, Severity::kWarning);
@@ -240,7 +247,8 @@ TEST(RangeTableFile, ParsesFromMemory) {
       [] {
         parse_table("units = \"degrees\"\nrepresentation = \"axis-angle\"\nunit = 1\n", "k.toml");
       },
-      {"k.toml:3:1", "unknown key 'unit' (did you mean units?)"}));
+      {"k.toml:3:1", "unknown key 'unit'; expected name, description, units, representation, "
+                     "joints, ties or betas; did you mean 'units'?"}));
   EXPECT_TRUE(throws_error_with(
       [] {
         parse_table(

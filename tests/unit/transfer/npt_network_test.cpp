@@ -1,6 +1,6 @@
 // Tests for smplsynth/transfer/npt_network.hpp. The independent reference is PyTorch: the
 // fixtures hold small random networks in both checkpoint formats and PyTorch's outputs for them
-// (tools/npt/make_fixtures.py, the architecture in tools/npt/npt_model.py). The rest checks
+// (tools/fixtures/make_npt_fixtures.py, the architecture in tools/npt/npt_model.py). The rest checks
 // properties that follow from the architecture itself.
 #include "smplsynth/transfer/npt_network.hpp"
 
@@ -62,7 +62,7 @@ TEST_P(Parity, MatchesPyTorch) {
   EXPECT_LT(error64, kParity);
 }
 
-// The full-width network, when tools/npt/make_fixtures.py --full DIR has been run and
+// The full-width network, when tools/fixtures/make_npt_fixtures.py --full DIR has been run and
 // SMPLSYNTH_NPT_FULL_FIXTURES=DIR is set (not committed: ~50 MB).
 TEST(ParityFullWidth, MatchesPyTorchWhenAvailable) {
   const char* dir = std::getenv("SMPLSYNTH_NPT_FULL_FIXTURES");

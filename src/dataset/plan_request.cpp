@@ -1,0 +1,165 @@
+// PlanRequest → Plan: the steps of make_plan, each naming the request's field in its errors.
+#include <charconv>
+
+#include "plan_check.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/dataset/plan.hpp"
+#include "smplsynth/dataset/protocol.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/ranges/shipped.hpp"
+#include "smplsynth/ranges/table_file.hpp"
+
+namespace smplsynth::dataset {
+
+RequestError::RequestError(std::string field, std::string message)
+    : Error(join_context(field, message)), field_(std::move(field)), message_(std::move(message)) {}
+
+namespace {
+
+// ranges[k] of a request, for its errors.
+std::string ranges_field(std::size_t k) { return "ranges[" + std::to_string(k) + "]"; }
+
+std::int64_t parse_count(std::string_view text, std::string_view argument, std::size_t k) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || value <= 0)
+    throw RequestError(ranges_field(k), "'" + std::string(argument) +
+                                            "': COUNT must be a positive integer, got '" +
+                                            std::string(text) + "'");
+  return value;
+}
+
+PoseSource load_source(std::string_view argument, std::size_t k, std::int64_t first_pose) {
+  std::string_view name = argument;
+  std::int64_t count = -1;
+  if (const auto colon = argument.rfind(':'); colon != std::string_view::npos) {
+    name = argument.substr(0, colon);
+    count = parse_count(argument.substr(colon + 1), argument, k);
+  }
+  const std::filesystem::path path = ranges::resolve_table_path(name);
+  const std::vector<std::byte> bytes = io::read_file_bytes(path);
+  PoseSource source;
+  source.name = std::string(name);
+  source.text.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  source.table = ranges::parse_table(source.text, path.string());
+  source.first_pose = first_pose;
+  source.count = count;
+  return source;
+}
+
+void require_positive(std::int64_t value, std::string_view field) {
+  if (value <= 0)
+    throw RequestError(std::string(field), "must be a positive integer, got " + std::to_string(value));
+}
+
+// The request's settings that need no drawing, checked.
+Plan plan_settings(const PlanRequest& request) {
+  Plan plan;
+  plan.seed = request.seed;
+  plan.preset = request.preset == Preset::kNone && !request.protocol.empty() ? Preset::kNpt
+                                                                              : request.preset;
+  plan.streams = plan.preset == Preset::kNptReleased ? Streams::kNptReleased : Streams::kCounter;
+  plan.layout = request.layout;
+  plan.obj_names = request.obj_names;
+  if (request.obj_names != ObjNames::kId && request.layout != Layout::kNptObj)
+    throw RequestError("obj_names", "names the files of `layout` npt-obj only");
+  plan.shuffle_vertices = request.shuffle_vertices;
+  plan.compression = request.compression;
+  plan.pose_noise = request.pose_noise;
+  plan.shard_size = request.shard_size;
+  // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
+  // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.
+  if (request.layout == Layout::kNptObj && (request.shuffle_vertices || request.pose_noise > 0))
+    throw RequestError("layout",
+                       "npt-obj: shuffled vertices and pose noise apply to the h5 layout only");
+  return plan;
+}
+
+// The "TABLE[:COUNT]" arguments the plan's poses come from: the preset's, the request's, or
+// npt-code alone.
+std::vector<std::string> table_arguments(const Plan& plan, const PlanRequest& request) {
+  if (plan.preset != Preset::kNone) {
+    // The protocol fixes the bodies; only the train triplet count may change.
+    if (!request.ranges.empty() || request.identities >= 0 || request.poses >= 0)
+      throw RequestError("preset", std::string(name_of(kPresetNames, plan.preset)) +
+                                       " fixes the ranges, identities and poses (30 "
+                                       "identities, 800 poses from npt-code:400 and "
+                                       "npt-code-straight:400); leave them out");
+    return {"npt-code:400", "npt-code-straight:400"};
+  }
+  return request.ranges.empty() ? std::vector<std::string>{"npt-code"} : request.ranges;
+}
+
+// plan.pose_sources and plan.poses from the table arguments, in order; a table without COUNT
+// takes the poses the others leave of `poses` (-1: kDefaultPoses then, else the COUNTs' sum).
+void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges, std::int64_t poses) {
+  std::int64_t first_pose = 0;
+  int open_ended = -1;
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    const std::string& argument = ranges[k];
+    plan.pose_sources.push_back(load_source(argument, k, first_pose));
+    PoseSource& source = plan.pose_sources.back();
+    if (source.count < 0) {
+      if (open_ended >= 0)
+        throw RequestError(ranges_field(k),
+                           "'" + argument + "': only one table may leave out its COUNT");
+      open_ended = static_cast<int>(plan.pose_sources.size()) - 1;
+      source.count = 0;
+    }
+    first_pose += source.count;
+  }
+  const std::int64_t counted = first_pose;
+  plan.poses = poses >= 0 ? poses : (open_ended >= 0 ? kDefaultPoses : counted);
+  require_positive(plan.poses, "poses");
+  if (open_ended < 0) {
+    if (plan.poses != counted)
+      throw RequestError("poses", std::to_string(plan.poses) +
+                                      " does not match the tables' COUNTs, which add up to " +
+                                      std::to_string(counted));
+    return;
+  }
+  if (plan.poses <= counted)
+    throw RequestError("poses", std::to_string(plan.poses) + " leaves no poses for the table " +
+                                    ranges[static_cast<std::size_t>(open_ended)] +
+                                    " (the others take " + std::to_string(counted) + ")");
+  plan.pose_sources[static_cast<std::size_t>(open_ended)].count = plan.poses - counted;
+  std::int64_t next = 0;
+  for (PoseSource& source : plan.pose_sources) {
+    source.first_pose = next;
+    next += source.count;
+  }
+}
+
+// plan.identities and plan.splits: the preset's protocol, or one train split of everything.
+void add_splits(Plan& plan, const PlanRequest& request) {
+  const bool npt = plan.preset != Preset::kNone;
+  plan.identities =
+      request.identities >= 0 ? request.identities : (npt ? kNptIdentities : kDefaultIdentities);
+  require_positive(plan.identities, "identities");
+  const std::int64_t train =
+      request.triplets >= 0 ? request.triplets : (npt ? kNptTrainTriplets : kDefaultTrainTriplets);
+  require_positive(train, "triplets");
+  if (npt) {
+    plan.protocol = request.protocol.empty() ? "npt" : request.protocol;
+    plan.splits = protocol_splits(find_protocol(plan.protocol), train);
+  } else {
+    plan.splits = {{"train",
+                    IdSet::interval(0, plan.identities),
+                    IdSet::interval(0, plan.poses),
+                    train,
+                    {},
+                    {}}};
+  }
+}
+
+}  // namespace
+
+Plan make_plan(const PlanRequest& request) {
+  Plan plan = plan_settings(request);
+  add_pose_sources(plan, table_arguments(plan, request), request.poses);
+  add_splits(plan, request);
+  check_plan(plan, "");
+  return plan;
+}
+
+}  // namespace smplsynth::dataset
