@@ -67,18 +67,21 @@ for target in "${targets[@]}"; do
   crashes="tests/fuzz/crashes/$target"
   if [[ ! -x "$binary" ]]; then echo "fuzz.sh: $binary is not built" >&2; exit 1; fi
   if [[ ! -d "$corpus" ]]; then echo "fuzz.sh: no corpus $corpus" >&2; exit 1; fi
+  # The shipped range tables are seeds where they live (tests/fuzz/CMakeLists.txt says why).
+  seeds=("$corpus")
+  if [[ "$format" == ranges ]]; then seeds+=(ranges); fi
   # Inputs up to 8 KiB (npy: 2 KiB), or as long as the corpus's largest seed: libFuzzer cuts
   # every input to -max_len, so a shorter limit would fuzz only truncated copies of the seeds.
   max_len=8192
   if [[ "$format" == npy ]]; then max_len=2048; fi
-  largest=$(find "$corpus" -type f -printf '%s\n' | sort -n | tail -n 1)
+  largest=$(find "${seeds[@]}" -type f -printf '%s\n' | sort -n | tail -n 1)
   if [[ -n "$largest" && "$largest" -gt "$max_len" ]]; then max_len=$largest; fi
   dict_flag=()
   if [[ -f "$dict" ]]; then dict_flag=("-dict=$dict"); fi
   log="$scratch/$target.log"
 
   if [[ "$mode" == regress ]]; then
-    inputs=("$corpus")
+    inputs=("${seeds[@]}")
     if [[ -d "$crashes" ]] && compgen -G "$crashes/*" >/dev/null; then inputs+=("$crashes"); fi
     echo "== $target: every seed in ${inputs[*]} once"
     if "$binary" -runs=0 -rss_limit_mb="$rss_mb" -timeout=25 "${inputs[@]}" >"$log" 2>&1; then
@@ -92,7 +95,7 @@ for target in "${targets[@]}"; do
 
   work="$scratch/$target-corpus"
   mkdir -p "$work" "$crashes"
-  cp -R "$corpus/." "$work/"
+  for seed in "${seeds[@]}"; do cp -R "$seed/." "$work/"; done
   echo "== $target: ${seconds} s over a copy of $corpus"
   parallel=()
   if [[ "$jobs" -gt 1 ]]; then parallel=("-jobs=$jobs" "-workers=$jobs"); fi

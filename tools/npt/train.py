@@ -19,12 +19,11 @@ How a step is computed (docs/weights.md measures each choice):
                    faces of the identity, with the edge loss on those faces; N random pose
                    vertices, or --pose-points), the split held in memory. Evaluation is always
                    on whole meshes.
+                   0: whole meshes, each pose mesh in a vertex order of its own, as the NPT loader
+                   shuffles them: the baseline of tools/bench/train_vs_baseline.sh.
   --aligned F      the fraction of items whose pose points are the identity's vertices in the
                    identity's order, as `smplsynth check` presents test pairs stored in the
                    model's order (subsets.py says why both pairings are needed).
-                   0: whole meshes, streamed from the file through a DataLoader, shuffled as the
-                   NPT loader does: the trainer as it was before subsets, and the baseline of
-                   tools/bench/train_vs_baseline.sh.
   --schedule       constant, or cosine decay to 0 at --max-steps after --warmup linear steps.
 
 Output folder OUT:
@@ -80,14 +79,11 @@ def keep_freed_memory():
 
 keep_freed_memory()
 import torch  # noqa: E402
-from torch.utils.data import DataLoader  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent.parent / "examples"))
 from npt_model import NPT, parameter_count  # noqa: E402
 from subsets import SplitInMemory, centred  # noqa: E402
-from torch_dataset import SmplsynthTriplets  # noqa: E402
 
 STATE_FORMAT = "smplsynth-npt-train-state-2"
 
@@ -163,20 +159,17 @@ def chosen_device(name):
 
 def read_datasets(args):
     """-> (the training split, {name: SplitInMemory} of the evaluated splits) from dataset.h5
-    files: subsets and whole-mesh evaluation in memory, whole-mesh training streamed."""
-    if args.points:
-        dataset = SplitInMemory.read(args.data, args.split)
-    else:
-        dataset = SmplsynthTriplets(args.data, args.split, shuffle_points=True)
+    files, held in memory."""
+    dataset = SplitInMemory.read(args.data, args.split)
     evaluated = {split: SplitInMemory.read(args.eval_data or args.data, split)
                  for split in args.eval_splits} if args.eval_every else {}
     return dataset, evaluated
 
 
 class Trainer:
-    """The training loop over a split: a SplitInMemory (batches of subsets or whole meshes,
-    gathered on the device the meshes are on) or a streamed SmplsynthTriplets; `evaluated`
-    holds the SplitInMemory splits that --eval-every scores."""
+    """The training loop over a split, a SplitInMemory (batches of subsets or whole meshes,
+    gathered on the device the meshes are on); `evaluated` holds the SplitInMemory splits that
+    --eval-every scores."""
 
     def __init__(self, args, dataset, evaluated):
         self.args = args
@@ -288,25 +281,15 @@ class Trainer:
     def batches(self, indices_per_batch):
         """The batches of one epoch from the batch at self.batch_in_epoch on, as dicts of identity,
         pose, target (B, V, 3) and faces (B, F, 3), on the device of the dataset's meshes."""
-        if isinstance(self.dataset, SplitInMemory):
-            first_step = self.steps
-            for offset, indices in enumerate(indices_per_batch[self.batch_in_epoch:]):
-                step = first_step + offset
-                generator = torch.Generator().manual_seed(self.args.seed * 1_000_003 + step)
-                if self.args.points:
-                    yield self.dataset.subset_batch(indices, self.args.points // 3, generator,
-                                                    self.args.pose_points, self.args.aligned)
-                else:
-                    yield self.dataset.whole_batch(indices, generator, self.args.aligned)
-            return
-        # A private generator: DataLoader draws a worker base seed from it per epoch, which
-        # would otherwise move the global RNG (the vertex shuffles) differently on --resume.
-        loader = DataLoader(self.dataset, batch_sampler=indices_per_batch[self.batch_in_epoch:],
-                            num_workers=self.args.workers,
-                            generator=torch.Generator().manual_seed(self.args.seed + self.epoch))
-        for batch in loader:
-            yield {"identity": batch["identity_vertices"], "pose": batch["pose_vertices"],
-                   "target": batch["target_vertices"], "faces": batch["faces"]}
+        first_step = self.steps
+        for offset, indices in enumerate(indices_per_batch[self.batch_in_epoch:]):
+            step = first_step + offset
+            generator = torch.Generator().manual_seed(self.args.seed * 1_000_003 + step)
+            if self.args.points:
+                yield self.dataset.subset_batch(indices, self.args.points // 3, generator,
+                                                self.args.pose_points, self.args.aligned)
+            else:
+                yield self.dataset.whole_batch(indices, generator, self.args.aligned)
 
     def step(self, batch):
         for group in self.optimizer.param_groups:
@@ -427,12 +410,8 @@ def main():
     add_recipe_arguments(ap)
     ap.add_argument("--eval-data", help="dataset the --eval-splits come from (default: DATA)")
     ap.add_argument("--keep-epochs", action="store_true", help="also keep OUT/model-epochN.pt")
-    ap.add_argument("--workers", type=int, default=0, help="DataLoader worker processes (--points 0)")
     args = ap.parse_args()
     check_recipe_arguments(ap, args)
-    if args.aligned and not args.points:
-        ap.error(f"--aligned {args.aligned}: needs --points N (train.py streams whole meshes, shuffled as "
-                 "the NPT loader does; train_gpu.py aligns whole meshes held in memory)")
     if args.schedule == "cosine" and not args.max_steps:
         ap.error("--schedule cosine decays to 0 at --max-steps: give --max-steps")
     try:

@@ -187,11 +187,11 @@ def parser():
     training = commands.add_parser("train", help="train within a wall-clock budget")
     training.add_argument("--plan", required=True, help="a folder written by export")
     add_recipe_arguments(training)
-    # The recipe of weights/training/ids120-al05-w128 (510 points) at the paper's width; the
-    # schedule's end comes from the budget. keep_epochs and workers: train.py options its Trainer
-    # reads, off here (the weights travel in the state; the meshes are in memory).
+    # The recipe of training/runs/ids120-al05-w128 (510 points) at the paper's width; the
+    # schedule's end comes from the budget. keep_epochs: a train.py option its Trainer reads, off
+    # here (the weights travel in the state).
     training.set_defaults(minutes=8, epochs=10 ** 9, points=510, lr=1e-3, warmup=500, schedule="cosine",
-                          aligned=0.5, save_every=0, print_every=1000, keep_epochs=False, workers=0)
+                          aligned=0.5, save_every=0, print_every=1000, keep_epochs=False)
     unpacking = commands.add_parser("unpack", help="OUT's state parts -> OUT/state.pt, OUT/model.pt")
     unpacking.add_argument("folder")
     return ap, training
