@@ -290,7 +290,8 @@ SplitCheck check_split(const CheckMethods& methods, const DatasetSplit& split,
                          methods.network->run(identity, pose, out);
                        },
                        true});
-  RunningMethod& mapped = running.back();
+  // The skeleton is running[1]; a max-pool baseline alone is not the map's subject.
+  RunningMethod& mapped = methods.network ? running.back() : running[1];
   Eigen::VectorXd error_sum = Eigen::VectorXd::Zero(model.vertex_count());
 
   RobustnessTotals totals;

@@ -144,6 +144,20 @@ TEST(CheckSplit, WithoutANetworkScoresTheBaselinesAlone) {
               check.error_map.worst_parts[p].mean_error);
 }
 
+TEST(CheckSplit, WithABaselineAloneTheErrorMapIsTheSkeletons) {
+  // The max-pool baseline is scored, but the map (and the report's distribution) stays the
+  // skeleton method's, as ErrorMap::method says: the same map as without the baseline.
+  ScratchDir dir;
+  generate_small(dir / "data", /*shuffle=*/false);
+  const DatasetSplit split = open_dataset_split(dir / "data", "train");
+  NptNetwork baseline(random_npt_weights(kSmallWidths, 4), NptVariant::kMaxPool);
+  const SplitCheck with_baseline = check_split({tiny_skeleton(), nullptr, &baseline}, split, {});
+  const SplitCheck alone = check_split({tiny_skeleton()}, split, {});
+  ASSERT_TRUE(with_baseline.baseline.has_value());
+  EXPECT_EQ(with_baseline.error_map.method, "skeleton");
+  EXPECT_EQ(with_baseline.error_map.mean_error, alone.error_map.mean_error);
+}
+
 TEST(CheckSplit, ZeroDetailIsThePlainCheck) {
   // D.3 with bumps of height 0: every method's PMD on the "detailed" identities is its plain PMD
   // (the same meshes, summed in another order), also for a dataset stored shuffled.
