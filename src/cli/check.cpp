@@ -38,7 +38,7 @@ namespace {
 
 struct CheckCliOptions {
   std::string weights;
-  std::string variant = "original";
+  std::string variant{transfer::to_string(transfer::NptVariant::kOriginal)};
   std::string maxpool_weights;
   std::string data;
   std::string model;
@@ -66,8 +66,7 @@ const Eigen::Vector3f kNetworkColour(0.95f, 0.65f, 0.30f);
 const Eigen::Vector3f kSkeletonColour(0.70f, 0.55f, 0.85f);
 
 transfer::CheckedNetwork describe(const std::string& weights, const transfer::NptNetwork& network) {
-  return {weights, sha256_file(weights), std::string(transfer::to_string(network.variant())),
-          network.widths().to_string()};
+  return {weights, sha256_file(weights), network.variant(), network.widths().to_string()};
 }
 
 FaceMatrix faces_of(const dataset::DatasetSplit& split) {

@@ -99,7 +99,7 @@ void bind_transfer(py::module_& m) {
 Transfer(weights, variant="original"): weights as `smplsynth transfer --weights` reads them (a
 PyTorch checkpoint, legacy or zip, or smplsynth HDF5 weights); variant "original" or "maxpool".)")
       .def(py::init<const std::filesystem::path&, const std::string&>(), py::arg("weights"),
-           py::arg("variant") = "original")
+           py::arg("variant") = std::string(transfer::to_string(transfer::NptVariant::kOriginal)))
       .def("run", &PyTransfer::run, py::arg("identity"), py::arg("pose"),
            R"(The identity's body in the pose mesh's pose, as `smplsynth transfer` computes it.
 

@@ -28,7 +28,7 @@ std::string percent(const std::optional<double>& fraction) {
 }
 
 std::string network_label(const CheckedNetwork& network) {
-  return "NPT " + network.variant + " (`" + network.weights + "`)";
+  return "NPT " + std::string(to_string(network.variant)) + " (`" + network.weights + "`)";
 }
 constexpr const char* kIdentityLabel = "identity mesh unchanged";
 constexpr const char* kSkeletonLabel = "skeleton-driven (seed C.1)";
@@ -238,7 +238,7 @@ ordered_json method_json(const MethodCheck& method) {
 ordered_json network_json(const CheckedNetwork& network) {
   return {{"weights", network.weights},
           {"weights_sha256", network.weights_sha256},
-          {"variant", network.variant},
+          {"variant", to_string(network.variant)},
           {"widths", network.widths}};
 }
 

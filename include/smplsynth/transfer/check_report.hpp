@@ -14,10 +14,10 @@ namespace smplsynth::transfer {
 
 // What was checked, as the report names it.
 struct CheckedNetwork {
-  std::string weights;         // as the user named the file
-  std::string weights_sha256;  // of the file
-  std::string variant;         // "original", "maxpool"
-  std::string widths;          // NptWidths::to_string()
+  std::string weights;                         // as the user named the file
+  std::string weights_sha256;                  // of the file
+  NptVariant variant = NptVariant::kOriginal;  // named by kNptVariantNames
+  std::string widths;                          // NptWidths::to_string()
 };
 
 // A split's error map as drawn beside the report (file names relative to the report).
