@@ -124,7 +124,7 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
   report.error_map_low = ramp.low;
   report.error_map_high = ramp.high;
   const body::ModelArrays& a = model.arrays();
-  for (const transfer::SplitCheck& split : report.splits) {
+  for (transfer::SplitCheck& split : report.splits) {
     const transfer::ErrorMapFiles files{"error_map_" + split.split + ".ply",
                                         "error_map_" + split.split + ".png"};
     io::VertexAttributes colours;
@@ -132,7 +132,7 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
     io::export_mesh(dir / files.ply, {a.v_template, a.faces}, colours);
     render::write_error_map_picture(dir / files.png, a.v_template, a.faces,
                                     split.error_map.mean_error, ramp);
-    report.error_maps.push_back(files);
+    split.error_map.files = files;
   }
 }
 

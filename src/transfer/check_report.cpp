@@ -1,5 +1,6 @@
 #include "smplsynth/transfer/check_report.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -140,12 +141,18 @@ void detail_table(std::ostream& out, const CheckReport& report) {
     }
 }
 
+// Whether the error maps were drawn: all of them or none (one ramp for all).
+bool error_maps_drawn(const CheckReport& report) {
+  return std::any_of(report.splits.begin(), report.splits.end(),
+                     [](const SplitCheck& split) { return split.error_map.files.has_value(); });
+}
+
 void error_map_section(std::ostream& out, const CheckReport& report) {
   out << "\n## Where " << primary_label(report) << " fails: per-vertex mean error on the rest mesh"
       << protocol_tag(report) << "\n\n"
       << "The Euclidean error of every vertex (both meshes centred on their bounding boxes), "
          "averaged over the split's triplets and drawn on the model's rest mesh";
-  if (!report.error_maps.empty())
+  if (error_maps_drawn(report))
     out << " (white " << millimetres(report.error_map_low) << " mm → red "
         << millimetres(report.error_map_high) << " mm, the smallest and largest of the maps)";
   out << ". The body parts (largest skinning weight) with the largest mean:\n\n";
@@ -154,10 +161,11 @@ void error_map_section(std::ostream& out, const CheckReport& report) {
     for (std::size_t r = 0; r < split.error_map.worst_parts.size(); ++r)
       out << "| " << split.split << " | " << r + 1 << " | " << split.error_map.worst_parts[r].part
           << " | " << millimetres(split.error_map.worst_parts[r].mean_error) << " |\n";
-  for (std::size_t s = 0; s < report.error_maps.size(); ++s)
-    out << "\n"
-        << report.splits[s].split << ": ![error map, front and back](" << report.error_maps[s].png
-        << ") (coloured mesh: `" << report.error_maps[s].ply << "`)\n";
+  for (const SplitCheck& split : report.splits)
+    if (const std::optional<ErrorMapFiles>& files = split.error_map.files)
+      out << "\n"
+          << split.split << ": ![error map, front and back](" << files->png << ") (coloured mesh: `"
+          << files->ply << "`)\n";
 }
 
 void order_table(std::ostream& out, const CheckReport& report) {
@@ -334,8 +342,7 @@ std::string check_json(const CheckReport& report) {
                        {"min_radius", report.details->min_radius},
                        {"max_radius", report.details->max_radius}};
   ordered_json splits = ordered_json::object();
-  for (std::size_t index = 0; index < report.splits.size(); ++index) {
-    const SplitCheck& split = report.splits[index];
+  for (const SplitCheck& split : report.splits) {
     ordered_json s;
     s["triplets"] = split.triplets;
     if (split.network) s["network"] = method_json(*split.network);
@@ -361,9 +368,9 @@ std::string check_json(const CheckReport& report) {
     for (const PartError& part : split.error_map.worst_parts)
       parts.push_back({{"part", part.part}, {"mean_error", part.mean_error}});
     s["error_map"] = {{"method", split.error_map.method}, {"worst_parts", parts}};
-    if (index < report.error_maps.size()) {
-      s["error_map"]["ply"] = report.error_maps[index].ply;
-      s["error_map"]["png"] = report.error_maps[index].png;
+    if (const std::optional<ErrorMapFiles>& files = split.error_map.files) {
+      s["error_map"]["ply"] = files->ply;
+      s["error_map"]["png"] = files->png;
     }
     splits[split.split] = s;
   }

@@ -119,12 +119,19 @@ struct PartError {
   double mean_error = 0.0;  // metres: the map's mean over the part's vertices
 };
 
+// An error map as drawn beside the report (file names relative to the report).
+struct ErrorMapFiles {
+  std::string ply;  // the model's rest mesh, vertices coloured by the mean error
+  std::string png;  // front and back renders of the same
+};
+
 // Where a method fails: the per-vertex error (vertex_errors(), metres) averaged over a split's
 // triplets, in model vertex order, for drawing on the model's rest mesh.
 struct ErrorMap {
   std::string method;                  // "network" or "skeleton": the network's when there is one
   Eigen::VectorXd mean_error;          // V, metres
   std::vector<PartError> worst_parts;  // the CheckOptions::worst_parts largest, highest first
+  std::optional<ErrorMapFiles> files;  // once drawn (`smplsynth check --report`)
 };
 
 struct SplitCheck {

@@ -20,12 +20,6 @@ struct CheckedNetwork {
   std::string widths;                          // NptWidths::to_string()
 };
 
-// A split's error map as drawn beside the report (file names relative to the report).
-struct ErrorMapFiles {
-  std::string ply;  // the model's rest mesh, vertices coloured by the mean error
-  std::string png;  // front and back renders of the same
-};
-
 // One user identity mesh transferred onto one pose mesh (no ground truth).
 struct IdentityMeshRow {
   std::string mesh;                         // the file, as found in --identity-meshes
@@ -51,8 +45,7 @@ struct CheckReport {
   std::optional<CheckedNetwork> network;  // the checked network, when given
   std::vector<CheckedNetwork> baselines;  // 0 or 1: SplitCheck::baseline's network
   std::optional<DetailRange> details;     // D.3's bump sizes, when it ran
-  std::vector<SplitCheck> splits;
-  std::vector<ErrorMapFiles> error_maps;  // one per split, or none (no --report)
+  std::vector<SplitCheck> splits;         // each with its error map's files when drawn
   double error_map_low = 0.0;             // metres: the error drawn white (the maps' smallest)
   double error_map_high = 0.0;            // metres: the error drawn red (the maps' largest)
   std::vector<IdentityMeshRow> identity_meshes;
