@@ -95,7 +95,7 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
                  const std::vector<transfer::SplitCheck>& checks, int pairs) {
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
-    const transfer::PmdSummary& summary = checks[s].network->pmd;
+    const transfer::PmdSummary& summary = checks[s].method(transfer::kNetworkMethod).pmd;
     std::vector<transfer::ScoredTriplet> chosen(
         summary.best.begin(),
         summary.best.begin() + std::min<std::ptrdiff_t>(pairs, summary.best.size()));
@@ -235,7 +235,8 @@ void run_check(const CheckCliOptions& options, Output& output) {
 
   // 2. The checks, split by split.
   const transfer::SkeletonTransfer skeleton(model);
-  const transfer::CheckMethods methods{skeleton, network.get(), maxpool.get()};
+  const transfer::CheckMethods methods{skeleton, network.get(), maxpool.get(), options.weights,
+                                       options.maxpool_weights};
   transfer::CheckOptions check_options;
   check_options.batch = options.batch;
   check_options.seed = options.seed;
@@ -257,8 +258,9 @@ void run_check(const CheckCliOptions& options, Output& output) {
   if (network) report.network = describe(options.weights, *network);
   if (maxpool) report.baselines.push_back(describe(options.maxpool_weights, *maxpool));
   report.details = check_options.details;
+  report.methods = transfer::standard_methods(methods);
   for (const dataset::DatasetSplit& split : splits)
-    report.splits.push_back(transfer::check_split(methods, split, check_options));
+    report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
   if (!meshes.empty())
     check_identity_meshes(options, methods, meshes, mesh_files, splits.front(), report);

@@ -63,6 +63,8 @@ double sum(const std::vector<double>& values) {
 
 // Running totals of the robustness checks over a split.
 struct RobustnessTotals {
+  explicit RobustnessTotals(std::size_t noise_levels) : noise(noise_levels, 0.0) {}
+
   double invariance = 0.0, invariance_max = 0.0, scale = 0.0, identity_order = 0.0,
          pose_order = 0.0;
   std::vector<double> noise;  // Σ PMD per noise level
@@ -83,15 +85,16 @@ double correspondence_scale(const RowMatrixXf& meshes) {
 }
 
 // D.1 on one block: shuffle both inputs, run, compare (check.hpp, OrderCheck).
-void check_order(NptNetwork& network, const TripletBlock& block, const RowMatrixXf& predicted,
-                 std::uint64_t seed, std::int64_t first, RobustnessTotals& totals) {
+void check_order(const PredictMeshes& predict, const TripletBlock& block,
+                 const RowMatrixXf& predicted, std::uint64_t seed, std::int64_t first,
+                 RobustnessTotals& totals) {
   const Eigen::Index B = block.identity.rows(), V = block.identity.cols() / 3;
   const IndexBlock pi = random_orders(seed, "check.order.identity", first, B, V);
   const IndexBlock sigma = random_orders(seed, "check.order.pose", first, B, V);
   RowMatrixXf identity, pose, shuffled_out, unshuffled, target_pi, target_sigma;
   gather_vertices(block.identity, pi, identity);
   gather_vertices(block.pose, sigma, pose);
-  network.run(identity, pose, shuffled_out);
+  predict(identity, pose, shuffled_out);
   scatter_vertices(shuffled_out, pi, unshuffled);
   gather_vertices(block.target, pi, target_pi);
   gather_vertices(block.target, sigma, target_sigma);
@@ -104,20 +107,44 @@ void check_order(NptNetwork& network, const TripletBlock& block, const RowMatrix
   totals.pose_order += sum(pmd_per_row(shuffled_out, target_sigma));
 }
 
-// D.2 on one block: one network run per non-zero noise level.
-void check_noise(NptNetwork& network, const TripletBlock& block,
-                 const std::vector<double>& network_pmd, const CheckOptions& options,
+// D.2 on one block: one run per non-zero noise level.
+void check_noise(const PredictMeshes& predict, const TripletBlock& block,
+                 const std::vector<double>& plain_pmd, const CheckOptions& options,
                  std::int64_t first, RobustnessTotals& totals) {
   RowMatrixXf noisy_out;
   for (std::size_t level = 0; level < options.noise_sigmas.size(); ++level) {
     const double sigma = options.noise_sigmas[level];
     if (sigma == 0.0) {
-      totals.noise[level] += sum(network_pmd);
+      totals.noise[level] += sum(plain_pmd);
       continue;
     }
-    network.run(block.identity, with_noise(block.pose, sigma, options.seed, first), noisy_out);
+    predict(block.identity, with_noise(block.pose, sigma, options.seed, first), noisy_out);
     totals.noise[level] += sum(pmd_per_row(noisy_out, block.target));
   }
+}
+
+// D.1's results from its totals over n triplets.
+OrderCheck order_check(const RobustnessTotals& totals, double n) {
+  OrderCheck order;
+  order.invariance_mean = totals.invariance / n;
+  order.invariance_max = totals.invariance_max;
+  order.correspondence_scale = totals.scale / n;
+  order.invariance_ratio =
+      totals.scale > 0 ? totals.invariance / totals.scale : (totals.invariance > 0 ? 1.0 : 0.0);
+  order.identity_order_pmd = totals.identity_order / n;
+  order.pose_order_pmd = totals.pose_order / n;
+  order.follows_identity_order = order.identity_order_pmd < order.pose_order_pmd;
+  order.passed = order.invariance_ratio <= kInvarianceRatioLimit;
+  return order;
+}
+
+// D.2's results from its totals over n triplets, one per noise level.
+std::vector<NoiseCheck> noise_checks(const RobustnessTotals& totals,
+                                     const std::vector<double>& sigmas, double n) {
+  std::vector<NoiseCheck> noise;
+  for (std::size_t level = 0; level < sigmas.size(); ++level)
+    noise.push_back({sigmas[level], totals.noise[level] / n});
+  return noise;
 }
 
 // Per-vertex errors of B predictions (B×3V, stored order) added to `sum` (V, model order).
@@ -164,15 +191,21 @@ std::vector<PartError> worst_parts(const body::Model& model, const Eigen::Vector
   return parts;
 }
 
-// A method's outputs for B identities and poses (B×3V each, stored order).
-using Predict = std::function<void(const RowMatrixXf&, const RowMatrixXf&, RowMatrixXf&)>;
+// The split's error map from the subject's per-vertex errors summed over n triplets.
+ErrorMap error_map(const body::Model& model, const std::string& method,
+                   const Eigen::VectorXd& error_sum, double n, int parts) {
+  ErrorMap map;
+  map.method = method;
+  map.mean_error = error_sum / n;
+  map.worst_parts = worst_parts(model, map.mean_error, parts);
+  return map;
+}
 
 // One method's running totals over a split.
 struct RunningMethod {
-  RunningMethod(Predict run, bool moves) : predict(std::move(run)), transfers(moves) {}
+  explicit RunningMethod(const CheckedMethod& row) : method(row) {}
 
-  Predict predict;
-  bool transfers;  // false for the identity left unchanged: no detail survival
+  const CheckedMethod& method;
   std::vector<ScoredTriplet> scores;
   double vertex_error = 0.0, scaled_pmd = 0.0;        // Σ over the triplets
   double detail_pmd = 0.0;                            // Σ over the triplets, D.3
@@ -198,7 +231,7 @@ struct RunningMethod {
                     const RowMatrixXf& with_detail, const std::optional<IndexBlock>& order) {
     detailed = true;
     detail_pmd += sum(pmd_per_row(with_detail, detailed_block.target));
-    if (!transfers) return;
+    if (!method.transfers) return;
     for (Eigen::Index b = 0; b < plain.rows(); ++b) {
       const auto u = static_cast<std::size_t>(b);
       const RowMatrixXf without = model_order_mesh(plain, b, order);
@@ -232,7 +265,175 @@ struct RunningMethod {
   }
 };
 
+// A block of triplets with what the methods' scores need besides its meshes.
+struct CheckBlock {
+  std::int64_t first = 0;                 // its first triplet's row in the split
+  TripletBlock triplets;                  // the meshes, as stored
+  std::optional<IndexBlock> order;        // a dataset stored shuffled: the identities' orders
+  std::optional<DetailedBlock> detailed;  // D.3: the identities with details
+};
+
+// check_split's work on one split: what its blocks are read with, and the running totals.
+class SplitChecker {
+ public:
+  SplitChecker(const body::Model& model, std::span<const CheckedMethod> methods,
+               const DatasetSplit& split, const CheckOptions& options)
+      : model_(model),
+        split_(split),
+        options_(options),
+        sites_(detail_sites(model)),
+        shuffled_(split.reader.has(dataset::Role::kIdentity, "permutation")),
+        subject_(&subject_of(methods)),
+        error_sum_(Eigen::VectorXd::Zero(model.vertex_count())) {
+    for (const CheckedMethod& method : methods) {
+      running_.emplace_back(method);
+      if (method.checked) robustness_.emplace(options.noise_sigmas.size());
+    }
+  }
+
+  // Every method on triplets [first, first + count).
+  void check_block(std::int64_t first, std::int64_t count) {
+    const CheckBlock block = read_block(first, count);
+    for (RunningMethod& method : running_)
+      check_method(method, block);
+  }
+
+  SplitCheck finish() const {
+    SplitCheck check;
+    check.split = split_.name;
+    check.triplets = split_.reader.num_samples();
+    const auto n = static_cast<double>(check.triplets);
+    for (const RunningMethod& method : running_)
+      check.methods.push_back({method.method.key, method.finish(check.triplets, options_.ranked)});
+    if (robustness_) {
+      check.order = order_check(*robustness_, n);
+      check.noise = noise_checks(*robustness_, options_.noise_sigmas, n);
+    }
+    check.error_map = error_map(model_, subject_->key, error_sum_, n, options_.worst_parts);
+    return check;
+  }
+
+ private:
+  CheckBlock read_block(std::int64_t first, std::int64_t count) const {
+    CheckBlock block{first, read_triplets(split_, first, count), {}, {}};
+    if (shuffled_) block.order = read_permutation(split_, dataset::Role::kIdentity, first, count);
+    if (options_.details)
+      block.detailed = add_details(model_, sites_, split_, block.triplets, first, *options_.details,
+                                   options_.seed);
+    return block;
+  }
+
+  // One method on one block: as stored, then (D.3) with the details, then (the checked method)
+  // the robustness checks D.1 and D.2.
+  void check_method(RunningMethod& running, const CheckBlock& block) {
+    const CheckedMethod& method = running.method;
+    method.predict(block.triplets.identity, block.triplets.pose, predicted_);
+    running.score(block.triplets, block.first, predicted_);
+    if (&method == subject_)
+      add_vertex_errors(predicted_, block.triplets.target, block.order, error_sum_);
+    if (block.detailed) {
+      method.predict(block.detailed->identity, block.triplets.pose, detailed_out_);
+      running.score_detail(*block.detailed, predicted_, detailed_out_, block.order);
+    }
+    if (method.checked) {
+      const std::vector<double> plain_pmd = pmd_per_row(predicted_, block.triplets.target);
+      check_order(method.predict, block.triplets, predicted_, options_.seed, block.first,
+                  *robustness_);
+      check_noise(method.predict, block.triplets, plain_pmd, options_, block.first, *robustness_);
+    }
+  }
+
+  const body::Model& model_;
+  const DatasetSplit& split_;
+  const CheckOptions& options_;
+  const DetailSites sites_;
+  const bool shuffled_;                 // stored in random vertex orders, with their permutations
+  const CheckedMethod* subject_;        // whose per-vertex errors make the error map
+  std::vector<RunningMethod> running_;  // one per row of the table, in its order
+  std::optional<RobustnessTotals> robustness_;  // of the checked method, when there is one
+  Eigen::VectorXd error_sum_;                   // V, model order: Σ of the subject's errors
+  RowMatrixXf predicted_, detailed_out_;        // scratch: a method's outputs on a block
+};
+
+// Refuses options that no check can run with.
+void require_valid_options(const CheckOptions& options) {
+  SMPLSYNTH_CHECK(options.batch >= 1);
+  for (const double sigma : options.noise_sigmas)
+    if (!std::isfinite(sigma) || sigma < 0.0)
+      fail("check", "noise level " + std::to_string(sigma) +
+                        ": expected a finite standard deviation ≥ 0, in metres");
+}
+
+// Refuses a split whose meshes are not of the model's size (made with another model).
+void require_model_of(const DatasetSplit& split, const body::Model& model) {
+  if (split.reader.vertex_count() != model.vertex_count())
+    fail(split.reader.path().string(), split.name + ": meshes of " +
+                                           std::to_string(split.reader.vertex_count()) +
+                                           " vertices, but the model (" + model.source() +
+                                           ") has " + std::to_string(model.vertex_count()) +
+                                           "; check needs the model the dataset was made with");
+}
+
+// The standard rows' predictions: the identity itself, and the transfer methods' own runs
+// (SkeletonTransfer::run, NptNetwork::run take B×3V blocks like PredictMeshes).
+PredictMeshes keep_identity() {
+  return [](const RowMatrixXf& identity, const RowMatrixXf&, RowMatrixXf& out) { out = identity; };
+}
+template <class Transfer>
+PredictMeshes run_of(Transfer& method) {
+  return [&method](const RowMatrixXf& identity, const RowMatrixXf& pose, RowMatrixXf& out) {
+    method.run(identity, pose, out);
+  };
+}
+
 }  // namespace
+
+const CheckedMethod& subject_of(std::span<const CheckedMethod> methods) {
+  const auto checked = std::count_if(methods.begin(), methods.end(),
+                                     [](const CheckedMethod& m) { return m.checked; });
+  SMPLSYNTH_CHECK(checked <= 1);
+  const auto subject = std::find_if(methods.begin(), methods.end(), [&](const CheckedMethod& m) {
+    return checked ? m.checked : m.key == kSkeletonMethod;
+  });
+  SMPLSYNTH_CHECK(subject != methods.end());
+  return *subject;
+}
+
+std::string network_label(NptVariant variant, std::string_view weights) {
+  return "NPT " + std::string(to_string(variant)) + " (`" + std::string(weights) + "`)";
+}
+
+std::vector<CheckedMethod> standard_methods(const CheckMethods& methods) {
+  std::vector<CheckedMethod> table{{.key = kIdentityUnchangedMethod,
+                                    .label = "identity mesh unchanged",
+                                    .predict = keep_identity(),
+                                    .transfers = false},
+                                   {.key = kSkeletonMethod,
+                                    .label = "skeleton-driven (seed C.1)",
+                                    .predict = run_of(methods.skeleton)}};
+  if (methods.maxpool)
+    table.push_back({.key = kBaselineMethod,
+                     .label = network_label(methods.maxpool->variant(), methods.maxpool_weights),
+                     .predict = run_of(*methods.maxpool)});
+  if (methods.network)
+    table.push_back({.key = kNetworkMethod,
+                     .label = network_label(methods.network->variant(), methods.network_weights),
+                     .predict = run_of(*methods.network),
+                     .checked = true});
+  return table;
+}
+
+const MethodCheck* SplitCheck::find(std::string_view key) const {
+  for (const KeyedMethodCheck& method : methods)
+    if (method.key == key) return &method.check;
+  return nullptr;
+}
+
+const MethodCheck& SplitCheck::method(std::string_view key) const {
+  const MethodCheck* found = find(key);
+  SMPLSYNTH_CHECK(found != nullptr);
+  return *found;
+}
 
 PmdSummary summarise_pmd(const std::vector<ScoredTriplet>& scores, int ranked) {
   if (scores.empty()) fail("check", "no triplets to summarise");
@@ -253,104 +454,23 @@ PmdSummary summarise_pmd(const std::vector<ScoredTriplet>& scores, int ranked) {
   return summary;
 }
 
-SplitCheck check_split(const CheckMethods& methods, const DatasetSplit& split,
-                       const CheckOptions& options) {
-  SMPLSYNTH_CHECK(options.batch >= 1);
-  for (const double sigma : options.noise_sigmas)
-    if (!std::isfinite(sigma) || sigma < 0.0)
-      fail("check", "noise level " + std::to_string(sigma) +
-                        ": expected a finite standard deviation ≥ 0, in metres");
-  const body::Model& model = methods.skeleton.model();
-  if (split.reader.vertex_count() != model.vertex_count())
-    fail(split.reader.path().string(), split.name + ": meshes of " +
-                                           std::to_string(split.reader.vertex_count()) +
-                                           " vertices, but the model (" + model.source() +
-                                           ") has " + std::to_string(model.vertex_count()) +
-                                           "; check needs the model the dataset was made with");
+SplitCheck check_split(const body::Model& model, std::span<const CheckedMethod> methods,
+                       const DatasetSplit& split, const CheckOptions& options) {
+  require_valid_options(options);
+  require_model_of(split, model);
+  SplitChecker checker(model, methods, split, options);
   const std::int64_t N = split.reader.num_samples();
-  const bool shuffled = split.reader.has(dataset::Role::kIdentity, "permutation");
-  const DetailSites sites = detail_sites(model);
-
-  // The methods, in the report's order; the error map is the network's, else the skeleton's.
-  std::vector<RunningMethod> running;
-  running.push_back(
-      {[](const RowMatrixXf& identity, const RowMatrixXf&, RowMatrixXf& out) { out = identity; },
-       false});
-  running.push_back({[&](const RowMatrixXf& identity, const RowMatrixXf& pose, RowMatrixXf& out) {
-                       methods.skeleton.run(identity, pose, out);
-                     },
-                     true});
-  if (methods.maxpool)
-    running.push_back({[&](const RowMatrixXf& identity, const RowMatrixXf& pose, RowMatrixXf& out) {
-                         methods.maxpool->run(identity, pose, out);
-                       },
-                       true});
-  if (methods.network)
-    running.push_back({[&](const RowMatrixXf& identity, const RowMatrixXf& pose, RowMatrixXf& out) {
-                         methods.network->run(identity, pose, out);
-                       },
-                       true});
-  // The skeleton is running[1]; a max-pool baseline alone is not the map's subject.
-  RunningMethod& mapped = methods.network ? running.back() : running[1];
-  Eigen::VectorXd error_sum = Eigen::VectorXd::Zero(model.vertex_count());
-
-  RobustnessTotals totals;
-  totals.noise.assign(options.noise_sigmas.size(), 0.0);
-  RowMatrixXf predicted, detailed_out;
   for (std::int64_t first = 0; first < N; first += options.batch) {
     const std::int64_t count = std::min<std::int64_t>(options.batch, N - first);
-    const TripletBlock block = read_triplets(split, first, count);
-    std::optional<IndexBlock> order;
-    if (shuffled) order = read_permutation(split, dataset::Role::kIdentity, first, count);
-    std::optional<DetailedBlock> detailed;
-    if (options.details)
-      detailed = add_details(model, sites, split, block, first, *options.details, options.seed);
-    // 1. Every method, as stored and (D.3) with the details.
-    for (RunningMethod& method : running) {
-      method.predict(block.identity, block.pose, predicted);
-      method.score(block, first, predicted);
-      if (&method == &mapped) add_vertex_errors(predicted, block.target, order, error_sum);
-      if (detailed) {
-        method.predict(detailed->identity, block.pose, detailed_out);
-        method.score_detail(*detailed, predicted, detailed_out, order);
-      }
-      if (&method == &running.back() && methods.network) {
-        // 2. Robustness of the network: vertex order (D.1) and pose noise (D.2).
-        const std::vector<double> network_pmd = pmd_per_row(predicted, block.target);
-        check_order(*methods.network, block, predicted, options.seed, first, totals);
-        check_noise(*methods.network, block, network_pmd, options, first, totals);
-      }
-    }
+    checker.check_block(first, count);
     if (options.progress) options.progress(count);
   }
+  return checker.finish();
+}
 
-  SplitCheck check;
-  check.split = split.name;
-  check.triplets = N;
-  const auto n = static_cast<double>(N);
-  std::size_t next = 0;
-  check.identity_unchanged = running[next++].finish(N, options.ranked);
-  check.skeleton = running[next++].finish(N, options.ranked);
-  if (methods.maxpool) check.baseline = running[next++].finish(N, options.ranked);
-  if (methods.network) {
-    check.network = running[next++].finish(N, options.ranked);
-    OrderCheck& order = check.order.emplace();
-    order.invariance_mean = totals.invariance / n;
-    order.invariance_max = totals.invariance_max;
-    order.correspondence_scale = totals.scale / n;
-    order.invariance_ratio =
-        totals.scale > 0 ? totals.invariance / totals.scale : (totals.invariance > 0 ? 1.0 : 0.0);
-    order.identity_order_pmd = totals.identity_order / n;
-    order.pose_order_pmd = totals.pose_order / n;
-    order.follows_identity_order = order.identity_order_pmd < order.pose_order_pmd;
-    order.passed = order.invariance_ratio <= kInvarianceRatioLimit;
-    for (std::size_t level = 0; level < options.noise_sigmas.size(); ++level)
-      check.noise.push_back({options.noise_sigmas[level], totals.noise[level] / n});
-  }
-  check.error_map.method = methods.network ? "network" : "skeleton";
-  check.error_map.mean_error = error_sum / n;
-  check.error_map.worst_parts = worst_parts(model, check.error_map.mean_error, options.worst_parts);
-  return check;
+SplitCheck check_split(const CheckMethods& methods, const DatasetSplit& split,
+                       const CheckOptions& options) {
+  return check_split(methods.skeleton.model(), standard_methods(methods), split, options);
 }
 
 TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,

@@ -28,37 +28,17 @@ std::string percent(const std::optional<double>& fraction) {
   return fraction ? formatted("%.0f %%", *fraction * 100) : "—";
 }
 
-std::string network_label(const CheckedNetwork& network) {
-  return "NPT " + std::string(to_string(network.variant)) + " (`" + network.weights + "`)";
-}
-constexpr const char* kIdentityLabel = "identity mesh unchanged";
-constexpr const char* kSkeletonLabel = "skeleton-driven (seed C.1)";
-
-// The methods of a report in Table 4's order: label and the method's check in a split.
-struct ReportedMethod {
-  std::string label;
-  std::function<const MethodCheck&(const SplitCheck&)> of;
-};
-std::vector<ReportedMethod> methods_of(const CheckReport& report) {
-  std::vector<ReportedMethod> methods{
-      {kIdentityLabel,
-       [](const SplitCheck& s) -> const MethodCheck& { return s.identity_unchanged; }},
-      {kSkeletonLabel, [](const SplitCheck& s) -> const MethodCheck& { return s.skeleton; }}};
-  if (!report.baselines.empty())
-    methods.push_back({network_label(report.baselines.front()),
-                       [](const SplitCheck& s) -> const MethodCheck& { return *s.baseline; }});
-  if (report.network)
-    methods.push_back({"**" + network_label(*report.network) + "**",
-                       [](const SplitCheck& s) -> const MethodCheck& { return *s.network; }});
-  return methods;
+// A method's row label in the tables: the checked method stands out.
+std::string table_label(const CheckedMethod& method) {
+  return method.checked ? "**" + method.label + "**" : method.label;
 }
 
 // The method whose distribution, worst pairs and error map the report shows.
-std::string primary_label(const CheckReport& report) {
-  return report.network ? network_label(*report.network) : kSkeletonLabel;
+const std::string& primary_label(const CheckReport& report) {
+  return subject_of(report.methods).label;
 }
 const MethodCheck& primary(const CheckReport& report, const SplitCheck& split) {
-  return report.network ? *split.network : split.skeleton;
+  return split.method(subject_of(report.methods).key);
 }
 
 // " · protocol `3d-corenet`" after every table's heading, when the dataset has a protocol.
@@ -78,10 +58,10 @@ void comparison_table(
   out << "\n|---|";
   for (std::size_t s = 0; s < report.splits.size(); ++s)
     out << "---:|";
-  for (const ReportedMethod& method : methods_of(report)) {
-    out << "\n| " << method.label << " |";
+  for (const CheckedMethod& method : report.methods) {
+    out << "\n| " << table_label(method) << " |";
     for (const SplitCheck& split : report.splits)
-      out << " " << scaled(value(method.of(split))) << " |";
+      out << " " << scaled(value(split.method(method.key))) << " |";
   }
   out << "\n";
 }
@@ -89,11 +69,11 @@ void comparison_table(
 void conventions_table(std::ostream& out, const CheckReport& report) {
   out << "| method | split | PMD ×10⁴ (m², NPT) | mean vertex error (mm) | scale-normalised PMD "
          "×10⁴ |\n|---|---|---:|---:|---:|\n";
-  for (const ReportedMethod& method : methods_of(report))
+  for (const CheckedMethod& method : report.methods)
     for (const SplitCheck& split : report.splits) {
-      const MethodCheck& m = method.of(split);
-      out << "| " << method.label << " | " << split.split << " | " << scaled(m.pmd.mean) << " | "
-          << millimetres(m.mean_vertex_error) << " | " << scaled(m.scaled_pmd) << " |\n";
+      const MethodCheck& m = split.method(method.key);
+      out << "| " << table_label(method) << " | " << split.split << " | " << scaled(m.pmd.mean)
+          << " | " << millimetres(m.mean_vertex_error) << " | " << scaled(m.scaled_pmd) << " |\n";
     }
 }
 
@@ -129,12 +109,12 @@ void detail_table(std::ostream& out, const CheckReport& report) {
   for (std::size_t r = 0; r < kDetailRegionNames.size(); ++r)
     out << "---:|";
   out << "\n";
-  for (const ReportedMethod& method : methods_of(report))
+  for (const CheckedMethod& method : report.methods)
     for (const SplitCheck& split : report.splits) {
-      const MethodCheck& m = method.of(split);
+      const MethodCheck& m = split.method(method.key);
       if (!m.detail) continue;
-      out << "| " << method.label << " | " << split.split << " | " << scaled(m.pmd.mean) << " | "
-          << scaled(m.detail->pmd_mean) << " |";
+      out << "| " << table_label(method) << " | " << split.split << " | " << scaled(m.pmd.mean)
+          << " | " << scaled(m.detail->pmd_mean) << " |";
       for (const std::optional<double>& kept : m.detail->survival)
         out << " " << percent(kept) << " |";
       out << "\n";
@@ -243,6 +223,18 @@ ordered_json method_json(const MethodCheck& method) {
   return out;
 }
 
+// A split's methods, the checked one first (what the check is about), then the others in the
+// table's order.
+void add_methods_json(const CheckReport& report, const SplitCheck& split, ordered_json& out) {
+  std::vector<const CheckedMethod*> rows;
+  for (const CheckedMethod& method : report.methods)
+    rows.push_back(&method);
+  std::stable_partition(rows.begin(), rows.end(),
+                        [](const CheckedMethod* method) { return method->checked; });
+  for (const CheckedMethod* method : rows)
+    out[method->key] = method_json(split.method(method->key));
+}
+
 ordered_json network_json(const CheckedNetwork& network) {
   return {{"weights", network.weights},
           {"weights_sha256", network.weights_sha256},
@@ -256,8 +248,9 @@ std::string check_markdown(const CheckReport& report) {
   std::ostringstream out;
   out << "# smplsynth check\n\n";
   if (report.network)
-    out << "Network: " << network_label(*report.network) << ", " << report.network->widths
-        << ", SHA-256 " << report.network->weights_sha256.substr(0, 12) << "…\n";
+    out << "Network: " << network_label(report.network->variant, report.network->weights) << ", "
+        << report.network->widths << ", SHA-256 " << report.network->weights_sha256.substr(0, 12)
+        << "…\n";
   else
     out << "Network: none (no `--weights`): the baselines alone\n";
   out << "Model: `" << report.model << "` (the skeleton method's joints and weights, D.3)\n"
@@ -345,10 +338,7 @@ std::string check_json(const CheckReport& report) {
   for (const SplitCheck& split : report.splits) {
     ordered_json s;
     s["triplets"] = split.triplets;
-    if (split.network) s["network"] = method_json(*split.network);
-    s["identity_unchanged"] = method_json(split.identity_unchanged);
-    s["skeleton"] = method_json(split.skeleton);
-    if (split.baseline) s["baseline"] = method_json(*split.baseline);
+    add_methods_json(report, split, s);
     if (split.order)
       s["order"] = {{"invariance_mean", split.order->invariance_mean},
                     {"invariance_max", split.order->invariance_max},
@@ -358,7 +348,7 @@ std::string check_json(const CheckReport& report) {
                     {"pose_order_pmd", split.order->pose_order_pmd},
                     {"follows_identity_order", split.order->follows_identity_order},
                     {"passed", split.order->passed}};
-    if (split.network) {
+    if (split.order) {  // D.2 ran with D.1, on the checked method
       ordered_json noise = ordered_json::array();
       for (const NoiseCheck& level : split.noise)
         noise.push_back({{"sigma", level.sigma}, {"pmd_mean", level.pmd_mean}});

@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "smplsynth/transfer/dataset_transfer.hpp"
@@ -41,13 +43,57 @@ struct PmdSummary {
 // scores is empty.
 PmdSummary summarise_pmd(const std::vector<ScoredTriplet>& scores, int ranked);
 
-// What check_split runs on every triplet. The skeleton method is always run (it needs no
+// A method's outputs for B triplets, each mesh a row of (x,y,z) triples in the stored vertex order.
+//   identity  B×3V, metres
+//   pose      B×3Vp, metres
+//   out       resized to B×3V, metres: the identity in the pose, identity vertex order
+using PredictMeshes =
+    std::function<void(const RowMatrixXf& identity, const RowMatrixXf& pose, RowMatrixXf& out)>;
+
+// One row of the table of checked methods. check_split's loop, the Markdown's tables and the JSON
+// all read the table, so that a method is added by adding its row (standard_methods(), or a
+// caller's own rows appended to it).
+struct CheckedMethod {
+  std::string key;        // its results' name: SplitCheck::method() and the JSON's key
+  std::string label;      // its row in the Markdown tables
+  PredictMeshes predict;  // what it runs on every block of triplets
+  // False for the identity left unchanged: it carries no detail into a pose, so D.3 measures no
+  // survival for it.
+  bool transfers = true;
+  // The method under check, at most one (the network): D.1 and D.2 run on it, and the report's
+  // distribution, worst pairs and error map are its; bold in the tables, first in the JSON.
+  bool checked = false;
+};
+
+// The keys of standard_methods()' rows: check.json's keys, which its readers rely on.
+inline constexpr const char* kIdentityUnchangedMethod = "identity_unchanged";
+inline constexpr const char* kSkeletonMethod = "skeleton";
+inline constexpr const char* kBaselineMethod = "baseline";
+inline constexpr const char* kNetworkMethod = "network";
+
+// The method a report is about: the checked one, else the skeleton method (subject_of errs when
+// the table has neither, or two checked methods).
+const CheckedMethod& subject_of(std::span<const CheckedMethod> methods);
+
+// What `smplsynth check` runs on every triplet. The skeleton method is always run (it needs no
 // training, only the dataset's model, which D.3 uses too); the networks when given.
 struct CheckMethods {
   const SkeletonTransfer& skeleton;  // seed C.1, over the model the dataset was made with
   NptNetwork* network = nullptr;     // the checked network: D.1, D.2 and the error map are its
   NptNetwork* maxpool = nullptr;     // baseline: the max-pool variant (seed C.2)
+  // The networks' weights files as the user named them, for their labels ({}: a caller may leave
+  // them out of its braces without -Wmissing-field-initializers).
+  std::string network_weights{};
+  std::string maxpool_weights{};
 };
+
+// "NPT original (`W`)": the label of a network of `variant` loaded from `weights`.
+std::string network_label(NptVariant variant, std::string_view weights);
+
+// The table of `methods`, in the report's order (the seed's Table 4): the identity left unchanged,
+// the skeleton method, the max-pool baseline and the checked network, the last two when given.
+// The rows run `methods`' skeleton and networks, which must outlive them.
+std::vector<CheckedMethod> standard_methods(const CheckMethods& methods);
 
 struct CheckOptions {
   int batch = 8;                                             // triplets per network call, ≥ 1
@@ -128,28 +174,40 @@ struct ErrorMapFiles {
 // Where a method fails: the per-vertex error (vertex_errors(), metres) averaged over a split's
 // triplets, in model vertex order, for drawing on the model's rest mesh.
 struct ErrorMap {
-  std::string method;                  // "network" or "skeleton": the network's when there is one
+  std::string method;                  // its method's key (CheckedMethod::key)
   Eigen::VectorXd mean_error;          // V, metres
   std::vector<PartError> worst_parts;  // the CheckOptions::worst_parts largest, highest first
   std::optional<ErrorMapFiles> files;  // once drawn (`smplsynth check --report`)
 };
 
+// One method's scores, under its row's key (CheckedMethod::key).
+struct KeyedMethodCheck {
+  std::string key;
+  MethodCheck check;
+};
+
 struct SplitCheck {
   std::string split;
   std::int64_t triplets = 0;
-  MethodCheck identity_unchanged;       // baseline: the identity mesh itself as the prediction
-  MethodCheck skeleton;                 // baseline: seed C.1
-  std::optional<MethodCheck> baseline;  // the max-pool network, when given
-  std::optional<MethodCheck> network;   // the checked network, when given
-  std::optional<OrderCheck> order;      // with a network
-  std::vector<NoiseCheck> noise;  // with a network: one per CheckOptions::noise_sigmas, in order
-  ErrorMap error_map;
+  std::vector<KeyedMethodCheck> methods;  // one per row of the table, in its order
+  std::optional<OrderCheck> order;        // of the checked method, when the table has one
+  std::vector<NoiseCheck> noise;          // likewise: one per CheckOptions::noise_sigmas, in order
+  ErrorMap error_map;                     // of the table's subject_of()
+
+  // The scores of the method called `key`; nullptr when the table had no such row.
+  const MethodCheck* find(std::string_view key) const;
+  // The same; an error when the table had no such row.
+  const MethodCheck& method(std::string_view key) const;
 };
 
-// Runs every method of `methods` on every triplet of `split`, which must have been made with the
-// skeleton method's model. Each triplet's inputs are as stored; a dataset stored shuffled is
-// scored in its stored order (identity and target share it). Error when noise_sigmas holds a
-// negative or non-finite value, for a bad DetailRange, and for meshes not of the model's size.
+// Runs every method of `methods` on every triplet of `split`, which must have been made with
+// `model`. Each triplet's inputs are as stored; a dataset stored shuffled is scored in its stored
+// order (identity and target share it). Error when noise_sigmas holds a negative or non-finite
+// value, for a bad DetailRange, and for meshes not of the model's size.
+SplitCheck check_split(const body::Model& model, std::span<const CheckedMethod> methods,
+                       const dataset::DatasetSplit& split, const CheckOptions& options);
+
+// The same for standard_methods(methods), over the skeleton method's model.
 SplitCheck check_split(const CheckMethods& methods, const dataset::DatasetSplit& split,
                        const CheckOptions& options);
 

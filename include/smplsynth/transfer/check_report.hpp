@@ -43,7 +43,8 @@ struct CheckReport {
   CheckedProtocol protocol;
   std::string model;                      // the model the skeleton method and D.3 used
   std::optional<CheckedNetwork> network;  // the checked network, when given
-  std::vector<CheckedNetwork> baselines;  // 0 or 1: SplitCheck::baseline's network
+  std::vector<CheckedNetwork> baselines;  // 0 or 1: the network of the kBaselineMethod row
+  std::vector<CheckedMethod> methods;     // the table the splits were checked with
   std::optional<DetailRange> details;     // D.3's bump sizes, when it ran
   std::vector<SplitCheck> splits;         // each with its error map's files when drawn
   double error_map_low = 0.0;             // metres: the error drawn white (the maps' smallest)

@@ -85,9 +85,9 @@ TEST(CheckSplit, ReportsBaselinesAndAnOrderInvariantNetworkPasses) {
   options.ranked = 2;
   const SplitCheck check = check_split({tiny_skeleton(), &network, &baseline}, split, options);
   EXPECT_EQ(check.triplets, 7);
-  ASSERT_TRUE(check.baseline.has_value());
-  ASSERT_TRUE(check.network.has_value());
-  EXPECT_EQ(check.network->pmd.worst.size(), 2u);
+  ASSERT_NE(check.find(kBaselineMethod), nullptr);
+  ASSERT_NE(check.find(kNetworkMethod), nullptr);
+  EXPECT_EQ(check.method(kNetworkMethod).pmd.worst.size(), 2u);
 
   // The identity and skeleton baselines, recomputed from the stored meshes.
   double identity_sum = 0.0, skeleton_sum = 0.0, vertex_error_sum = 0.0;
@@ -104,9 +104,10 @@ TEST(CheckSplit, ReportsBaselinesAndAnOrderInvariantNetworkPasses) {
         tiny_skeleton().transfer(identity_mesh, Eigen::Map<const RowMatrixXf>(pose.data(), V, 3)),
         target_mesh);
   }
-  EXPECT_NEAR(check.identity_unchanged.pmd.mean, identity_sum / 7, 1e-15);
-  EXPECT_NEAR(check.skeleton.pmd.mean, skeleton_sum / 7, 1e-12);
-  EXPECT_NEAR(check.identity_unchanged.mean_vertex_error, vertex_error_sum / 7, 1e-15);
+  EXPECT_NEAR(check.method(kIdentityUnchangedMethod).pmd.mean, identity_sum / 7, 1e-15);
+  EXPECT_NEAR(check.method(kSkeletonMethod).pmd.mean, skeleton_sum / 7, 1e-12);
+  EXPECT_NEAR(check.method(kIdentityUnchangedMethod).mean_vertex_error, vertex_error_sum / 7,
+              1e-15);
   EXPECT_EQ(check.error_map.method, "network");
   EXPECT_EQ(check.error_map.mean_error.size(), 42);
 
@@ -116,14 +117,14 @@ TEST(CheckSplit, ReportsBaselinesAndAnOrderInvariantNetworkPasses) {
   EXPECT_LE(check.order->invariance_max, 1e-10);
   EXPECT_GT(check.order->correspondence_scale, 0.0);
   EXPECT_LE(check.order->invariance_ratio, 1e-6);
-  EXPECT_NEAR(check.order->identity_order_pmd, check.network->pmd.mean,
-              1e-6 * check.network->pmd.mean);
+  EXPECT_NEAR(check.order->identity_order_pmd, check.method(kNetworkMethod).pmd.mean,
+              1e-6 * check.method(kNetworkMethod).pmd.mean);
   EXPECT_TRUE(check.order->passed);
 
   // D.2: σ = 0 is the plain run; the levels come in the order asked for.
   ASSERT_EQ(check.noise.size(), 4u);
   EXPECT_EQ(check.noise[0].sigma, 0.0);
-  EXPECT_DOUBLE_EQ(check.noise[0].pmd_mean, check.network->pmd.mean);
+  EXPECT_DOUBLE_EQ(check.noise[0].pmd_mean, check.method(kNetworkMethod).pmd.mean);
   EXPECT_EQ(check.noise[3].sigma, 0.02);
 }
 
@@ -132,7 +133,7 @@ TEST(CheckSplit, WithoutANetworkScoresTheBaselinesAlone) {
   generate_small(dir / "data", /*shuffle=*/true);
   const SplitCheck check =
       check_split({tiny_skeleton()}, open_dataset_split(dir / "data", "train"), {});
-  EXPECT_FALSE(check.network.has_value());
+  EXPECT_EQ(check.find(kNetworkMethod), nullptr);
   EXPECT_FALSE(check.order.has_value());
   EXPECT_TRUE(check.noise.empty());
   EXPECT_EQ(check.error_map.method, "skeleton");
@@ -153,7 +154,7 @@ TEST(CheckSplit, WithABaselineAloneTheErrorMapIsTheSkeletons) {
   NptNetwork baseline(random_npt_weights(kSmallWidths, 4), NptVariant::kMaxPool);
   const SplitCheck with_baseline = check_split({tiny_skeleton(), nullptr, &baseline}, split, {});
   const SplitCheck alone = check_split({tiny_skeleton()}, split, {});
-  ASSERT_TRUE(with_baseline.baseline.has_value());
+  ASSERT_NE(with_baseline.find(kBaselineMethod), nullptr);
   EXPECT_EQ(with_baseline.error_map.method, "skeleton");
   EXPECT_EQ(with_baseline.error_map.mean_error, alone.error_map.mean_error);
 }
@@ -170,7 +171,8 @@ TEST(CheckSplit, ZeroDetailIsThePlainCheck) {
     const SplitCheck check = check_split({tiny_skeleton(), &network},
                                          open_dataset_split(dir / "data", "train"), options);
     for (const MethodCheck* method :
-         {&check.identity_unchanged, &check.skeleton, &*check.network}) {
+         {&check.method(kIdentityUnchangedMethod), &check.method(kSkeletonMethod),
+          &check.method(kNetworkMethod)}) {
       ASSERT_TRUE(method->detail.has_value());
       EXPECT_NEAR(method->detail->pmd_mean, method->pmd.mean, 1e-12 * method->pmd.mean);
       for (const std::optional<double>& kept : method->detail->survival)
@@ -196,7 +198,7 @@ TEST(CheckSplit, CatchesANetworkThatAnswersInThePoseMeshOrder) {
   const DatasetSplit split = open_dataset_split(dir / "data", "train");
   NptNetwork broken(weights, NptVariant::kOriginal);
   const SplitCheck check = check_split({tiny_skeleton(), &broken}, split, {});
-  EXPECT_FALSE(check.baseline.has_value());
+  EXPECT_EQ(check.find(kBaselineMethod), nullptr);
   // Un-permuting by π pairs outputs of unrelated pose vertices: as far off as a wrong
   // correspondence (ratio ≈ 1).
   EXPECT_GT(check.order->invariance_ratio, 0.5);
