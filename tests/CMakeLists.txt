@@ -51,6 +51,7 @@ add_executable(smplsynth_tests
   unit/dataset/plan_test.cpp
   unit/dataset/shard_range_test.cpp
   unit/dataset/triplet_test.cpp
+  unit/transfer/check_methods_test.cpp
   unit/transfer/check_test.cpp
   unit/transfer/dataset_transfer_test.cpp
   unit/transfer/identity_details_test.cpp
