@@ -38,7 +38,7 @@ namespace {
 
 struct CheckCliOptions {
   std::string weights;
-  std::string variant = "original";
+  std::string variant{transfer::to_string(transfer::NptVariant::kOriginal)};
   std::string maxpool_weights;
   std::string data;
   std::string model;
@@ -66,8 +66,7 @@ const Eigen::Vector3f kNetworkColour(0.95f, 0.65f, 0.30f);
 const Eigen::Vector3f kSkeletonColour(0.70f, 0.55f, 0.85f);
 
 transfer::CheckedNetwork describe(const std::string& weights, const transfer::NptNetwork& network) {
-  return {weights, sha256_file(weights), std::string(transfer::to_string(network.variant())),
-          network.widths().to_string()};
+  return {weights, sha256_file(weights), network.variant(), network.widths().to_string()};
 }
 
 FaceMatrix faces_of(const dataset::DatasetSplit& split) {
@@ -96,7 +95,7 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
                  const std::vector<transfer::SplitCheck>& checks, int pairs) {
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
-    const transfer::PmdSummary& summary = checks[s].network->pmd;
+    const transfer::PmdSummary& summary = checks[s].method(transfer::kNetworkMethod).pmd;
     std::vector<transfer::ScoredTriplet> chosen(
         summary.best.begin(),
         summary.best.begin() + std::min<std::ptrdiff_t>(pairs, summary.best.size()));
@@ -125,7 +124,7 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
   report.error_map_low = ramp.low;
   report.error_map_high = ramp.high;
   const body::ModelArrays& a = model.arrays();
-  for (const transfer::SplitCheck& split : report.splits) {
+  for (transfer::SplitCheck& split : report.splits) {
     const transfer::ErrorMapFiles files{"error_map_" + split.split + ".ply",
                                         "error_map_" + split.split + ".png"};
     io::VertexAttributes colours;
@@ -133,7 +132,7 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
     io::export_mesh(dir / files.ply, {a.v_template, a.faces}, colours);
     render::write_error_map_picture(dir / files.png, a.v_template, a.faces,
                                     split.error_map.mean_error, ramp);
-    report.error_maps.push_back(files);
+    split.error_map.files = files;
   }
 }
 
@@ -236,7 +235,8 @@ void run_check(const CheckCliOptions& options, Output& output) {
 
   // 2. The checks, split by split.
   const transfer::SkeletonTransfer skeleton(model);
-  const transfer::CheckMethods methods{skeleton, network.get(), maxpool.get()};
+  const transfer::CheckMethods methods{skeleton, network.get(), maxpool.get(), options.weights,
+                                       options.maxpool_weights};
   transfer::CheckOptions check_options;
   check_options.batch = options.batch;
   check_options.seed = options.seed;
@@ -258,8 +258,9 @@ void run_check(const CheckCliOptions& options, Output& output) {
   if (network) report.network = describe(options.weights, *network);
   if (maxpool) report.baselines.push_back(describe(options.maxpool_weights, *maxpool));
   report.details = check_options.details;
+  report.methods = transfer::standard_methods(methods);
   for (const dataset::DatasetSplit& split : splits)
-    report.splits.push_back(transfer::check_split(methods, split, check_options));
+    report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
   if (!meshes.empty())
     check_identity_meshes(options, methods, meshes, mesh_files, splits.front(), report);

@@ -14,16 +14,10 @@ namespace smplsynth::transfer {
 
 // What was checked, as the report names it.
 struct CheckedNetwork {
-  std::string weights;         // as the user named the file
-  std::string weights_sha256;  // of the file
-  std::string variant;         // "original", "maxpool"
-  std::string widths;          // NptWidths::to_string()
-};
-
-// A split's error map as drawn beside the report (file names relative to the report).
-struct ErrorMapFiles {
-  std::string ply;  // the model's rest mesh, vertices coloured by the mean error
-  std::string png;  // front and back renders of the same
+  std::string weights;                         // as the user named the file
+  std::string weights_sha256;                  // of the file
+  NptVariant variant = NptVariant::kOriginal;  // named by kNptVariantNames
+  std::string widths;                          // NptWidths::to_string()
 };
 
 // One user identity mesh transferred onto one pose mesh (no ground truth).
@@ -49,10 +43,10 @@ struct CheckReport {
   CheckedProtocol protocol;
   std::string model;                      // the model the skeleton method and D.3 used
   std::optional<CheckedNetwork> network;  // the checked network, when given
-  std::vector<CheckedNetwork> baselines;  // 0 or 1: SplitCheck::baseline's network
+  std::vector<CheckedNetwork> baselines;  // 0 or 1: the network of the kBaselineMethod row
+  std::vector<CheckedMethod> methods;     // the table the splits were checked with
   std::optional<DetailRange> details;     // D.3's bump sizes, when it ran
-  std::vector<SplitCheck> splits;
-  std::vector<ErrorMapFiles> error_maps;  // one per split, or none (no --report)
+  std::vector<SplitCheck> splits;         // each with its error map's files when drawn
   double error_map_low = 0.0;             // metres: the error drawn white (the maps' smallest)
   double error_map_high = 0.0;            // metres: the error drawn red (the maps' largest)
   std::vector<IdentityMeshRow> identity_meshes;
