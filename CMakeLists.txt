@@ -121,7 +121,8 @@ smplsynth_module(core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE OpenSSL::Crypto)
 smplsynth_module(io BELOW core
-  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/exr_file.cpp src/io/mesh_file.cpp
+  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/hdf5_guards.cpp
+          src/io/exr_file.cpp src/io/mesh_file.cpp
           src/io/mesh_reader.cpp src/io/obj_reader.cpp src/io/off_reader.cpp src/io/ply_reader.cpp
           src/io/ndarray.cpp src/io/npy.cpp src/io/obj_text.cpp src/io/npz.cpp
           src/io/numpy_pickle.cpp src/io/pickle.cpp src/io/state_dict.cpp

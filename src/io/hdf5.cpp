@@ -9,7 +9,9 @@
 #include <optional>
 #include <utility>
 
+#include "hdf5_c_api.hpp"
 #include "hdf5_format.hpp"
+#include "hdf5_guards.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/file.hpp"
 
@@ -53,36 +55,20 @@ std::string last_hdf5_message() {
   return message;
 }
 
-[[noreturn]] void fail_hdf5(std::string_view where, std::string_view doing) {
+}  // namespace
+
+void fail_hdf5(std::string_view where, std::string_view doing) {
   ensure_quiet();
   std::string message(doing);
   message.append(" (HDF5: ").append(last_hdf5_message()).append(")");
   fail(where, message);
 }
 
-// A temporary HDF5 handle (dataspace, datatype, property list, attribute) closed on scope exit.
-template <herr_t (*Close)(hid_t)>
-class Handle {
- public:
-  Handle(hid_t id, std::string_view where, std::string_view doing) : id_(id) {
-    if (id_ < 0) fail_hdf5(where, doing);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() { Close(id_); }
-  hid_t get() const { return id_; }
-
- private:
-  hid_t id_;
-};
-using Space = Handle<H5Sclose>;
-using Type = Handle<H5Tclose>;
-using Plist = Handle<H5Pclose>;
-using Attribute = Handle<H5Aclose>;
-
 void check(herr_t status, std::string_view where, std::string_view doing) {
   if (status < 0) fail_hdf5(where, doing);
 }
+
+namespace {
 
 hid_t native_type(DType dtype, std::string_view where) {
   switch (dtype) {
@@ -272,51 +258,6 @@ std::int64_t product(std::span<const std::int64_t> shape) {
   return count;
 }
 
-// The external link HDF5 was about to follow when refuse_external_link stopped it, for the error.
-thread_local std::string refused_link;
-
-// Called by HDF5 before it opens the file of an external link anywhere on a path (a soft link
-// may lead through one); refusing keeps every read inside the file that was opened.
-herr_t refuse_external_link(const char*, const char*, const char* file, const char* object,
-                            unsigned*, hid_t, void*) {
-  refused_link = std::string(file) + ":" + object;
-  return -1;
-}
-
-// The name the file holding `object` was opened or created by.
-std::string file_name(hid_t object, const std::string& where) {
-  const ssize_t size = H5Fget_name(object, nullptr, 0);
-  if (size < 0) fail_hdf5(where, "cannot name its file");
-  std::string name(static_cast<std::size_t>(size), '\0');
-  if (H5Fget_name(object, name.data(), name.size() + 1) < 0)
-    fail_hdf5(where, "cannot name its file");
-  return name;
-}
-
-// libhdf5 1.10 decodes a virtual dataset's mapping list trusting the ranks and counts in it (a
-// damaged one overflowed a buffer: format::check_virtual_layout), so before H5Dopen2 decodes
-// the layout of dataset `name` of `parent`, the file's bytes are read for it here: from the disk,
-// after a flush when the file is open for writing. Reading where the header is (H5Oget_info)
-// decodes no layout; when it fails, the open that follows says why.
-void check_layout_before_open(hid_t parent, const std::string& name, hid_t access,
-                              const std::string& where) {
-  H5O_info_t info;
-  if (H5Oget_info_by_name2(parent, name.c_str(), &info, H5O_INFO_BASIC, access) < 0 ||
-      info.type != H5O_TYPE_DATASET)
-    return;
-  unsigned intent = 0;
-  {
-    const Handle<H5Fclose> file(H5Iget_file_id(parent), where, "cannot find its file");
-    check(H5Fget_intent(file.get(), &intent), where, "cannot read how its file is open");
-  }
-  if ((intent & H5F_ACC_RDWR) != 0)
-    check(H5Fflush(parent, H5F_SCOPE_LOCAL), where, "cannot write its file");
-  const MappedFile file(file_name(parent, where));
-  const std::span<const std::byte> bytes = file.bytes();
-  if (bytes.size() < 16) return;  // H5Dopen2 will not find it either
-  format::check_virtual_layout(bytes, format::check_superblock(bytes, where), info.addr, where);
-}
-
 // A check of child `name` of `parent` made before it is opened, with the access property list
 // the open will use; Error naming `where` (the child) when it fails.
 using BeforeOpen = void (*)(hid_t parent, const std::string& name, hid_t access,
@@ -333,62 +274,15 @@ hid_t open_child(hid_t parent, bool present, const std::string& where, std::stri
   const std::string child = child_where(where, name);
   const std::string path(name);
   const Plist plist(create_plist(access), child, "cannot create a property list");
-  check(H5Pset_elink_cb(plist.get(), refuse_external_link, nullptr), child,
-        "cannot guard against external links");
-  refused_link.clear();
+  refuse_external_links(plist.get(), child);
   if (before_open != nullptr) before_open(parent, path, plist.get(), child);
-  const hid_t id = refused_link.empty() ? Open(parent, path.c_str(), plist.get()) : -1;
-  if (id < 0 && !refused_link.empty()) {
-    H5Eclear2(H5E_DEFAULT);
-    fail(child, "an external link to " + refused_link +
-                    ": smplsynth follows no link out of the file it reads");
+  fail_if_link_refused(child);  // before_open's look-up may have met one
+  const hid_t id = Open(parent, path.c_str(), plist.get());
+  if (id < 0) {
+    fail_if_link_refused(child);
+    fail_hdf5(child, "cannot open " + std::string(kind));
   }
-  if (id < 0) fail_hdf5(child, "cannot open " + std::string(kind));
   return id;
-}
-
-// A dataset's values must come from its own file: refuses external storage (H5Pset_external),
-// which HDF5 would read from any file the dataset names.
-void refuse_external_storage(hid_t dataset, const std::string& where) {
-  const Plist plist(H5Dget_create_plist(dataset), where, "cannot read the creation properties");
-  const int count = H5Pget_external_count(plist.get());
-  if (count < 0) fail_hdf5(where, "cannot read the external storage");
-  if (count == 0) return;
-  char name[256] = "";
-  off_t offset = 0;
-  hsize_t size = 0;
-  check(H5Pget_external(plist.get(), 0, sizeof name, name, &offset, &size), where,
-        "cannot read the external storage");
-  fail(where, "stores its values in the external file '" + std::string(name) +
-                  "': smplsynth reads values only from the file itself");
-}
-
-// Why a virtual dataset's source file name leads out of the folder of the file holding it (an
-// absolute path, '..', a printf-like pattern HDF5 would expand), or nullopt when it stays there.
-std::optional<std::string> outside_reason(const std::string& file) {
-  const std::filesystem::path path(file);
-  if (path.empty()) return "an empty file name";
-  if (path.is_absolute()) return "an absolute path";
-  for (const std::filesystem::path& part : path)
-    if (part == "..") return "a path through '..'";
-  if (file.find('%') != std::string::npos) return "a file name pattern ('%')";
-  return std::nullopt;
-}
-
-// Refuses a virtual dataset in a file whose values must be its own, and otherwise every source
-// outside the folder of its file.
-void refuse_foreign_sources(const Dataset& dataset, Sources sources) {
-  const std::vector<VirtualSource> mapped = dataset.virtual_sources();
-  if (mapped.empty()) return;
-  if (sources == Sources::kThisFile)
-    fail(dataset.where(), "a virtual dataset (its rows come from " + mapped.front().file + ":" +
-                              mapped.front().dataset + "): expected its values in the file itself");
-  for (const VirtualSource& source : mapped)
-    if (const std::optional<std::string> reason = outside_reason(source.file))
-      fail(dataset.where(), "a virtual dataset mapping " + source.file + ":" + source.dataset +
-                                ", " + *reason +
-                                ": expected a file named relative to the folder "
-                                "of the file holding it");
 }
 
 }  // namespace
@@ -799,11 +693,7 @@ File File::create(const std::filesystem::path& path) {
 File File::open(const std::filesystem::path& path, Mode mode, Sources sources) {
   ensure_quiet();
   const std::string where = path.string();
-  // Checked from one mapping before libhdf5 parses the file: its superblock and global heaps.
-  const MappedFile file(path);  // refuses FIFOs and devices
-  const std::span<const std::byte> bytes = file.bytes();
-  if (bytes.size() < 16 || !format::has_signature(bytes)) fail(where, "not an HDF5 file");
-  format::check_global_heaps(bytes, where, format::check_superblock(bytes, where));
+  check_file_before_open(path);
   const hid_t id =
       H5Fopen(where.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) fail_hdf5(where, "cannot open the file");

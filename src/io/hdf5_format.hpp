@@ -1,6 +1,7 @@
 // The bytes of an HDF5 file, read by smplsynth before libhdf5 parses them: the structures where
 // libhdf5 1.10 trusts a damaged file too far (hdf5_fuzz found a hang, a 3 GB allocation and a
-// buffer overflow there). Nothing here calls the HDF5 library; io/hdf5.cpp calls these checks.
+// buffer overflow there). Nothing here calls the HDF5 library; io/hdf5_guards.cpp calls these
+// checks before libhdf5 opens a file or a dataset (and io/hdf5.cpp has_signature).
 //
 // File addresses are byte offsets: smplsynth reads only files whose superblock is at byte 0, and
 // libhdf5 takes every address relative to where it found the superblock.
