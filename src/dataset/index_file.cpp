@@ -74,6 +74,28 @@ void write_split(const std::filesystem::path& dir, h5::Group& root, const std::s
   }
 }
 
+// What dataset.h5 holds: the root's attributes, the faces (every shard has the same: the first
+// split's first shard's), and a group per split.
+void write_index(const std::filesystem::path& dir, const Manifest& manifest, h5::Group root) {
+  root.set_attribute("format", kIndexFormat);
+  root.set_attribute("format_version", kShardFormatVersion);
+  root.set_attribute("generator", generator_name());
+  root.set_attribute("command", manifest.command);
+  root.set_attribute("plan", manifest.plan_json);
+  bool faces_copied = false;
+  for (const std::string& split : splits_of(manifest)) {
+    const std::vector<const ShardRecord*> shards = shards_of(manifest, split);
+    if (!faces_copied) {
+      const io::NdArray faces =
+          h5::File::open(dir / shards.front()->file).root().open_dataset("faces").read();
+      root.create_dataset("faces", faces.dtype, faces.shape)
+          .write_rows(0, std::span<const std::byte>(faces.data));
+      faces_copied = true;
+    }
+    write_split(dir, root, split, shards);
+  }
+}
+
 // --- checking dataset.h5 against the manifest -------------------------------------------------
 
 std::string shown(const h5::VirtualSource& source) {
@@ -221,38 +243,11 @@ std::vector<std::string> index_problems(const std::filesystem::path& dir, const 
 }
 
 void write_index_file(const std::filesystem::path& dir, const Manifest& manifest) {
-  const std::filesystem::path path = dir / kIndexName;
-  std::filesystem::path partial = path;
-  partial += ".partial";
-  try {
+  io::write_then_publish(dir / kIndexName, [&](const std::filesystem::path& partial) {
     h5::File file = h5::File::create(partial);
-    {
-      h5::Group root = file.root();
-      root.set_attribute("format", kIndexFormat);
-      root.set_attribute("format_version", kShardFormatVersion);
-      root.set_attribute("generator", generator_name());
-      root.set_attribute("command", manifest.command);
-      root.set_attribute("plan", manifest.plan_json);
-      bool faces_copied = false;
-      for (const std::string& split : splits_of(manifest)) {
-        const std::vector<const ShardRecord*> shards = shards_of(manifest, split);
-        if (!faces_copied) {
-          const io::NdArray faces =
-              h5::File::open(dir / shards.front()->file).root().open_dataset("faces").read();
-          root.create_dataset("faces", faces.dtype, faces.shape)
-              .write_rows(0, std::span<const std::byte>(faces.data));
-          faces_copied = true;
-        }
-        write_split(dir, root, split, shards);
-      }
-    }
+    write_index(dir, manifest, file.root());  // the root group is closed before the file
     file.close();
-    io::publish_file(partial, path);
-  } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);
-    throw;
-  }
+  });
 }
 
 }  // namespace smplsynth::dataset
