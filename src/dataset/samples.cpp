@@ -7,6 +7,7 @@
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/matrix.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/ranges/released_sampler.hpp"
 #include "smplsynth/ranges/sampler.hpp"
@@ -26,7 +27,7 @@ struct SampleMaker::State {
   // The NPT authors' streams (Streams::kNptReleased): their doubles and forward pass; betas and
   // poses above are these rounded to float.
   std::optional<body::ReferenceModel> reference;
-  body::RowMatrixXd betas64, poses64;
+  RowMatrixXd betas64, poses64;
 };
 
 namespace {

@@ -12,19 +12,16 @@
 namespace smplsynth::dataset {
 namespace {
 
-template <class T>
-using RowMatrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 // Rows [first, first + count) of <role>/<name> as a count×(row size) matrix of T.
 template <class T>
-RowMatrix<T> read_block(const DatasetSplit& split, Role role, std::string_view name,
-                        std::int64_t first, std::int64_t count) {
+RowMatrixX<T> read_block(const DatasetSplit& split, Role role, std::string_view name,
+                         std::int64_t first, std::int64_t count) {
   const io::NdArray array = split.reader.read(role, name, first, count);
   std::vector<T> values =
       io::to_c_order<T>(array, split.reader.path().string() + ": " + split.name + "/" +
                                    std::string(role_name(role)) + "/" + std::string(name));
   const auto cols = static_cast<Eigen::Index>(values.size() / static_cast<std::size_t>(count));
-  return Eigen::Map<RowMatrix<T>>(values.data(), count, cols);
+  return Eigen::Map<RowMatrixX<T>>(values.data(), count, cols);
 }
 
 // A 1×3V row of a block as the V×3 mesh it holds.

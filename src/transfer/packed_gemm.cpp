@@ -61,10 +61,8 @@ void pack_columns(const float* x, std::ptrdiff_t ldx, int k0, int depth, int j0,
 
 }  // namespace
 
-PackedMatrix::PackedMatrix(
-    const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
-        weights,
-    const Eigen::Ref<const Eigen::VectorXf>& bias)
+PackedMatrix::PackedMatrix(const Eigen::Ref<const RowMatrixXf>& weights,
+                           const Eigen::Ref<const Eigen::VectorXf>& bias)
     : rows_(static_cast<int>(weights.rows())),
       cols_(static_cast<int>(weights.cols())),
       panel_count_((rows_ + kRows - 1) / kRows),

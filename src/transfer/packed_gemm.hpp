@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "smplsynth/core/aligned_buffer.hpp"
+#include "smplsynth/core/matrix.hpp"
 
 namespace smplsynth::transfer::detail {
 
@@ -31,10 +32,8 @@ class PackedMatrix {
  public:
   PackedMatrix() = default;
   // weights: C_out×C_in row-major, bias: C_out (or empty for zero). Packed in float.
-  PackedMatrix(
-      const Eigen::Ref<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
-          weights,
-      const Eigen::Ref<const Eigen::VectorXf>& bias);
+  PackedMatrix(const Eigen::Ref<const RowMatrixXf>& weights,
+               const Eigen::Ref<const Eigen::VectorXf>& bias);
 
   int rows() const { return rows_; }  // C_out
   int cols() const { return cols_; }  // C_in

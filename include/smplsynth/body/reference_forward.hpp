@@ -4,15 +4,13 @@
 // same `%f` text comes out.
 #pragma once
 
-#include <Eigen/Core>
 #include <span>
 #include <vector>
 
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/core/matrix.hpp"
 
 namespace smplsynth::body {
-
-using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // A model's arrays in double, as the file stores them (float32 files are widened exactly).
 // Symbols as in model.hpp.

@@ -34,7 +34,7 @@ Plan read_dataset_plan(const std::filesystem::path& dir);
 // saying so when the split has no triplets.
 DatasetSplit open_dataset_split(const std::filesystem::path& dir, std::string_view split);
 
-using IndexBlock = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using IndexBlock = RowMatrixX<std::int32_t>;
 
 // Samples [first, first + B) of a split, in stored vertex order (the identity and the target
 // share theirs).

@@ -2,14 +2,15 @@
 // whose last row colours "vertices according to the value of the index").
 #pragma once
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <span>
+
+#include "smplsynth/core/matrix.hpp"
 
 namespace smplsynth::render {
 
 // V×3 8-bit RGB, one row per vertex.
-using VertexColours = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using VertexColours = RowMatrixX<std::uint8_t>;
 
 // Each vertex in its body part's colour (part_palette(), shade.hpp):
 //   part  V body-part indices in [0, 24) (body::vertex_parts())

@@ -5,13 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include "smplsynth/core/matrix.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/core/threading.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {
-
-using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 RowMatrixXf random_matrix(int rows, int cols, std::uint64_t seed) {
   RandomStream random(seed, "gemm-test", 0);
