@@ -169,8 +169,8 @@ set(SMPLSYNTH_MODULES core io body ranges dataset transfer render)
 add_library(smplsynth INTERFACE)
 target_link_libraries(smplsynth INTERFACE smplsynth_transfer smplsynth_render)
 
-# The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
-# vector ABI (which only matters across compilation units) is noise there.
+# The users of core/simd.hpp pass 64-byte vectors to its always-inlined helpers; GCC's note about
+# the vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/skinning.cpp src/transfer/norm_passes.cpp
                             src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -2,47 +2,22 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 
 #include "smplsynth/core/kernel_clones.hpp"
+#include "smplsynth/core/simd.hpp"
 
 namespace smplsynth::body::detail {
 namespace {
 
-constexpr int kLanes = SkinningWeights::kBlock;
+using simd::Floats;
+using simd::Ints;
+using simd::kLanes;
+using simd::load;
+using simd::shuffle;
+using simd::splat;
+using simd::store;
+static_assert(SkinningWeights::kBlock == kLanes, "a block of vertices is one vector of each");
 constexpr int kEntries = SkinningWeights::kDeltaEntries;
-typedef float VecF __attribute__((vector_size(kLanes * sizeof(float))));
-typedef std::int32_t VecI __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
-
-// The helpers below are always inlined into the per-ISA clones (CMakeLists.txt silences GCC's
-// vector-ABI note for this file).
-[[gnu::always_inline]] inline VecF load(const float* p) {
-  VecF v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline VecI load(const std::int32_t* p) {
-  VecI v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void store(float* p, VecF v) {
-  std::memcpy(p, &v, sizeof v);
-}
-[[gnu::always_inline]] inline VecF splat(float x) {
-  return VecF{} + x;
-}
-// Lane k of the result is lane mask[k] of the 32 lanes (low, high): vpermt2ps on AVX-512.
-[[gnu::always_inline]] inline VecF shuffle(VecF low, VecF high, VecI mask) {
-#if defined(__clang__)
-  VecF out;  // clang has no variable two-source shuffle builtin
-  for (int k = 0; k < kLanes; ++k)
-    out[k] = mask[k] < kLanes ? low[mask[k]] : high[mask[k] - kLanes];
-  return out;
-#else
-  return __builtin_shuffle(low, high, mask);
-#endif
-}
 
 // Shuffle masks that turn 16 interleaved (x,y,z) vertices — three vectors a, b, c — into x, y
 // and z vectors and back.
@@ -77,38 +52,38 @@ SMPLSYNTH_KERNEL_CLONES
 void skin_blocks(int first_block, int last_block, int slots, const std::int32_t* block_joint,
                  const float* block_weight, const float* delta, int delta_stride,
                  const float* posed, const float* transl, float* out) {
-  VecI gather_ab[3], gather_c[3], pack_xy[3], pack_z[3];
+  Ints gather_ab[3], gather_c[3], pack_xy[3], pack_z[3];
   for (int axis = 0; axis < 3; ++axis) {
     gather_ab[axis] = load(kMasks.gather_ab[axis].data());
     gather_c[axis] = load(kMasks.gather_c[axis].data());
     pack_xy[axis] = load(kMasks.pack_xy[axis].data());
     pack_z[axis] = load(kMasks.pack_z[axis].data());
   }
-  VecF table_low[kEntries], table_high[kEntries];
+  Floats table_low[kEntries], table_high[kEntries];
   for (int i = 0; i < kEntries; ++i) {
     table_low[i] = load(delta + i * delta_stride);
     table_high[i] = load(delta + i * delta_stride + kLanes);
   }
-  const VecF tx = splat(transl[0]), ty = splat(transl[1]), tz = splat(transl[2]);
+  const Floats tx = splat(transl[0]), ty = splat(transl[1]), tz = splat(transl[2]);
   for (int block = first_block; block < last_block; ++block) {
     // 1. T = Σ_s w_s (A_{j_s} − I), entry by entry, for 16 vertices at once.
-    VecF t[kEntries] = {};
+    Floats t[kEntries] = {};
     for (int s = 0; s < slots; ++s) {
       const std::size_t at = (static_cast<std::size_t>(block) * slots + s) * kLanes;
-      const VecI joint = load(block_joint + at);
-      const VecF weight = load(block_weight + at);
+      const Ints joint = load(block_joint + at);
+      const Floats weight = load(block_weight + at);
       for (int i = 0; i < kEntries; ++i)
         t[i] += weight * shuffle(table_low[i], table_high[i], joint);
     }
     // 2. The block's positions as x, y, z vectors.
     const float* p = posed + static_cast<std::size_t>(block) * 3 * kLanes;
-    const VecF a = load(p), b = load(p + kLanes), c = load(p + 2 * kLanes);
-    VecF xyz[3];
+    const Floats a = load(p), b = load(p + kLanes), c = load(p + 2 * kLanes);
+    Floats xyz[3];
     for (int axis = 0; axis < 3; ++axis)
       xyz[axis] = shuffle(shuffle(a, b, gather_ab[axis]), c, gather_c[axis]);
     // 3. v = p + T·[p; 1] + transl.
-    VecF moved[3];
-    const VecF shift[3] = {tx, ty, tz};
+    Floats moved[3];
+    const Floats shift[3] = {tx, ty, tz};
     for (int r = 0; r < 3; ++r)
       moved[r] =
           xyz[r] +
@@ -147,7 +122,7 @@ void skin_vertices(int first, int last, int slots, const std::int32_t* slot_join
 SkinningWeights::SkinningWeights(const SparseRowMatrixXf& weights)
     : vertices_(static_cast<int>(weights.rows())) {
   const int J = static_cast<int>(weights.cols());
-  delta_stride_ = std::max(2 * kLanes, (J + kLanes - 1) / kLanes * kLanes);
+  delta_stride_ = std::max(2 * kLanes, simd::padded(J));
   vectorised_ = J <= 2 * kLanes;
   slots_ = 1;
   for (int v = 0; v < vertices_; ++v)

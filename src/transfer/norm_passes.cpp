@@ -4,35 +4,29 @@
 #include <cmath>
 
 #include "smplsynth/core/kernel_clones.hpp"
+#include "smplsynth/core/simd.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {
 
-constexpr int kLanes = 16;
+using simd::Floats;
+using simd::kLanes;
+using simd::load;
+using simd::padded;
+using simd::splat;
+using simd::store;
 constexpr double kEps = 1e-5;  // PyTorch's InstanceNorm1d default
-typedef float Vec __attribute__((vector_size(kLanes * sizeof(float))));
 typedef float HalfVec __attribute__((vector_size(8 * sizeof(float))));
 typedef double DoubleVec __attribute__((vector_size(8 * sizeof(double))));
 
-// Helpers of the kernels below, always inlined so that each ISA clone gets its own copy (and no
-// 64-byte vector crosses a call).
-#define SMPLSYNTH_INLINE inline __attribute__((always_inline))
+// The helpers below are always inlined, as simd.hpp's are: no 64-byte vector crosses a call.
 
-SMPLSYNTH_INLINE const Vec& at(const float* p) {
-  return *reinterpret_cast<const Vec*>(p);
-}
-SMPLSYNTH_INLINE Vec& at(float* p) {
-  return *reinterpret_cast<Vec*>(p);
-}
-SMPLSYNTH_INLINE int padded(int n) {
-  return (n + kLanes - 1) / kLanes * kLanes;
-}
 // γ or β of 16 vertices: c[0]·x + c[1]·y + c[2]·z + c[3].
-SMPLSYNTH_INLINE Vec modulation(const float c[4], const IdentityRows& id, int v) {
-  return c[0] * at(id.x + v) + c[1] * at(id.y + v) + c[2] * at(id.z + v) + c[3];
+[[gnu::always_inline]] inline Floats modulation(const float c[4], const IdentityRows& id, int v) {
+  return c[0] * load(id.x + v) + c[1] * load(id.y + v) + c[2] * load(id.z + v) + c[3];
 }
-SMPLSYNTH_INLINE Vec relu(Vec a) {
-  return a > 0 ? a : Vec{};
+[[gnu::always_inline]] inline Floats relu(Floats a) {
+  return a > 0 ? a : Floats{};
 }
 
 // out = relu(γ ⊙ (x − mean)·scale + β) over the padded row.
@@ -40,8 +34,8 @@ SMPLSYNTH_KERNEL_CLONES
 void modulate_row(const float* x, NormCoefficients norm, const IdentityRows& id,
                   const Modulation& m, float* out) {
   for (int v = 0; v < padded(id.n); v += kLanes) {
-    const Vec normalized = (at(x + v) - norm.mean) * norm.scale;
-    at(out + v) = relu(modulation(m.gamma, id, v) * normalized + modulation(m.beta, id, v));
+    const Floats normalized = (load(x + v) - norm.mean) * norm.scale;
+    store(out + v, relu(modulation(m.gamma, id, v) * normalized + modulation(m.beta, id, v)));
   }
 }
 
@@ -50,24 +44,24 @@ SMPLSYNTH_KERNEL_CLONES
 void modulate_row_pair(const float* x, NormCoefficients norm, const IdentityRows& id,
                        const Modulation& m1, const Modulation& m2, float* out1, float* out2) {
   for (int v = 0; v < padded(id.n); v += kLanes) {
-    const Vec normalized = (at(x + v) - norm.mean) * norm.scale;
-    at(out1 + v) = relu(modulation(m1.gamma, id, v) * normalized + modulation(m1.beta, id, v));
-    at(out2 + v) = relu(modulation(m2.gamma, id, v) * normalized + modulation(m2.beta, id, v));
+    const Floats normalized = (load(x + v) - norm.mean) * norm.scale;
+    store(out1 + v, relu(modulation(m1.gamma, id, v) * normalized + modulation(m1.beta, id, v)));
+    store(out2 + v, relu(modulation(m2.gamma, id, v) * normalized + modulation(m2.beta, id, v)));
   }
 }
 
 SMPLSYNTH_KERNEL_CLONES
 void normalize_relu_row(float* x, int n, NormCoefficients norm) {
   for (int v = 0; v < padded(n); v += kLanes)
-    at(x + v) = relu((at(x + v) - norm.mean) * norm.scale);
+    store(x + v, relu((load(x + v) - norm.mean) * norm.scale));
 }
 
 SMPLSYNTH_KERNEL_CLONES
 float row_max(const float* x, int n) {
   const int whole = n / kLanes * kLanes;
-  Vec lanes = x[0] + Vec{};
+  Floats lanes = splat(x[0]);
   for (int v = 0; v < whole; v += kLanes)
-    lanes = at(x + v) > lanes ? at(x + v) : lanes;
+    lanes = load(x + v) > lanes ? load(x + v) : lanes;
   float best = x[0];
   for (int lane = 0; lane < kLanes; ++lane)
     best = std::max(best, lanes[lane]);
@@ -79,7 +73,7 @@ float row_max(const float* x, int n) {
 SMPLSYNTH_KERNEL_CLONES
 void affine_row(const float coefficients[4], const IdentityRows& id, float* out) {
   for (int v = 0; v < padded(id.n); v += kLanes)
-    at(out + v) = modulation(coefficients, id, v);
+    store(out + v, modulation(coefficients, id, v));
 }
 
 }  // namespace

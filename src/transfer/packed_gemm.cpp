@@ -7,14 +7,16 @@
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/kernel_clones.hpp"
+#include "smplsynth/core/simd.hpp"
 
 namespace smplsynth::transfer::detail {
 namespace {
 
-constexpr int kLanes = 16;
+using simd::Floats;
+using simd::kLanes;
+using simd::load;
+using simd::store;
 constexpr int kVectors = kColumns / kLanes;
-typedef float Vec __attribute__((vector_size(kLanes * sizeof(float))));
-typedef float UnalignedVec __attribute__((vector_size(kLanes * sizeof(float)), aligned(4)));
 
 // One kRows × kColumns tile of Y over `depth` input channels:
 //   w: depth × kRows (packed panel), x: depth × kColumns (packed panel, 64-byte aligned),
@@ -23,16 +25,16 @@ SMPLSYNTH_KERNEL_CLONES
 void tile_kernel(int depth, const float* __restrict w, const float* __restrict x,
                  float* __restrict y, std::ptrdiff_t ldy, const float* __restrict bias,
                  bool first) {
-  Vec acc[kRows][kVectors];
+  // The bias in every lane, exactly (a −0 stays −0, where simd::splat would make it +0).
+  Floats acc[kRows][kVectors];
   for (int i = 0; i < kRows; ++i)
     for (int q = 0; q < kVectors; ++q)
-      acc[i][q] = first ? bias[i] - Vec{}
-                        : *reinterpret_cast<const UnalignedVec*>(y + i * ldy + q * kLanes);
+      acc[i][q] = first ? bias[i] - Floats{} : load(y + i * ldy + q * kLanes);
   for (int k = 0; k < depth; ++k) {
-    const Vec* row = reinterpret_cast<const Vec*>(x + k * kColumns);
-    Vec xs[kVectors];
+    const float* row = x + k * kColumns;
+    Floats xs[kVectors];
     for (int q = 0; q < kVectors; ++q)
-      xs[q] = row[q];
+      xs[q] = load(row + q * kLanes);
     for (int i = 0; i < kRows; ++i) {
       const float weight = w[k * kRows + i];
       for (int q = 0; q < kVectors; ++q)
@@ -41,7 +43,7 @@ void tile_kernel(int depth, const float* __restrict w, const float* __restrict x
   }
   for (int i = 0; i < kRows; ++i)
     for (int q = 0; q < kVectors; ++q)
-      *reinterpret_cast<UnalignedVec*>(y + i * ldy + q * kLanes) = acc[i][q];
+      store(y + i * ldy + q * kLanes, acc[i][q]);
 }
 
 // Copies X[k0 : k0+depth, j0 : j0+width] into kColumns-wide panels, zero-padding the last.
