@@ -121,7 +121,8 @@ smplsynth_module(core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE OpenSSL::Crypto)
 smplsynth_module(io BELOW core
-  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/exr_file.cpp src/io/mesh_file.cpp
+  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/hdf5_guards.cpp
+          src/io/exr_file.cpp src/io/mesh_file.cpp
           src/io/mesh_reader.cpp src/io/obj_reader.cpp src/io/off_reader.cpp src/io/ply_reader.cpp
           src/io/ndarray.cpp src/io/npy.cpp src/io/obj_text.cpp src/io/npz.cpp
           src/io/numpy_pickle.cpp src/io/pickle.cpp src/io/state_dict.cpp
@@ -169,8 +170,8 @@ set(SMPLSYNTH_MODULES core io body ranges dataset transfer render)
 add_library(smplsynth INTERFACE)
 target_link_libraries(smplsynth INTERFACE smplsynth_transfer smplsynth_render)
 
-# The skinning kernel passes 64-byte vectors between always-inlined helpers; GCC's note about the
-# vector ABI (which only matters across compilation units) is noise there.
+# The users of core/simd.hpp pass 64-byte vectors to its always-inlined helpers; GCC's note about
+# the vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/skinning.cpp src/transfer/norm_passes.cpp
                             src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
