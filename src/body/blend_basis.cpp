@@ -1,13 +1,15 @@
 #include "blend_basis.hpp"
 
 #include "smplsynth/core/kernel_clones.hpp"
+#include "smplsynth/core/simd.hpp"
 
 namespace smplsynth::body::detail {
 namespace {
 
-constexpr int kLanes = 16;  // floats per vector
+using simd::kLanes;
 constexpr int kVectors = BlendBasis::kTile / kLanes;
-typedef float Vec __attribute__((vector_size(kLanes * sizeof(float))));
+// The tiles are 64-byte aligned (BlendBasis), so the kernels read them as aligned vectors.
+using Vec = simd::Floats;
 
 // Four bodies × one tile. dirs: D×kTile (this tile), coef rows at coef_stride.
 SMPLSYNTH_KERNEL_CLONES

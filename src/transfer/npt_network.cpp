@@ -8,6 +8,7 @@
 #include "norm_passes.hpp"
 #include "packed_gemm.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/simd.hpp"
 
 namespace smplsynth::transfer {
 namespace {
@@ -16,11 +17,7 @@ using detail::IdentityRows;
 using detail::Modulation;
 using detail::PackedMatrix;
 
-constexpr int kLanes = 16;
-
-std::ptrdiff_t padded(int n) {
-  return (n + kLanes - 1) / kLanes * kLanes;
-}
+using simd::padded;
 
 std::vector<Modulation> modulations(const SpadainWeights& unit) {
   std::vector<Modulation> out(unit.gamma.weight.rows());

@@ -15,7 +15,9 @@
   * training steps at the default subset size fault memory in at most 1/20 as often once
     train.py has set glibc's allocator (keep_freed_memory) as without it (with glibc's default
     settings: no MALLOC_* or GLIBC_TUNABLES in the environment, no preloaded allocator);
-  * `smplsynth check` loads the checkpoint train.py wrote and reports on it.
+  * `smplsynth check` loads the checkpoint train.py wrote and reports on it;
+  * tools/npt/grow.py widens weights without changing the network's output (in PyTorch, and as
+    `smplsynth check` scores them), and train.py continues from the wider weights.
 
 usage: test_train.py SMPLSYNTH_BINARY
 """
@@ -36,6 +38,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(TRAIN.parent))
 import train  # noqa: E402
 from checks import check, finish, run  # noqa: E402
+from grow import grow  # noqa: E402
+from npt_model import NPT  # noqa: E402
 from subsets import SplitInMemory  # noqa: E402
 
 
@@ -129,8 +133,41 @@ def test_keeps_freed_memory():
           f"training steps fault memory in only without keep_freed_memory: {faults}")
 
 
+def test_grow_keeps_the_function():
+    torch.manual_seed(0)
+    for maxpool in (False, True):
+        small = NPT((4, 8, 16), maxpool)
+        for parameter in small.parameters():
+            parameter.data.normal_(0.0, 0.3)  # far from the zero init, so every weight matters
+        wide = NPT((8, 16, 40), maxpool)
+        wide.load_state_dict(grow(small.state_dict(), (8, 16, 40)))
+        pose, identity = torch.randn(2, 3, 50), torch.randn(2, 3, 50)
+        with torch.no_grad():
+            difference = (small(pose, identity) - wide(pose, identity)).abs().max().item()
+        check(difference < 1e-5, f"grown network computes the small one's output (maxpool={maxpool}): {difference}")
+    try:
+        grow(NPT((8, 16, 32)).state_dict(), (4, 16, 32))
+        check(False, "grow refuses narrower widths")
+    except ValueError:
+        pass
+
+
+def test_grown_weights(binary, data, tmp):
+    """grow.py's file scores as its source in `smplsynth check`, and train.py continues from it."""
+    grown = tmp / "grown.pt"
+    run(sys.executable, TRAIN.parent / "grow.py", tmp / "a" / "model.pt", "--widths", "6,12,24", "--out", grown)
+    scores = [json.loads(run(binary, "check", "--weights", weights, "--data", data, "--split", "train",
+                             "--json"))["splits"]["train"]["network"]["mean"]
+              for weights in (tmp / "a" / "model.pt", grown)]
+    check(abs(scores[0] - scores[1]) <= 1e-5 * scores[0], f"smplsynth check scores grown weights as the small ones: {scores}")
+    run(sys.executable, TRAIN, data, "--out", tmp / "from-grown", "--widths", "6,12,24", "--batch", "2",
+        "--threads", "1", "--epochs", "1", "--init", grown, "--print-every", "0")
+    check((tmp / "from-grown" / "model.pt").exists(), "train.py --init trains the grown weights")
+
+
 def main():
     binary = Path(sys.argv[1])
+    test_grow_keeps_the_function()
     test_edge_loss()
     test_keeps_freed_memory()
     with tempfile.TemporaryDirectory() as tmp:
@@ -166,6 +203,7 @@ def main():
               f"--eval-every writes eval.csv: {rows}")
 
         test_subsets(data)
+        test_grown_weights(binary, data, tmp)
         more = tmp / "data16"
         run(binary, "generate", "--out", more, "--identities", "3", "--poses", "4", "--triplets", "16", "--quiet")
         test_learns(more, tmp)

@@ -20,7 +20,7 @@ inline constexpr std::array<NamedValue<ExrPixelType>, 3> kExrPixelTypeNames{
      {ExrPixelType::kFloat, "float32"}}};
 inline std::string_view to_string(ExrPixelType type) {
   return name_of(kExrPixelTypeNames, type);
-}  // "uint32", "half", "float32"
+}
 
 // One channel of an image: W·H values, row-major, row 0 at the top (index = row · W + column).
 struct ExrChannel {

@@ -29,7 +29,7 @@ inline constexpr std::array<NamedValue<MeshFormat>, 3> kMeshFormatNames{
     {{MeshFormat::kObj, "obj"}, {MeshFormat::kPly, "ply"}, {MeshFormat::kOff, "off"}}};
 inline std::string_view to_string(MeshFormat format) {
   return name_of(kMeshFormatNames, format);
-}  // "obj", "ply", "off"
+}
 
 // From the file name's extension (case-insensitive); nullopt for any other.
 std::optional<MeshFormat> mesh_format_of(const std::filesystem::path& path);
