@@ -173,8 +173,8 @@ target_link_libraries(smplsynth INTERFACE smplsynth_transfer smplsynth_render)
 # The users of core/simd.hpp pass 64-byte vectors to its always-inlined helpers; GCC's note about
 # the vector ABI (which only matters across compilation units) is noise there.
 set_source_files_properties(src/body/blend_basis.cpp src/body/skinning.cpp
-                            src/transfer/norm_passes.cpp src/transfer/packed_gemm.cpp
-                            PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+                            src/transfer/norm_passes.cpp src/transfer/npt_network.cpp
+                            src/transfer/packed_gemm.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 set_source_files_properties(src/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
   SMPLSYNTH_VERSION="${PROJECT_VERSION}")
 # The sampler's draws must round the same everywhere (sampler.hpp): no fused multiply-add.

@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "hdf5_format.hpp"
 #include "hdf5_guards.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/named_values.hpp"
 #include "smplsynth/io/file.hpp"
 
 namespace smplsynth::io::hdf5 {
@@ -225,17 +227,11 @@ AttributeValue read_attribute(hid_t object, std::string_view where, std::string_
   }
 }
 
-const char* kind_name(AttributeValue::Kind kind) {
-  switch (kind) {
-    case AttributeValue::Kind::kString:
-      return "a string";
-    case AttributeValue::Kind::kInteger:
-      return "an integer";
-    case AttributeValue::Kind::kReal:
-      return "a real number";
-  }
-  return "?";
-}
+// An attribute's kind as a message names what was expected or found.
+constexpr std::array<NamedValue<AttributeValue::Kind>, 3> kKindNames{
+    {{AttributeValue::Kind::kString, "a string"},
+     {AttributeValue::Kind::kInteger, "an integer"},
+     {AttributeValue::Kind::kReal, "a real number"}}};
 
 AttributeValue read_attribute_of_kind(hid_t object, std::string_view where, std::string_view name,
                                       AttributeValue::Kind kind) {
@@ -245,8 +241,9 @@ AttributeValue read_attribute_of_kind(hid_t object, std::string_view where, std:
     value.real = static_cast<double>(value.integer);
   }
   if (value.kind != kind) {
-    fail(where, "attribute '" + std::string(name) + "': expected " + kind_name(kind) + ", got " +
-                    kind_name(value.kind));
+    fail(where, "attribute '" + std::string(name) + "': expected " +
+                    std::string(name_of(kKindNames, kind)) + ", got " +
+                    std::string(name_of(kKindNames, value.kind)));
   }
   return value;
 }

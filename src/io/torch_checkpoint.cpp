@@ -422,16 +422,6 @@ StateDict read_any(std::span<const std::byte> bytes, std::string_view where,
 
 }  // namespace
 
-std::string_view to_string(TorchFormat format) {
-  switch (format) {
-    case TorchFormat::kLegacy:
-      return "legacy (PyTorch < 1.6)";
-    case TorchFormat::kZip:
-      return "zip (PyTorch >= 1.6)";
-  }
-  return "?";
-}
-
 std::optional<TorchFormat> detect_torch_format(std::span<const std::byte> head) {
   const auto at = [&](std::size_t i) {
     return i < head.size() ? static_cast<std::uint8_t>(head[i]) : std::uint16_t{0x100};

@@ -617,7 +617,7 @@ Validation validate_table_file(const std::filesystem::path& table) {
   try {
     path = resolve_table_path(table.string());
   } catch (const Error& e) {
-    // "NAME: no such file, and no shipped table of that name (...); did you mean ...?"
+    // "NAME: no such file; unknown shipped table 'NAME'; expected ...; did you mean ...?"
     std::string why = e.what();
     const std::string where = table.string() + ": ";
     if (why.starts_with(where)) why.erase(0, where.size());

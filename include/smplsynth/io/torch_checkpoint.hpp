@@ -16,12 +16,14 @@
 // storage offset; they come out in C order. Errors name the file and the tensor's key.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <span>
 #include <string_view>
 
+#include "smplsynth/core/named_values.hpp"
 #include "smplsynth/io/pickle.hpp"
 #include "smplsynth/io/state_dict.hpp"
 
@@ -29,7 +31,11 @@ namespace smplsynth::io {
 
 enum class TorchFormat { kLegacy, kZip };
 // "legacy (PyTorch < 1.6)" or "zip (PyTorch >= 1.6)".
-std::string_view to_string(TorchFormat format);
+inline constexpr std::array<NamedValue<TorchFormat>, 2> kTorchFormatNames{
+    {{TorchFormat::kLegacy, "legacy (PyTorch < 1.6)"}, {TorchFormat::kZip, "zip (PyTorch >= 1.6)"}}};
+inline std::string_view to_string(TorchFormat format) {
+  return name_of(kTorchFormatNames, format);
+}
 
 // The format the first bytes of a file announce (8 are enough); nullopt for anything else.
 std::optional<TorchFormat> detect_torch_format(std::span<const std::byte> head);

@@ -34,7 +34,7 @@ struct Validation {
 // Reads and checks `table` — a path, or the name of a shipped table such as npt-code (shipped.hpp:
 // resolve_table_path), so that every command that reads a table takes both — collecting every finding rather than stopping at the first: TOML
 // syntax (toml++'s message at its line:column), duplicate keys, unknown keys and joint names
-// ("did you mean left_elbow?"), malformed bounds, lo > hi, ties, betas, hard and anatomical
+// ("did you mean 'left_elbow'?"), malformed bounds, lo > hi, ties, betas, hard and anatomical
 // limits. A file that cannot be read is one error naming the file.
 Validation validate_table_file(const std::filesystem::path& table);
 
