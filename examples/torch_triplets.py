@@ -17,9 +17,8 @@ Workers. The Triplets built here (which loads the model and draws the plan's bet
 default), so they start at once; items are only read from it, one call at a time. A Triplets is
 not picklable: a dataset pickled for spawned workers carries the plan options instead, and each
 such process builds its own on its first item. DataLoader sets one thread in each worker, which
-smplsynth's OpenMP loops follow; do not raise it there (smplsynth.set_threads in a
-worker_init_fn): a forked child can hang in GNU OpenMP's thread pool once its parent has run
-one. Batch with `collate_fn=collate_triplets` (examples/torch_dataset.py) so that unshuffled
+smplsynth's OpenMP loops follow (smplsynth.set_threads in a worker_init_fn gives a worker more).
+Batch with `collate_fn=collate_triplets` (examples/torch_dataset.py) so that unshuffled
 faces are not copied into every item.
 
 Demo:  PYTHONPATH=build/release/python /usr/bin/python3 examples/torch_triplets.py

@@ -56,4 +56,10 @@ int thread_count() {
   return omp_get_max_threads();
 }
 
+void end_waiting_threads() {
+  // Only the calling thread's pool is ended (its threads are joined); inside a parallel loop,
+  // where no fork is made, the call refuses and changes nothing.
+  omp_pause_resource_all(omp_pause_soft);
+}
+
 }  // namespace smplsynth

@@ -19,6 +19,11 @@ PYBIND11_MODULE(smplsynth, m) {
         "Threads of the parallel work that this Python thread starts next (0: all cores; "
         "`--threads`). DataLoader workers get 1 from torch.");
   m.def("threads", &smplsynth::thread_count, "The thread count the next call will use.");
+  // A forked child (multiprocessing, DataLoader workers) has only the forking thread: its
+  // OpenMP threads end first, so that the child's first call starts its own (and the parent's
+  // next call starts new ones) instead of waiting for ever on threads that were not copied.
+  pybind11::module_::import("os").attr("register_at_fork")(
+      pybind11::arg("before") = pybind11::cpp_function(&smplsynth::end_waiting_threads));
   python::bind_body(m);
   python::bind_ranges(m);
   python::bind_triplets(m);

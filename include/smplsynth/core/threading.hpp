@@ -18,6 +18,12 @@ void set_thread_count(int requested);
 // The team size the next parallel loop will use.
 int thread_count();
 
+// Ends the OpenMP threads that wait between the calling thread's parallel loops; its next loop
+// starts new ones. fork() copies only the calling thread, and a child that kept their pool would
+// hand its next loop to threads it does not have and wait for them for ever: call this just
+// before a fork (the Python module does, for every os.fork).
+void end_waiting_threads();
+
 // Sets the calling thread's team size for the scope and restores the earlier one after.
 class ScopedThreadCount {
  public:
