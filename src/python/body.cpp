@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "errors.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -22,8 +23,9 @@ struct BodyOutput {
 };
 
 body::Model load_body_model(const std::optional<std::filesystem::path>& model) {
-  py::gil_scoped_release release;
-  return model ? body::load_model(*model) : body::load_default_model();
+  return run_released("Body", "loading the model", [&] {
+    return model ? body::load_model(*model) : body::load_default_model();
+  });
 }
 
 // The batch: B from the first argument given (its first dimension; 1 when none is, smplx's
@@ -62,33 +64,23 @@ class PyBody {
                                   {"global_orient", global_orient},
                                   {"transl", transl}});
     const py::ssize_t B = batch.size, J = model_.joint_count();
-    // 1. The arguments, checked; betas and transl are used in place when they are float32 C-order.
-    FloatArray shape_coefficients(std::vector<py::ssize_t>{B, 0});
-    if (!betas.is_none())
-      shape_coefficients = checked_floats(betas, "betas", {batch.rows("betas"), {-1, "K"}});
+    // 1. The arguments, checked, as B rows (float32 C-order ones in place); one left out has no
+    // columns (zeros).
+    const auto argument = [&](const py::object& value, std::string_view name, Dim columns) {
+      if (value.is_none()) return FloatArray(std::vector<py::ssize_t>{B, 0});
+      return checked_floats(value, name, {batch.rows(name), columns});
+    };
+    const FloatArray shape_coefficients = argument(betas, "betas", {-1, "K"});
     if (shape_coefficients.shape(1) > model_.shape_count())
       fail("betas", "expected shape (B, K) with K at most " + std::to_string(model_.shape_count()) +
                         " (the model's), got " + shape_string(shape_coefficients));
-    FloatArray translation(std::vector<py::ssize_t>{B, 0});
-    if (!transl.is_none())
-      translation = checked_floats(transl, "transl", {batch.rows("transl"), {3, ""}});
-    // 2. The command's pose: B×3J, the global orientation in columns 0..2, then the body joints.
-    RowMatrixXf pose = RowMatrixXf::Zero(B, 3 * J);
-    if (!global_orient.is_none())
-      pose.leftCols(3) = as_rows(
-          checked_floats(global_orient, "global_orient", {batch.rows("global_orient"), {3, ""}}));
-    if (!body_pose.is_none())
-      pose.rightCols(3 * (J - 1)) = as_rows(
-          checked_floats(body_pose, "body_pose", {batch.rows("body_pose"), {3 * (J - 1), ""}}));
-    // 3. The forward pass, without the GIL; one caller at a time, since the pass keeps scratch.
-    body::BodyBatch out;
-    {
-      py::gil_scoped_release release;
-      const std::lock_guard lock(mutex_);
-      pass_.run(as_rows(shape_coefficients), pose, as_rows(translation), out);
-    }
-    // 4. Its buffers as the arrays' memory.
-    auto [owner, bodies] = own(std::move(out));
+    const FloatArray orientation = argument(global_orient, "global_orient", {3, ""});
+    const FloatArray joint_rotations = argument(body_pose, "body_pose", {3 * (J - 1), ""});
+    const FloatArray translation = argument(transl, "transl", {3, ""});
+    // 2. The forward pass, without the GIL.
+    auto [owner, bodies] = own(pose_bodies(as_rows(shape_coefficients), as_rows(orientation),
+                                           as_rows(joint_rotations), as_rows(translation)));
+    // 3. Its buffers as the arrays' memory.
     return {array_over(bodies->vertices.data(), {B, model_.vertex_count(), 3}, owner),
             array_over(bodies->joints.data(), {B, J, 3}, owner)};
   }
@@ -96,6 +88,26 @@ class PyBody {
   const body::Model& model() const { return model_; }
 
  private:
+  // The B bodies (arguments as rows; 0 columns: zeros); one caller at a time, since the pass
+  // keeps scratch.
+  body::BodyBatch pose_bodies(const Eigen::Ref<const RowMatrixXf>& betas,
+                              const Eigen::Ref<const RowMatrixXf>& global_orient,
+                              const Eigen::Ref<const RowMatrixXf>& body_pose,
+                              const Eigen::Ref<const RowMatrixXf>& transl) {
+    const std::int64_t B = betas.rows();
+    const int J = model_.joint_count();
+    body::BodyBatch out;
+    run_released("Body.forward", "posing " + std::to_string(B) + " bodies", [&] {
+      // The command's pose: the global orientation in columns 0..2, then the body joints.
+      RowMatrixXf pose = RowMatrixXf::Zero(B, 3 * J);
+      if (global_orient.cols() > 0) pose.leftCols(3) = global_orient;
+      if (body_pose.cols() > 0) pose.rightCols(3 * (J - 1)) = body_pose;
+      const std::lock_guard lock(mutex_);
+      pass_.run(betas, pose, transl, out);
+    });
+    return out;
+  }
+
   body::Model model_;
   body::ForwardPass pass_;
   std::mutex mutex_;

@@ -5,6 +5,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "errors.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/clamp.hpp"
 #include "smplsynth/ranges/sampler.hpp"
@@ -21,8 +22,9 @@ py::dict report_of(const ranges::Validation& validation, bool strict) {
   py::list findings;
   for (const ranges::Finding& f : validation.findings)
     findings.append(py::dict(py::arg("severity") = std::string(ranges::to_string(f.severity)),
-                             py::arg("where") = f.where, py::arg("message") = f.message,
-                             py::arg("text") = ranges::to_string(f)));
+                             py::arg("where") = text_of(f.where),
+                             py::arg("message") = text_of(f.message),
+                             py::arg("text") = text_of(ranges::to_string(f))));
   return py::dict(py::arg("ok") = validation.ok(strict),
                   py::arg("errors") = validation.count(ranges::Finding::Severity::kError),
                   py::arg("warnings") = validation.count(ranges::Finding::Severity::kWarning),
@@ -30,8 +32,7 @@ py::dict report_of(const ranges::Validation& validation, bool strict) {
 }
 
 ranges::RangeTable load_range_table(const std::filesystem::path& table) {
-  py::gil_scoped_release release;
-  return ranges::load_table(table);
+  return run_released("RangeTable", "reading the table", [&] { return ranges::load_table(table); });
 }
 
 py::dict stats_of(const ranges::ClampStats& stats) {
@@ -50,11 +51,9 @@ class PyRangeTable {
   // Draws 0..n−1 of (seed, stream), as `ranges sample` writes them.
   py::tuple sample(std::int64_t n, std::uint64_t seed, std::uint64_t stream) const {
     if (n < 1) fail("n", "expected at least 1, got " + std::to_string(n));
-    ranges::SampledBodies bodies;
-    {
-      py::gil_scoped_release release;
-      bodies = ranges::sample_bodies(sampler_, seed, stream, n);
-    }
+    ranges::SampledBodies bodies =
+        run_released("RangeTable.sample", "drawing " + std::to_string(n) + " bodies",
+                     [&] { return ranges::sample_bodies(sampler_, seed, stream, n); });
     const py::ssize_t K = bodies.betas.cols();
     auto [owner, drawn] = own(std::move(bodies));
     return py::make_tuple(array_over(drawn->betas.data(), {n, K}, owner),
@@ -72,13 +71,13 @@ class PyRangeTable {
     py::array_t<float> clamped(
         std::vector<py::ssize_t>(given.shape(), given.shape() + given.ndim()), given.data());
     ranges::ClampStats stats;
-    {
-      py::gil_scoped_release release;
-      float* values = clamped.mutable_data();
-      for (py::ssize_t k = 0; k < clamped.size() / kPoseSize; ++k)
+    float* values = clamped.mutable_data();
+    const std::int64_t N = clamped.size() / kPoseSize;
+    run_released("RangeTable.clamp", "clamping " + std::to_string(N) + " poses", [&] {
+      for (std::int64_t k = 0; k < N; ++k)
         ranges::clamp_pose(table(), std::span<float, kPoseSize>(values + k * kPoseSize, kPoseSize),
                            stats);
-    }
+    });
     if (return_stats) return py::make_tuple(clamped, stats_of(stats));
     return clamped;
   }
@@ -96,12 +95,11 @@ class PyRangeTable {
   }
 
   py::dict validate(bool strict) const {
-    ranges::Validation validation;
-    {
-      py::gil_scoped_release release;
-      validation = ranges::validate_table_text(table().text, table().source.string());
-    }
-    return report_of(validation, strict);
+    return report_of(
+        run_released(
+            "RangeTable.validate", "validating the table",
+            [&] { return ranges::validate_table_text(table().text, table().source.string()); }),
+        strict);
   }
 
  private:
@@ -141,12 +139,9 @@ components_changed, max_change and mean_change (radians).)")
   m.def(
       "validate_table",
       [](const std::filesystem::path& table, bool strict) {
-        ranges::Validation validation;
-        {
-          py::gil_scoped_release release;
-          validation = ranges::validate_table_file(table);
-        }
-        return report_of(validation, strict);
+        return report_of(run_released("validate_table", "validating the table",
+                                      [&] { return ranges::validate_table_file(table); }),
+                         strict);
       },
       py::arg("table"), py::arg("strict") = false,
       R"(`smplsynth ranges validate TABLE [--strict]` as data, without raising for an invalid

@@ -7,6 +7,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "errors.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/transfer/metrics.hpp"
 #include "smplsynth/transfer/npt_network.hpp"
@@ -29,8 +30,9 @@ FloatArray checked_meshes(const py::handle& value, std::string_view name) {
 transfer::NptNetwork load_network(const std::filesystem::path& weights,
                                   const std::string& variant) {
   const transfer::NptVariant parsed = transfer::parse_npt_variant(variant, "variant");
-  py::gil_scoped_release release;
-  return transfer::NptNetwork(transfer::load_npt_weights(weights), parsed);
+  return run_released("Transfer", "loading the weights", [&] {
+    return transfer::NptNetwork(transfer::load_npt_weights(weights), parsed);
+  });
 }
 
 class PyTransfer {
@@ -53,13 +55,7 @@ class PyTransfer {
     const Eigen::Map<const RowMatrixXf> identity_rows(identities.data(), B, 3 * V);
     const Eigen::Map<const RowMatrixXf> pose_rows(poses.data(), B,
                                                   3 * poses.shape(poses.ndim() - 2));
-    RowMatrixXf out;
-    {
-      py::gil_scoped_release release;
-      const std::lock_guard lock(mutex_);
-      network_.run(identity_rows, pose_rows, out);
-    }
-    auto [owner, result] = own(std::move(out));
+    auto [owner, result] = own(transferred(identity_rows, pose_rows));
     if (single) return array_over(result->data(), {V, 3}, owner);
     return array_over(result->data(), {B, V, 3}, owner);
   }
@@ -67,6 +63,19 @@ class PyTransfer {
   const transfer::NptNetwork& network() const { return network_; }
 
  private:
+  // The network over the pairs, without the GIL; one caller at a time, since the network keeps
+  // scratch.
+  RowMatrixXf transferred(const Eigen::Ref<const RowMatrixXf>& identities,
+                          const Eigen::Ref<const RowMatrixXf>& poses) {
+    RowMatrixXf out;
+    run_released("Transfer.run", "transferring " + std::to_string(identities.rows()) + " pairs",
+                 [&] {
+                   const std::lock_guard lock(mutex_);
+                   network_.run(identities, poses, out);
+                 });
+    return out;
+  }
+
   transfer::NptNetwork network_;
   std::mutex mutex_;  // the network keeps scratch buffers: one call at a time
 };
@@ -81,12 +90,11 @@ py::object pmd_of(const py::handle& prediction, const py::handle& target) {
   // Both as B rows of (x,y,z) triples, one pair being a batch of one.
   const bool single = predicted.ndim() == 2;
   const py::ssize_t B = single ? 1 : predicted.shape(0), V = predicted.shape(predicted.ndim() - 2);
-  std::vector<double> values;
-  {
-    py::gil_scoped_release release;
-    values = transfer::pmd_per_row(Eigen::Map<const RowMatrixXf>(predicted.data(), B, 3 * V),
-                                   Eigen::Map<const RowMatrixXf>(truth.data(), B, 3 * V));
-  }
+  const std::vector<double> values =
+      run_released("pmd", "measuring " + std::to_string(B) + " pairs", [&] {
+        return transfer::pmd_per_row(Eigen::Map<const RowMatrixXf>(predicted.data(), B, 3 * V),
+                                     Eigen::Map<const RowMatrixXf>(truth.data(), B, 3 * V));
+      });
   if (single) return py::float_(values.front());
   return py::array_t<double>(B, values.data());
 }

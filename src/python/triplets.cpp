@@ -8,6 +8,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "errors.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
@@ -31,6 +32,13 @@ struct TripletsOptions {
   double pose_noise = 0.0;
 };
 
+// A count option: None (generate's default, which the request spells -1) or a positive integer.
+std::int64_t count_option(std::optional<std::int64_t> value, std::string_view name) {
+  if (!value) return -1;
+  if (*value < 1) fail(name, "expected a positive integer, got " + std::to_string(*value));
+  return *value;
+}
+
 // `ranges` as given: None, one "TABLE[:COUNT]" string, or a sequence of them.
 std::vector<std::string> range_arguments(const py::object& ranges) {
   if (ranges.is_none()) return {};
@@ -45,9 +53,9 @@ dataset::Plan plan_of(const TripletsOptions& options, const std::filesystem::pat
   request.preset = parse_named(dataset::kPresetNames, options.preset, "preset");
   request.protocol = options.protocol;
   request.ranges = options.ranges;
-  request.identities = options.identities.value_or(-1);
-  request.poses = options.poses.value_or(-1);
-  request.triplets = options.triplets.value_or(-1);
+  request.identities = count_option(options.identities, "identities");
+  request.poses = count_option(options.poses, "poses");
+  request.triplets = count_option(options.triplets, "triplets");
   request.seed = options.seed;
   request.shuffle_vertices = options.shuffle_vertices;
   request.pose_noise = options.pose_noise;
@@ -76,13 +84,14 @@ py::dict mesh_arrays(const dataset::SampleBlock::Meshes& meshes, py::ssize_t V, 
 class PyTriplets {
  public:
   PyTriplets(const TripletsOptions& options, const std::string& split) {
-    py::gil_scoped_release release;
-    const std::filesystem::path model_path =
-        options.model ? *options.model : body::default_model_path();
-    model_ = std::make_unique<body::Model>(body::load_model(model_path));
-    plan_ = plan_of(options, model_path);
-    split_ = &plan_.split(split);
-    maker_ = std::make_unique<dataset::SampleMaker>(plan_, *model_);
+    run_released("Triplets", "making the plan", [&] {
+      const std::filesystem::path model_path =
+          options.model ? *options.model : body::default_model_path();
+      model_ = std::make_unique<body::Model>(body::load_model(model_path));
+      plan_ = plan_of(options, model_path);
+      split_ = &plan_.split(split);
+      maker_ = std::make_unique<dataset::SampleMaker>(plan_, *model_);
+    });
   }
   // The maker keeps a reference to plan_.
   PyTriplets(const PyTriplets&) = delete;
@@ -98,11 +107,10 @@ class PyTriplets {
       throw py::index_error("triplet " + std::to_string(k) + " out of range for split '" +
                             split_->name + "' of " + std::to_string(size()) + " triplets");
     dataset::SampleBlock block;
-    {
-      py::gil_scoped_release release;
+    run_released("Triplets", "making triplet " + std::to_string(k), [&] {
       const std::lock_guard lock(mutex_);
       maker_->make(*split_, k, 1, block);
-    }
+    });
     auto [owner, made] = own(std::move(block));
     py::dict item;
     for (const dataset::Role role : dataset::kRoles)

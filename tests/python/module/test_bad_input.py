@@ -3,6 +3,8 @@ shape expected, or the command's message for files and options it refuses; and n
 bad calls leak memory or threads (RSS and the thread count over repeated calls: the sanitizer
 build has no Python module, CMakeLists.txt says why)."""
 
+import os
+
 import numpy as np
 import pytest
 import smplsynth
@@ -71,6 +73,56 @@ def test_triplets_options_and_indices(tmp_path):
         triplets[-3]
     with pytest.raises(TypeError):
         __import__("pickle").dumps(triplets)
+
+
+@pytest.mark.parametrize("option", ["identities", "poses", "triplets"])
+def test_counts_below_one_are_refused_naming_the_keyword(option):
+    """-1 is the plan request's "default": a negative count had silently become generate's."""
+    for count in (-1, -5, 0):
+        with pytest.raises(smplsynth.Error) as raised:
+            smplsynth.Triplets(**{option: count})
+        assert str(raised.value) == f"{option}: expected a positive integer, got {count}"
+
+
+def test_plan_errors_name_the_keywords_of_the_call():
+    """Too many triplets for generate's default shard size, or for a split: the message names
+    `triplets` (which the call has), not shard_size or splits[0].triplets (which it has not)."""
+    for triplets in (2_000_000_000, 3_000_000_000):
+        with pytest.raises(smplsynth.Error) as raised:
+            smplsynth.Triplets(triplets=triplets)
+        message = str(raised.value)
+        assert message.startswith("triplets: ") and "shard_size" not in message and "splits[" not in message, message
+    assert str(raised.value) == "triplets: expected 1 to 2^31, got 3000000000"
+
+
+def test_out_of_memory_names_the_call():
+    """B from a (B, 0) betas array (no memory): 10^15 bodies cannot be held in any address space.
+    A bare MemoryError('std::bad_alloc') had named nothing."""
+    B = 10**15
+    with pytest.raises(smplsynth.OutOfMemory) as raised:
+        smplsynth.Body(TINY_MODEL).forward(betas=np.zeros((B, 0), np.float32))
+    assert isinstance(raised.value, MemoryError)
+    assert str(raised.value) == f"Body.forward: out of memory while posing {B} bodies"
+    with pytest.raises(smplsynth.OutOfMemory, match=f"^RangeTable.sample: out of memory while drawing {B} bodies$"):
+        smplsynth.RangeTable("npt-code").sample(B)
+
+
+def test_file_names_that_are_not_utf8_stay_readable(tmp_path):
+    """A file name's bytes that are not UTF-8 arrive as \\xNN, where the message had been empty."""
+    folder = os.fsencode(tmp_path)
+    missing = os.fsdecode(folder + b"/missing\xff.npz")
+    for call in (lambda: smplsynth.Body(missing), lambda: smplsynth.Triplets(model=missing)):
+        with pytest.raises(smplsynth.Error) as raised:
+            call()
+        assert str(raised.value) == f"{tmp_path}/missing\\xff.npz: no such file"
+    broken = folder + b"/broken\xff.toml"
+    open(broken, "wb").write(b"[x\n")
+    with pytest.raises(smplsynth.Error) as raised:
+        smplsynth.RangeTable(os.fsdecode(broken))
+    assert str(raised.value).startswith(f"{tmp_path}/broken\\xff.toml:1:")
+    findings = smplsynth.validate_table(os.fsdecode(broken))["findings"]
+    assert findings[0]["where"].startswith(f"{tmp_path}/broken\\xff.toml:1:"), findings
+    assert findings[0]["text"].startswith(findings[0]["where"]), findings
 
 
 def test_transfer_and_pmd_arguments():

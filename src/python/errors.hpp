@@ -1,0 +1,31 @@
+// How the bindings' calls end (errors.cpp is the one place where the library's errors become
+// Python exceptions): the library's work runs without the GIL, and memory running out in it
+// names the call.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <string_view>
+#include <utility>
+
+#include "smplsynth/core/error.hpp"
+
+namespace smplsynth::python {
+
+namespace py = pybind11;
+
+// The library's text as a Python str. It is UTF-8, except for what came from a file name, which
+// may hold any bytes: those stay readable as \xNN escapes ("bad\xff.npz") instead of failing the
+// conversion (a message would have arrived empty).
+py::str text_of(std::string_view text);
+
+// work() without the GIL; a std::bad_alloc in it becomes smplsynth.OutOfMemory naming the call
+// and what it was doing ("Body.forward: out of memory while posing 4 bodies"), unless the
+// library named what it was reading or making first.
+template <class Work>
+decltype(auto) run_released(std::string_view call, std::string_view doing, Work&& work) {
+  const py::gil_scoped_release release;
+  return naming_memory(call, doing, std::forward<Work>(work));
+}
+
+}  // namespace smplsynth::python
