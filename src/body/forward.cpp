@@ -65,6 +65,16 @@ const Model& ForwardPass::model() const {
 void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
                       const Eigen::Ref<const RowMatrixXf>& pose,
                       const Eigen::Ref<const RowMatrixXf>& transl, BodyBatch& out) {
+  const Model& model = workspace_->model;
+  out.vertices.resize(pose.rows(), 3 * model.vertex_count());
+  out.joints.resize(pose.rows(), 3 * model.joint_count());
+  out.transforms.resize(pose.rows(), 16 * model.joint_count());
+  run(betas, pose, transl, BodyRows{out.vertices, out.joints, out.transforms});
+}
+
+void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
+                      const Eigen::Ref<const RowMatrixXf>& pose,
+                      const Eigen::Ref<const RowMatrixXf>& transl, BodyRows out) {
   Workspace& w = *workspace_;
   const detail::ModelData& d = w.model.data();
   const ModelArrays& a = d.arrays;
@@ -86,10 +96,10 @@ void ForwardPass::run(const Eigen::Ref<const RowMatrixXf>& betas,
     fail("forward", "transl: expected (" + std::to_string(B) + ",3), got (" +
                         std::to_string(transl.rows()) + "," + std::to_string(transl.cols()) + ")");
 
+  SMPLSYNTH_CHECK(out.vertices.rows() == B && out.vertices.cols() == 3 * V);
+  SMPLSYNTH_CHECK(out.joints.rows() == B && out.joints.cols() == 3 * J);
+  SMPLSYNTH_CHECK(out.transforms.rows() == B && out.transforms.cols() == 16 * J);
   w.reserve(B);
-  out.vertices.resize(B, 3 * V);
-  out.joints.resize(B, 3 * J);
-  out.transforms.resize(B, 16 * J);
 
   // The steps carry the numbers of docs/design.md §4. The pose blend (5) comes after the chain
   // (3–7), so that one product serves the whole batch.

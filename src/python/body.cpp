@@ -22,6 +22,9 @@ struct BodyOutput {
   py::array_t<float> joints;    // (B, J, 3) float32, metres: posed joints, transl included
 };
 
+// Bodies posed between two looks for Ctrl-C: about 10 ms of the default body on 2 cores.
+constexpr std::int64_t kBodiesPerBlock = 256;
+
 body::Model load_body_model(const std::optional<std::filesystem::path>& model) {
   return run_released("Body", "loading the model", [&] {
     return model ? body::load_model(*model) : body::load_default_model();
@@ -51,6 +54,15 @@ Batch batch_of(std::initializer_list<std::pair<std::string_view, py::handle>> ar
   return {1, "", "B=1"};
 }
 
+// The command's pose of bodies: the global orientation in columns 0..2, then the body joints' (an
+// argument of 0 columns: zeros).
+void join_pose(const Eigen::Ref<const RowMatrixXf>& global_orient,
+               const Eigen::Ref<const RowMatrixXf>& body_pose, int J, RowMatrixXf& pose) {
+  pose.setZero(global_orient.rows(), 3 * J);
+  if (global_orient.cols() > 0) pose.leftCols(3) = global_orient;
+  if (body_pose.cols() > 0) pose.rightCols(3 * (J - 1)) = body_pose;
+}
+
 class PyBody {
  public:
   explicit PyBody(const std::optional<std::filesystem::path>& model)
@@ -77,7 +89,7 @@ class PyBody {
     const FloatArray orientation = argument(global_orient, "global_orient", {3, ""});
     const FloatArray joint_rotations = argument(body_pose, "body_pose", {3 * (J - 1), ""});
     const FloatArray translation = argument(transl, "transl", {3, ""});
-    // 2. The forward pass, without the GIL.
+    // 2. The forward pass, without the GIL and in blocks (Ctrl-C between them).
     auto [owner, bodies] = own(pose_bodies(as_rows(shape_coefficients), as_rows(orientation),
                                            as_rows(joint_rotations), as_rows(translation)));
     // 3. Its buffers as the arrays' memory.
@@ -88,23 +100,31 @@ class PyBody {
   const body::Model& model() const { return model_; }
 
  private:
-  // The B bodies (arguments as rows; 0 columns: zeros); one caller at a time, since the pass
-  // keeps scratch.
+  // The vertices and joints of the B bodies (arguments as rows; 0 columns: zeros), written a
+  // block of bodies at a time; one block at a time across callers, since the pass keeps scratch
+  // (a body's bits do not depend on its block).
   body::BodyBatch pose_bodies(const Eigen::Ref<const RowMatrixXf>& betas,
                               const Eigen::Ref<const RowMatrixXf>& global_orient,
                               const Eigen::Ref<const RowMatrixXf>& body_pose,
                               const Eigen::Ref<const RowMatrixXf>& transl) {
     const std::int64_t B = betas.rows();
     const int J = model_.joint_count();
+    const std::string doing = "posing " + std::to_string(B) + " bodies";
     body::BodyBatch out;
-    run_released("Body.forward", "posing " + std::to_string(B) + " bodies", [&] {
-      // The command's pose: the global orientation in columns 0..2, then the body joints.
-      RowMatrixXf pose = RowMatrixXf::Zero(B, 3 * J);
-      if (global_orient.cols() > 0) pose.leftCols(3) = global_orient;
-      if (body_pose.cols() > 0) pose.rightCols(3 * (J - 1)) = body_pose;
-      const std::lock_guard lock(mutex_);
-      pass_.run(betas, pose, transl, out);
+    run_released("Body.forward", doing, [&] {
+      out.vertices.resize(B, 3 * model_.vertex_count());
+      out.joints.resize(B, 3 * J);
     });
+    RowMatrixXf pose, transforms;  // of one block
+    run_in_blocks(
+        "Body.forward", doing, B, kBodiesPerBlock, [&](std::int64_t first, std::int64_t n) {
+          join_pose(global_orient.middleRows(first, n), body_pose.middleRows(first, n), J, pose);
+          transforms.resize(n, 16 * J);
+          const std::lock_guard lock(mutex_);
+          pass_.run(betas.middleRows(first, n), pose, transl.middleRows(first, n),
+                    body::BodyRows{out.vertices.middleRows(first, n),
+                                   out.joints.middleRows(first, n), transforms});
+        });
     return out;
   }
 

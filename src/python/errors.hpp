@@ -1,10 +1,12 @@
 // How the bindings' calls end (errors.cpp is the one place where the library's errors become
-// Python exceptions): the library's work runs without the GIL, and memory running out in it
-// names the call.
+// Python exceptions): the library's work runs without the GIL, memory running out in it names
+// the call, and a long call runs in blocks between which Ctrl-C is seen.
 #pragma once
 
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string_view>
 #include <utility>
 
@@ -26,6 +28,20 @@ template <class Work>
 decltype(auto) run_released(std::string_view call, std::string_view doing, Work&& work) {
   const py::gil_scoped_release release;
   return naming_memory(call, doing, std::forward<Work>(work));
+}
+
+// work(first, count) over [0, total) in consecutive blocks of at most `block` items, each as
+// run_released. Between blocks the GIL is taken back and the signal handlers run
+// (PyErr_CheckSignals): Ctrl-C raises KeyboardInterrupt after the block in progress, and the call
+// returns nothing (its output is freed as the exception passes).
+template <class Work>
+void run_in_blocks(std::string_view call, std::string_view doing, std::int64_t total,
+                   std::int64_t block, Work&& work) {
+  for (std::int64_t first = 0; first < total; first += block) {
+    const std::int64_t count = std::min(block, total - first);
+    run_released(call, doing, [&] { work(first, count); });
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
 }
 
 }  // namespace smplsynth::python

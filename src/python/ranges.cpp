@@ -16,6 +16,9 @@ namespace {
 
 constexpr int kPoseSize = body::kSmplPoseSize;
 
+// Poses clamped between two looks for Ctrl-C.
+constexpr std::int64_t kPosesPerBlock = 65536;
+
 // `ranges validate`'s report as data: ok (valid, warnings counting as errors when strict), the
 // counts, and every finding in file order.
 py::dict report_of(const ranges::Validation& validation, bool strict) {
@@ -73,11 +76,13 @@ class PyRangeTable {
     ranges::ClampStats stats;
     float* values = clamped.mutable_data();
     const std::int64_t N = clamped.size() / kPoseSize;
-    run_released("RangeTable.clamp", "clamping " + std::to_string(N) + " poses", [&] {
-      for (std::int64_t k = 0; k < N; ++k)
-        ranges::clamp_pose(table(), std::span<float, kPoseSize>(values + k * kPoseSize, kPoseSize),
-                           stats);
-    });
+    run_in_blocks("RangeTable.clamp", "clamping " + std::to_string(N) + " poses", N, kPosesPerBlock,
+                  [&](std::int64_t first, std::int64_t count) {
+                    for (std::int64_t k = first; k < first + count; ++k)
+                      ranges::clamp_pose(
+                          table(), std::span<float, kPoseSize>(values + k * kPoseSize, kPoseSize),
+                          stats);
+                  });
     if (return_stats) return py::make_tuple(clamped, stats_of(stats));
     return clamped;
   }

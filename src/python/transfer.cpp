@@ -63,16 +63,22 @@ class PyTransfer {
   const transfer::NptNetwork& network() const { return network_; }
 
  private:
-  // The network over the pairs, without the GIL; one caller at a time, since the network keeps
-  // scratch.
+  // The network over the pairs one at a time (up to 0.2 s each at the default body's size on 2
+  // cores), with Ctrl-C seen between them; one pair at a time across callers, since the network
+  // keeps scratch.
   RowMatrixXf transferred(const Eigen::Ref<const RowMatrixXf>& identities,
                           const Eigen::Ref<const RowMatrixXf>& poses) {
-    RowMatrixXf out;
-    run_released("Transfer.run", "transferring " + std::to_string(identities.rows()) + " pairs",
-                 [&] {
-                   const std::lock_guard lock(mutex_);
-                   network_.run(identities, poses, out);
-                 });
+    const std::int64_t B = identities.rows();
+    RowMatrixXf out, pair;
+    run_in_blocks("Transfer.run", "transferring " + std::to_string(B) + " pairs", B, 1,
+                  [&](std::int64_t first, std::int64_t count) {
+                    const std::lock_guard lock(mutex_);
+                    if (count == B) return network_.run(identities, poses, out);
+                    network_.run(identities.middleRows(first, count),
+                                 poses.middleRows(first, count), pair);
+                    if (first == 0) out.resize(B, pair.cols());
+                    out.middleRows(first, count) = pair;
+                  });
     return out;
   }
 

@@ -18,6 +18,14 @@ struct BodyBatch {
   int size() const { return static_cast<int>(vertices.rows()); }
 };
 
+// Rows the caller holds for the forward pass of B bodies to write, each as BodyBatch's: a block
+// of a larger batch's rows, say.
+struct BodyRows {
+  Eigen::Ref<RowMatrixXf> vertices;    // B×3V
+  Eigen::Ref<RowMatrixXf> joints;      // B×3J
+  Eigen::Ref<RowMatrixXf> transforms;  // B×16J
+};
+
 // One body's forward pass.
 struct Body {
   RowMatrixXf vertices;    // V×3, metres
@@ -45,6 +53,9 @@ class ForwardPass {
   // Bad shapes throw Error. `out` is resized to B rows.
   void run(const Eigen::Ref<const RowMatrixXf>& betas, const Eigen::Ref<const RowMatrixXf>& pose,
            const Eigen::Ref<const RowMatrixXf>& transl, BodyBatch& out);
+  // The same into rows the caller holds, which must have B rows of BodyRows' columns.
+  void run(const Eigen::Ref<const RowMatrixXf>& betas, const Eigen::Ref<const RowMatrixXf>& pose,
+           const Eigen::Ref<const RowMatrixXf>& transl, BodyRows out);
 
   const Model& model() const;
 

@@ -71,6 +71,23 @@ def test_body_pose_and_global_orient_are_the_commands_pose(tiny_body, tmp_path):
     np.testing.assert_array_equal(tiny_body.faces, cli["faces"])
 
 
+def test_a_batch_of_several_blocks_is_its_bodies_one_at_a_time(tiny_body):
+    """600 bodies are posed 256 at a time (Ctrl-C is seen between blocks): each body's bits are
+    those of the body alone, and the reference LBS's at the blocks' edges."""
+    B = 600
+    betas, pose, transl = random_parameters(B, 10, seed=4)
+    batch = smplx_forward(tiny_body, betas, pose, transl)
+    for b in range(B):
+        alone = smplx_forward(tiny_body, betas[b:b + 1], pose[b:b + 1], transl[b:b + 1])
+        np.testing.assert_array_equal(batch.vertices[b], alone.vertices[0], err_msg=f"body {b}")
+        np.testing.assert_array_equal(batch.joints[b], alone.joints[0], err_msg=f"body {b}")
+    model = load_model(TINY_MODEL)
+    for b in (0, 255, 256, 511, 512, 599):
+        vertices, joints = lbs(model, betas[b], pose[b])
+        assert_near(batch.vertices[b], vertices + transl[b], TOLERANCE, f"body {b} vertices")
+        assert_near(batch.joints[b], joints + transl[b], TOLERANCE, f"body {b} joints")
+
+
 def test_inputs_of_any_float_dtype_order_and_torch_tensors_give_the_same_bits(tiny_body):
     betas, pose, transl = random_parameters(5, 10, seed=3)
     f32 = [np.ascontiguousarray(a, np.float32) for a in (betas, pose, transl)]

@@ -1,6 +1,7 @@
-"""The module across processes, each case in a python of its own under a hard timeout (so that a
-hang fails the test instead of stopping CI): a forked child after a parallel call in its parent
-(multiprocessing, DataLoader workers) computes what the parent does."""
+"""The module across processes and signals, each case in a python of its own under a hard timeout
+(so that a hang fails the test instead of stopping CI): a forked child after a parallel call in
+its parent (multiprocessing, DataLoader workers) computes what the parent does, and Ctrl-C ends
+a long call promptly."""
 
 import json
 import os
@@ -87,3 +88,39 @@ def test_forked_dataloader_workers_make_the_parents_items():
     """examples/torch_triplets.py in 2 forked workers that run 2 threads each, after the parent
     made every item: the same tensors, bit for bit."""
     assert run_python(FORKED_DATALOADER, timeout=120) == {"items": 6, "equal": [True] * 6}
+
+
+INTERRUPTED_TRANSFER = f"""
+import json, os, signal, threading, time
+network = smplsynth.Transfer({str(REPO / "tests/data/transfer/small_original.zip.pt")!r})
+mesh = np.random.default_rng(0).uniform(-1, 1, (6890, 3)).astype(np.float32)
+one = network.run(mesh, mesh)
+times = []
+for _ in range(5):
+    start = time.perf_counter()
+    assert np.array_equal(network.run(mesh, mesh), one)
+    times.append(time.perf_counter() - start)
+pair_seconds = sorted(times)[2]  # the median: a loaded machine's pairs vary tenfold
+pairs = max(10, int(10 / pair_seconds) + 1)  # a call of 10 s or more
+meshes = np.ascontiguousarray(np.broadcast_to(mesh, (pairs, *mesh.shape)))  # read in place
+threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
+start = time.perf_counter()
+try:
+    network.run(meshes, meshes)
+    outcome = "returned"
+except KeyboardInterrupt:
+    outcome = "KeyboardInterrupt"
+print(json.dumps({{"outcome": outcome, "seconds": time.perf_counter() - start,
+                  "call seconds": pairs * pair_seconds,
+                  "same after": bool(np.array_equal(network.run(mesh, mesh), one))}}))
+"""
+
+
+def test_ctrl_c_ends_a_long_transfer_within_a_pair():
+    """SIGINT 0.5 s into a Transfer.run of 10 s or more raises KeyboardInterrupt within 2 s (it
+    had come when the call ended), and the network then runs a pair as before."""
+    result = run_python(INTERRUPTED_TRANSFER, timeout=120)
+    assert result["outcome"] == "KeyboardInterrupt"
+    assert result["call seconds"] >= 10
+    assert result["seconds"] < 0.5 + 2, result
+    assert result["same after"]
