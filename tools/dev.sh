@@ -72,8 +72,9 @@ print_stages() {
 }
 
 run_demo() {
-  install_packages "${BUILD_PACKAGES[@]}"
-  # Only what the demo runs: the command, the default body, the tables and two small programs.
+  install_packages "${BUILD_PACKAGES[@]}" python3-numpy
+  # Only what the demo runs: the command, the default body, the tables, two small programs and
+  # the Python module.
   build_preset release demo
   local bin=build/release/smplsynth out=build/demo
   mkdir -p "$out"
@@ -87,6 +88,14 @@ run_demo() {
   ls -l "$out/npt" "$out/npt/train"
   log "examples/read_shard: one test-unseen triplet through dataset.h5 (the C++ reader API)"
   build/release/examples/read_shard "$out/npt/dataset.h5" test-unseen 0
+  log "import smplsynth: the same triplet made in-process from the plan alone, no dataset read (docs/python.md)"
+  PYTHONPATH=build/release/python /usr/bin/python3 -c 'import smplsynth
+item = smplsynth.Triplets(preset="npt", split="test-unseen")[0]
+print("sample 0: identity %d in pose %d, pose mesh %d in pose %d, target %d in pose %d"
+      % (*item["identity"]["index"], *item["pose"]["index"], *item["target"]["index"]))
+target = item["target"]["vertices"]
+low, high = target.min(axis=0), target.max(axis=0)
+print("  target  : centre (%g, %g, %g) m, height %g m" % (*(low + high) / 2, high[1] - low[1]))'
   log "the npt-obj layout NPT-family code reads: id{i}_{p}.obj and the triplet lists"
   "$bin" generate --layout npt-obj --identities 3 --poses 4 --triplets 5 --out "$out/npt-obj" --force
   ls "$out/npt-obj"
