@@ -211,6 +211,7 @@ add_library(smplsynth_cli STATIC
   src/cli/transfer.cpp
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp
+  src/cli/standard_output.cpp
 )
 target_link_libraries(smplsynth_cli PUBLIC smplsynth_transfer smplsynth_render CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/version.hpp"
+#include "standard_output.hpp"
 
 namespace smplsynth::cli {
 
@@ -77,9 +78,8 @@ std::string command_path(const CLI::App& app) {
   }
 }
 
-}  // namespace
-
-int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+// Parses `args` and runs the subcommand; its exit status.
+int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{"smplsynth: synthetic SMPL bodies for 3D pose transfer", "smplsynth"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(generator_name()));
@@ -144,6 +144,22 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return kExitFailure;
   }
   return kExitOk;
+}
+
+// A command's output counts only once it is written: a report lost to a full disk or /dev/full
+// must not end in success. Flushes `out`; when that or an earlier write failed, says why and
+// turns success into failure (a failed command keeps its own status).
+int deliver_output(int status, std::ostream& out, std::ostream& err) {
+  out.flush();
+  if (!out.fail()) return status;
+  err << "smplsynth: error: write error: " << write_failure(out) << "\n";
+  return status == kExitOk ? kExitFailure : status;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return deliver_output(run_command(args, out, err), out, err);
 }
 
 }  // namespace smplsynth::cli

@@ -23,7 +23,8 @@ class Interrupted : public Error {
 
 // Runs `smplsynth args...` (args excludes the program name), printing to out and err.
 // Returns the exit status: 0 ok, 1 failure (an smplsynth::Error: "smplsynth: error: ..."),
-// 2 bad usage, 130 interrupted.
+// 2 bad usage, 130 interrupted. Every command's `out` is flushed here before it returns, and a
+// failed write to it (a full disk) is a failure: "smplsynth: error: write error: REASON", exit 1.
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace smplsynth::cli
