@@ -117,7 +117,7 @@ endfunction()
 smplsynth_module(core
   SOURCES src/core/data_files.cpp src/core/error.cpp src/core/mersenne_twister.cpp
           src/core/progress.cpp src/core/random.cpp src/core/serial_worker.cpp src/core/sha256.cpp src/core/suggest.cpp
-          src/core/threading.cpp src/core/utf8.cpp src/core/version.cpp
+          src/core/threading.cpp src/core/utf8.cpp src/core/version.cpp src/core/printable.cpp
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE OpenSSL::Crypto)
 smplsynth_module(io BELOW core

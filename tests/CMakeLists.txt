@@ -92,6 +92,7 @@ add_executable(smplsynth_tests
   unit/core/threading_test.cpp
   unit/io/hdf5_format_test.cpp
   cli/standard_output_test.cpp
+  unit/core/printable_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

@@ -1,10 +1,15 @@
 #include "smplsynth/dataset/protocol.hpp"
 
+#include <algorithm>
+#include <array>
+#include <map>
 #include <regex>
 #include <string>
+#include <string_view>
 
 #include "smplsynth/core/data_files.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/printable.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/io/file.hpp"
 
@@ -69,6 +74,41 @@ std::int64_t number(const std::ssub_match& match) {
   return std::stoll(match.str());
 }
 
+// The lines of a list file, split at '\n': a CRLF line end counts as '\n' (a list saved on
+// Windows), and the blank lines at its end are dropped (an editor's newline after the last line).
+// A blank line before a triplet line stays, to be refused: line k is the list's triplet k.
+std::vector<std::string> list_lines(std::string_view text) {
+  std::vector<std::string> lines;
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    std::string_view line = text.substr(start, end - start);
+    if (line.ends_with('\r') && end < text.size()) line.remove_suffix(1);
+    lines.emplace_back(line);
+    start = end + 1;
+  }
+  while (!lines.empty() && lines.back().empty())
+    lines.pop_back();
+  return lines;
+}
+
+// One line "id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj" as the triplet (a, p, b, q); Error at
+// `where` ("list:3") quoting the line, its control bytes escaped, on anything else.
+TripletDraw parse_triplet_line(const std::string& line, const std::string& where) {
+  static const std::regex kLine(
+      R"(id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj)");
+  std::smatch m;
+  if (!std::regex_match(line, m, kLine))
+    fail(where,
+         "expected \"id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj\" (identity, pose, "
+         "ground truth), got \"" +
+             printable(line) + "\"");
+  const TripletDraw t{number(m[1]), number(m[2]), number(m[3]), number(m[4])};
+  if (number(m[5]) != t.identity || number(m[6]) != t.pose)
+    fail(where, "the ground truth must be the identity (id" + std::to_string(t.identity) +
+                    ") in the pose mesh's pose (" + std::to_string(t.pose) + ")");
+  return t;
+}
+
 }  // namespace
 
 std::span<const Protocol> protocols() {
@@ -93,25 +133,17 @@ std::filesystem::path protocol_lists_dir() {
 std::vector<TripletDraw> read_triplet_list(const std::filesystem::path& path) {
   const std::vector<std::byte> bytes = io::read_file_bytes(path);
   const std::string text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  static const std::regex kLine(
-      R"(id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj)");
   std::vector<TripletDraw> triplets;
-  std::size_t start = 0;
-  for (int line = 1; start < text.size(); ++line) {
-    const std::size_t end = std::min(text.find('\n', start), text.size());
-    const std::string content = text.substr(start, end - start);
-    start = end + 1;
-    const std::string where = path.string() + ":" + std::to_string(line);
-    std::smatch m;
-    if (!std::regex_match(content, m, kLine))
-      fail(where,
-           "expected \"id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj\" (identity, pose, "
-           "ground truth), got \"" +
-               content.substr(0, 80) + "\"");
-    const TripletDraw t{number(m[1]), number(m[2]), number(m[3]), number(m[4])};
-    if (number(m[5]) != t.identity || number(m[6]) != t.pose)
-      fail(where, "the ground truth must be the identity (id" + std::to_string(t.identity) +
-                      ") in the pose mesh's pose (" + std::to_string(t.pose) + ")");
+  std::map<std::array<std::int64_t, 4>, std::size_t> line_of;  // each triplet's first line
+  const std::vector<std::string> lines = list_lines(text);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = path.string() + ":" + std::to_string(i + 1);
+    const TripletDraw t = parse_triplet_line(lines[i], where);
+    const auto [first, added] =
+        line_of.try_emplace({t.identity, t.identity_pose, t.pose_identity, t.pose}, i + 1);
+    if (!added)
+      fail(where, "repeats line " + std::to_string(first->second) + " (\"" + printable(lines[i]) +
+                      "\"): a list names each triplet once");
     triplets.push_back(t);
   }
   if (triplets.empty()) fail(path.string(), "expected at least one triplet line, got none");

@@ -3,36 +3,17 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/printable.hpp"
 
 namespace smplsynth::io::detail {
 
 void MeshArrays::add_polygon(std::span<const std::int32_t> corners) {
   for (std::size_t i = 1; i + 1 < corners.size(); ++i)
     triangles.insert(triangles.end(), {corners[0], corners[i], corners[i + 1]});
-}
-
-std::string printable(std::string_view text) {
-  constexpr std::size_t kShown = 80;
-  std::string shown;
-  for (const char c : text.substr(0, kShown)) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (byte == 0) {
-      shown += "\\0";
-    } else if (byte < 0x20 || byte >= 0x7f) {
-      char escaped[5];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      shown += escaped;
-    } else {
-      shown += c;
-    }
-  }
-  if (text.size() > kShown) shown += "...";
-  return shown;
 }
 
 namespace {

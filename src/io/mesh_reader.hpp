@@ -32,10 +32,6 @@ MeshArrays read_obj(std::string_view text, const std::string& where);
 MeshArrays read_off(std::string_view text, const std::string& where);
 MeshArrays read_ply(std::string_view bytes, const std::string& where);
 
-// `text` as an error message shows it: at most 80 bytes, a NUL as \0 and any other byte that is
-// not printable ASCII as \xNN, so that a message is never cut at a NUL nor garbles a terminal.
-std::string printable(std::string_view text);
-
 // A text file line by line: each line's words (split at white space; with `hash_comments`, from
 // a `#` to the end of the line is a comment) and numbers parsed with errors that name the line.
 class TextLines {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mesh_reader.hpp"
+#include "smplsynth/core/printable.hpp"
 
 namespace smplsynth::io::detail {
 namespace {

@@ -14,6 +14,7 @@
 
 #include "mesh_reader.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/printable.hpp"
 
 namespace smplsynth::io::detail {
 namespace {

@@ -43,7 +43,9 @@ const Protocol& find_protocol(std::string_view name);
 // The folder of the published lists: $SMPLSYNTH_PROTOCOLS_DIR, else share/smplsynth/protocols.
 std::filesystem::path protocol_lists_dir();
 // The triplets of a published list: lines "id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj" (identity
-// mesh, pose mesh, ground truth). Error naming the file and line on anything else.
+// mesh, pose mesh, ground truth), LF or CRLF, blank lines allowed only at the end. Error naming
+// the file and line on anything else (the line quoted with its control bytes escaped) and on a
+// triplet listed twice (naming both lines).
 std::vector<TripletDraw> read_triplet_list(const std::filesystem::path& path);
 
 // The splits of `protocol`: "train" with `train_triplets` drawn triplets, then its tests.

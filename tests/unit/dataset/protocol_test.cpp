@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "smplsynth/core/printable.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::dataset {
@@ -117,6 +118,46 @@ TEST(Protocols, UnknownNamesAndBadListsAreErrors) {
   std::ofstream(list) << "id1_2.obj id3_4.obj\n";
   EXPECT_TRUE(testing::throws_error_with([&] { read_triplet_list(list); },
                                          {"list:1", "expected \"id{a}_{p}.obj"}));
+}
+
+// Two triplets written as a list with `line_end`, then `after` at the end of the file.
+std::string two_triplet_list(std::string_view line_end, std::string_view after) {
+  return "id1_2.obj id3_4.obj id1_4.obj" + std::string(line_end) + "id5_6.obj id7_8.obj id5_8.obj" +
+         std::string(line_end) + std::string(after);
+}
+
+TEST(Protocols, ListsWithCrlfOrAFinalBlankLineReadAsWithLf) {
+  const testing::ScratchDir dir;
+  const std::vector<TripletDraw> expected{{1, 2, 3, 4}, {5, 6, 7, 8}};
+  for (const std::string& text : {two_triplet_list("\n", ""), two_triplet_list("\r\n", ""),
+                                  two_triplet_list("\n", "\n"), two_triplet_list("\r\n", "\r\n")}) {
+    testing::write_bytes(dir / "list", text);
+    EXPECT_EQ(read_triplet_list(dir / "list"), expected) << printable(text);
+  }
+}
+
+TEST(Protocols, ABadListLineIsQuotedWithItsControlBytesEscaped) {
+  const testing::ScratchDir dir;
+  const auto refused = [&](std::string_view text, std::initializer_list<std::string_view> said) {
+    testing::write_bytes(dir / "list", text);
+    return testing::throws_error_with([&] { read_triplet_list(dir / "list"); }, said);
+  };
+  // A CR inside a line, which a terminal would not show, and a NUL, which had cut the message.
+  EXPECT_TRUE(refused("id1_2.obj id3_4.obj\rid1_4.obj\n",
+                      {"list:1", "got \"id1_2.obj id3_4.obj\\rid1_4.obj\""}));
+  EXPECT_TRUE(refused(std::string_view("id1_2.obj\0id3_4.obj id1_4.obj\n", 30),
+                      {"list:1", "got \"id1_2.obj\\0id3_4.obj id1_4.obj\""}));
+  // A blank line between triplets is refused: line k is the list's triplet k.
+  EXPECT_TRUE(refused("id1_2.obj id3_4.obj id1_4.obj\n\nid5_6.obj id7_8.obj id5_8.obj\n",
+                      {"list:2", "got \"\""}));
+}
+
+TEST(Protocols, ATripletListedTwiceNamesBothLines) {
+  const testing::ScratchDir dir;
+  testing::write_bytes(dir / "list", two_triplet_list("\r\n", "id1_2.obj id3_4.obj id1_4.obj\r\n"));
+  EXPECT_TRUE(testing::throws_error_with(
+      [&] { read_triplet_list(dir / "list"); },
+      {"list:3: repeats line 1 (\"id1_2.obj id3_4.obj id1_4.obj\")", "each triplet once"}));
 }
 
 }  // namespace
