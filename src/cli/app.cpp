@@ -20,15 +20,31 @@ CLI::Option* add_threads_option(CLI::App& command, int& threads) {
       ->check(CLI::Range(0, kMaxThreads));
 }
 
-CLI::Validator positive_count() {
+namespace {
+
+// Passes a whole decimal int64 ≥ `least`; anything else is "must be WHAT, got TEXT", the value as
+// given. from_chars, not CLI11's own conversion (strtoll), which takes a number past int64 as
+// 9223372036854775807 and would have it reported as that.
+CLI::Validator integer_at_least(std::int64_t least, const std::string& what,
+                                const std::string& description) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [least, what](std::string& text) -> std::string {
         std::int64_t value = 0;
         const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (error == std::errc() && end == text.data() + text.size() && value >= 1) return "";
-        return "must be a positive integer, got " + text;
+        if (error == std::errc() && end == text.data() + text.size() && value >= least) return "";
+        return "must be " + what + ", got " + text;
       },
-      "COUNT ≥ 1");
+      description);
+}
+
+}  // namespace
+
+CLI::Validator positive_count() {
+  return integer_at_least(1, "a positive integer", "COUNT ≥ 1");
+}
+
+CLI::Validator row_index() {
+  return integer_at_least(0, "an integer ≥ 0", "INDEX ≥ 0");
 }
 
 void fail_usage(std::string_view option, std::string_view message) {

@@ -21,6 +21,10 @@ CLI::Option* add_threads_option(CLI::App& command, int& threads);
 // "must be a positive integer, got 0".
 CLI::Validator positive_count();
 
+// A row of a split (--index): an integer ≥ 0 that fits int64, or a usage error quoting the value as
+// given ("must be an integer ≥ 0, got 99999999999999999999").
+CLI::Validator row_index();
+
 // Refuses an output path that names one of the command's input files (the same file under any
 // name: a link, "./a.obj" and "a.obj"), since writing it would replace an input the user meant to
 // keep: Error "OPTION: OUT is the input IN; choose another file". Inputs that do not exist (or

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "body_params.hpp"
+#include "commands.hpp"
 #include "smplsynth/body/checked_mesh.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/model_file.hpp"
@@ -92,7 +93,7 @@ void add_mesh_input_options(CLI::App& command, MeshInputOptions& options, bool m
   command.add_option("--from", options.from, "a dataset folder made by `smplsynth generate`");
   command.add_option("--split", options.split, "with --from: the split (train, test-seen, ...)");
   command.add_option("--index", options.index, "with --from: the sample's row in the split")
-      ->check(CLI::NonNegativeNumber);
+      ->check(row_index());
   command.add_option("--ranges", options.ranges,
                      "draw bodies from this pose-range table (a file or shipped name)");
   command.add_option("--count", options.count, "with --ranges: N, how many bodies")

@@ -91,17 +91,17 @@ class PyTriplets {
   std::int64_t size() const { return split_->triplets; }
 
   // Triplet k (negative k counts from the end): {"identity": {...}, "pose": {...}, "target":
-  // {...}}.
+  // {...}}. Out of range, the error names k as the caller wrote it.
   py::dict item(std::int64_t k) {
-    if (k < 0) k += size();
-    if (k < 0 || k >= size())
+    const std::int64_t row = k < 0 ? k + size() : k;
+    if (row < 0 || row >= size())
       throw py::index_error("triplet " + std::to_string(k) + " out of range for split '" +
                             split_->name + "' of " + std::to_string(size()) + " triplets");
     dataset::SampleBlock block;
     {
       py::gil_scoped_release release;
       const std::lock_guard lock(mutex_);
-      maker_->make(*split_, k, 1, block);
+      maker_->make(*split_, row, 1, block);
     }
     auto [owner, made] = own(std::move(block));
     py::dict item;

@@ -117,6 +117,21 @@ TEST(ExportCli, ObjWithNormalsByDefaultAndStl) {
   EXPECT_EQ(std::filesystem::file_size(dir / "sample-000000.stl"), 84u + 50u * 13776u);
 }
 
+// --index is quoted as given: CLI11's own conversion took a number past int64 as
+// 9223372036854775807 and reported that.
+TEST(ExportCli, AnIndexOutOfRangeIsQuotedAsGiven) {
+  ScratchDir dir;
+  for (const char* index : {"99999999999999999999", "-7", "1.5"}) {
+    const Result result = smplsynth({"export", "--from", dir.path().string(), "--split", "train",
+                                     "--index", index, "--out", (dir / "out").string()});
+    EXPECT_EQ(result.status, 2) << index;
+    EXPECT_NE(result.err.find("--index: must be an integer ≥ 0, got " + std::string(index)),
+              std::string::npos)
+        << result.err;
+    EXPECT_EQ(result.err.find("9223372036854775807"), std::string::npos) << result.err;
+  }
+}
+
 TEST(ExportCli, RefusesColoursWhereTheFormatHasNone) {
   ScratchDir dir;
   Result result = smplsynth({"export", "--ranges", "npt-code", "--color", "parts", "--format",

@@ -67,7 +67,7 @@ def test_triplets_options_and_indices(tmp_path):
     triplets = smplsynth.Triplets(model=TINY_MODEL, identities=3, poses=4, triplets=2)
     with pytest.raises(IndexError, match="out of range"):
         triplets[2]
-    with pytest.raises(IndexError):
+    with pytest.raises(IndexError, match="triplet -3 out of range"):  # as given, not -1
         triplets[-3]
     with pytest.raises(TypeError):
         __import__("pickle").dumps(triplets)
