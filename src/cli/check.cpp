@@ -136,14 +136,24 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
   }
 }
 
-// The mesh files of --identity-meshes (.obj, .ply, .off), sorted by name.
+// The mesh files of --identity-meshes (.obj, .ply, .off), sorted by name. A name with a mesh's
+// extension that is no regular file (a FIFO, a device, a folder, a link to nothing) is refused,
+// not skipped: the user put it among the meshes, and a check without it would pass unnoticed.
 std::vector<std::filesystem::path> identity_mesh_files(const std::string& dir) {
   std::error_code error;
   if (!std::filesystem::is_directory(dir, error))
     fail(dir, "--identity-meshes: expected a folder of .obj, .ply or .off meshes");
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.is_regular_file() && io::mesh_format_of(entry.path())) files.push_back(entry.path());
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (!io::mesh_format_of(entry.path())) continue;
+    if (!entry.is_regular_file(error)) {
+      const bool dangling = entry.is_symlink(error) && !entry.exists(error);
+      fail(entry.path().string(), std::string("--identity-meshes: ") +
+                                      (dangling ? "a link to nothing" : "not a regular file") +
+                                      "; expected a mesh file");
+    }
+    files.push_back(entry.path());
+  }
   std::sort(files.begin(), files.end());
   if (files.empty()) fail(dir, "--identity-meshes: no .obj, .ply or .off mesh in the folder");
   return files;

@@ -5,6 +5,7 @@
 // table and key is there), and on --preset npt the skeleton baseline beats the identity left
 // unchanged on every split.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <sstream>
@@ -219,6 +220,24 @@ TEST_F(CheckCli, TransfersIdentityMeshesWithoutGroundTruth) {
   EXPECT_TRUE(fails_with(smplsynth({"check", "--data", data().string(), "--split", "train",
                                     "--identity-meshes", (dir.path() / "meshes").string()}),
                          1, {"small.obj", "100 vertices, expected 6890"}));
+}
+
+// A FIFO or a link to nothing named like a mesh is refused, naming it: it had been skipped
+// without a word, so the check ran on fewer meshes than the folder shows.
+TEST_F(CheckCli, AMeshNameThatIsNoRegularFileIsRefused) {
+  const body::Model model = body::load_default_model();
+  const std::filesystem::path meshes = dir.path() / "meshes";
+  std::filesystem::create_directories(meshes);
+  io::write_mesh(meshes / "rest.obj", {model.arrays().v_template, model.arrays().faces});
+  const std::vector<std::string> check{
+      "check", "--data", data().string(), "--split", "train", "--identity-meshes", meshes.string()};
+  ASSERT_EQ(mkfifo((meshes / "fifo.obj").c_str(), 0644), 0);
+  EXPECT_TRUE(fails_with(smplsynth(check), 1, {"fifo.obj", "not a regular file"}));
+  std::filesystem::remove(meshes / "fifo.obj");
+  std::filesystem::create_symlink(meshes / "gone.off", meshes / "dangling.ply");
+  EXPECT_TRUE(fails_with(smplsynth(check), 1, {"dangling.ply", "a link to nothing"}));
+  std::filesystem::remove(meshes / "dangling.ply");
+  EXPECT_EQ(smplsynth(check).status, 0);
 }
 
 TEST_F(CheckCli, NamesWhatIsWrong) {
