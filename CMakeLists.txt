@@ -117,7 +117,7 @@ endfunction()
 smplsynth_module(core
   SOURCES src/core/data_files.cpp src/core/error.cpp src/core/mersenne_twister.cpp
           src/core/progress.cpp src/core/random.cpp src/core/serial_worker.cpp src/core/sha256.cpp src/core/suggest.cpp
-          src/core/threading.cpp src/core/utf8.cpp src/core/version.cpp
+          src/core/threading.cpp src/core/utf8.cpp src/core/version.cpp src/core/printable.cpp
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE OpenSSL::Crypto)
 smplsynth_module(io BELOW core
@@ -212,6 +212,7 @@ add_library(smplsynth_cli STATIC
   src/cli/transfer.cpp
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp
+  src/cli/standard_output.cpp
 )
 target_link_libraries(smplsynth_cli PUBLIC smplsynth_transfer smplsynth_render CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/core/version.hpp"
+#include "standard_output.hpp"
 
 namespace smplsynth::cli {
 
@@ -19,15 +20,31 @@ CLI::Option* add_threads_option(CLI::App& command, int& threads) {
       ->check(CLI::Range(0, kMaxThreads));
 }
 
-CLI::Validator positive_count() {
+namespace {
+
+// Passes a whole decimal int64 ≥ `least`; anything else is "must be WHAT, got TEXT", the value as
+// given. from_chars, not CLI11's own conversion (strtoll), which takes a number past int64 as
+// 9223372036854775807 and would have it reported as that.
+CLI::Validator integer_at_least(std::int64_t least, const std::string& what,
+                                const std::string& description) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [least, what](std::string& text) -> std::string {
         std::int64_t value = 0;
         const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (error == std::errc() && end == text.data() + text.size() && value >= 1) return "";
-        return "must be a positive integer, got " + text;
+        if (error == std::errc() && end == text.data() + text.size() && value >= least) return "";
+        return "must be " + what + ", got " + text;
       },
-      "COUNT ≥ 1");
+      description);
+}
+
+}  // namespace
+
+CLI::Validator positive_count() {
+  return integer_at_least(1, "a positive integer", "COUNT ≥ 1");
+}
+
+CLI::Validator row_index() {
+  return integer_at_least(0, "an integer ≥ 0", "INDEX ≥ 0");
 }
 
 void fail_usage(std::string_view option, std::string_view message) {
@@ -77,9 +94,8 @@ std::string command_path(const CLI::App& app) {
   }
 }
 
-}  // namespace
-
-int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+// Parses `args` and runs the subcommand; its exit status.
+int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   CLI::App app{"smplsynth: synthetic SMPL bodies for 3D pose transfer", "smplsynth"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(generator_name()));
@@ -144,6 +160,22 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     return kExitFailure;
   }
   return kExitOk;
+}
+
+// A command's output counts only once it is written: a report lost to a full disk or /dev/full
+// must not end in success. Flushes `out`; when that or an earlier write failed, says why and
+// turns success into failure (a failed command keeps its own status).
+int deliver_output(int status, std::ostream& out, std::ostream& err) {
+  out.flush();
+  if (!out.fail()) return status;
+  err << "smplsynth: error: write error: " << write_failure(out) << "\n";
+  return status == kExitOk ? kExitFailure : status;
+}
+
+}  // namespace
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  return deliver_output(run_command(args, out, err), out, err);
 }
 
 }  // namespace smplsynth::cli
