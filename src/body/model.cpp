@@ -11,14 +11,6 @@
 namespace smplsynth::body {
 namespace {
 
-const std::array<std::string, kSmplJointCount> kJointNames = {
-    "pelvis",     "left_hip",    "right_hip",    "spine1",      "left_knee",     "right_knee",
-    "spine2",     "left_ankle",  "right_ankle",  "spine3",      "left_foot",     "right_foot",
-    "neck",       "left_collar", "right_collar", "head",        "left_shoulder", "right_shoulder",
-    "left_elbow", "right_elbow", "left_wrist",   "right_wrist", "left_hand",     "right_hand"};
-constexpr std::array<int, kSmplJointCount> kParents = {
-    -1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
-
 constexpr double kWeightSumTolerance = 1e-3;
 
 class Validator {
@@ -125,13 +117,6 @@ std::shared_ptr<detail::ModelData> prepare(ModelArrays arrays, std::string sourc
 }
 
 }  // namespace
-
-std::span<const std::string> smpl_joint_names() {
-  return kJointNames;
-}
-std::span<const int> smpl_parents() {
-  return kParents;
-}
 
 Model::Model(ModelArrays arrays, std::string source) {
   validate(arrays, source);

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
@@ -43,7 +44,7 @@ class ModelReader {
     a.j_regressor = sparse_matrix("J_regressor");
     a.weights = sparse_matrix("weights");
     a.faces = faces();
-    a.joint_names = joint_names(static_cast<int>(a.parents.size()));
+    a.joint_names = joint_names(a.parents);
     if (a.posedirs.rows() == 0) a.posedirs.resize(a.v_template.size(), 0);
     return a;
   }
@@ -185,8 +186,10 @@ class ModelReader {
     return parents;
   }
 
-  // Our npz files name the joints; official files do not, and get SMPL's names (or joint_<j>).
-  std::vector<std::string> joint_names(int J) const {
+  // Our npz files name the joints; official files do not, and get their family's names (a tree
+  // none of the family has gets joint_<j>).
+  std::vector<std::string> joint_names(std::span<const int> parents) const {
+    const int J = static_cast<int>(parents.size());
     if (std::optional<Entry> entry = lookup_("joint_names")) {
       if (!entry->dense) fail(where("joint_names"), "expected a text array");
       std::vector<std::string> names = io::to_strings(*entry->dense, where("joint_names"));
@@ -195,9 +198,13 @@ class ModelReader {
              "expected " + std::to_string(J) + " names, got " + std::to_string(names.size()));
       return names;
     }
+    if (const std::optional<ModelFamily> family = family_of_tree(parents)) {
+      const auto names = family_layout(*family).joint_names;
+      return {names.begin(), names.end()};
+    }
     std::vector<std::string> names;
     for (int j = 0; j < J; ++j)
-      names.push_back(J == kSmplJointCount ? smpl_joint_names()[j] : "joint_" + std::to_string(j));
+      names.push_back("joint_" + std::to_string(j));
     return names;
   }
 
