@@ -143,7 +143,7 @@ smplsynth_module(body BELOW io core
 smplsynth_module(ranges BELOW body core
   SOURCES src/ranges/anatomy.cpp src/ranges/clamp.cpp src/ranges/diff.cpp
           src/ranges/plausibility.cpp src/ranges/released_sampler.cpp src/ranges/sampler.cpp
-          src/ranges/shipped.cpp src/ranges/table_file.cpp
+          src/ranges/shipped.cpp src/ranges/table.cpp src/ranges/table_file.cpp
   PRIVATE tomlplusplus::tomlplusplus)
 smplsynth_module(dataset BELOW ranges body io core
   SOURCES src/dataset/assemble.cpp src/dataset/generate.cpp src/dataset/generate_pieces.cpp
@@ -207,6 +207,7 @@ add_library(smplsynth_cli STATIC
   src/cli/plan_flags.cpp
   src/cli/model_synth.cpp
   src/cli/ranges_clamp.cpp
+  src/cli/ranges_for_model.cpp
   src/cli/ranges_diff.cpp
   src/cli/ranges_sample.cpp
   src/cli/ranges_validate.cpp

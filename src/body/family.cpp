@@ -91,7 +91,11 @@ Tree smal_tree() {
 struct Families {
   std::array<Tree, 5> trees{smpl_tree(), smplh_tree(), smplx_tree(), mano_tree(), smal_tree()};
   std::array<FamilyLayout, 5> layouts;
+  std::vector<std::string> all_names;
   Families() {
+    for (const Tree& tree : trees)
+      for (const std::string& name : tree.names)
+        if (std::ranges::find(all_names, name) == all_names.end()) all_names.push_back(name);
     const auto layout = [this](ModelFamily family, std::string_view title, int V, int F, int K,
                                int expression) {
       const Tree& tree = trees[static_cast<int>(family)];
@@ -125,6 +129,10 @@ std::optional<ModelFamily> family_of_tree(std::span<const int> parents) {
   for (const FamilyLayout& layout : family_layouts())
     if (std::ranges::equal(layout.parents, parents)) return layout.family;
   return std::nullopt;
+}
+
+std::span<const std::string> family_joint_names() {
+  return families().all_names;
 }
 
 std::span<const std::string> smpl_joint_names() {

@@ -1,5 +1,6 @@
 // smplsynth ranges validate FILE... [--strict] [--model M] [--samples N] [--seed S] — check
 // pose-range tables and print each one's per-joint bounds and findings.
+#include <algorithm>
 #include <iomanip>
 #include <memory>
 #include <ostream>
@@ -7,8 +8,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "smplsynth/body/default_body.hpp"
-#include "smplsynth/body/model_file.hpp"
+#include "ranges_for_model.hpp"
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/diff.hpp"
 #include "smplsynth/ranges/plausibility.hpp"
@@ -25,8 +26,6 @@ struct RangesValidateOptions {
   std::uint64_t seed = 0;
 };
 
-constexpr std::string_view kAxes = "xyz";
-
 std::string tie_label(const ranges::RangeTable& table, ranges::Component c) {
   for (const ranges::Tie& tie : table.ties)
     for (const ranges::Component m : tie.members)
@@ -41,8 +40,8 @@ void print_table(std::ostream& out, const ranges::RangeTable& table) {
   if (!table.description.empty()) out << "  " << table.description << "\n";
   out << "   #  joint           x                         y                         z\n";
   std::vector<std::string> unlisted;
-  for (int j = 0; j < body::kSmplJointCount; ++j) {
-    const std::string& name = body::smpl_joint_names()[j];
+  for (int j = 0; j < table.joint_count(); ++j) {
+    const std::string& name = table.joints[j];
     out << "  " << std::setw(2) << j << "  " << std::left << std::setw(14) << name;
     for (int a = 0; a < 3; ++a) {
       const std::string cell =
@@ -65,7 +64,7 @@ void print_table(std::ostream& out, const ranges::RangeTable& table) {
   for (const ranges::Tie& tie : table.ties) {
     out << "  tie " << tie.name << ":";
     for (const ranges::Component c : tie.members)
-      out << " " << body::smpl_joint_names()[c.joint] << "." << kAxes[c.axis];
+      out << " " << table.component_name(c);
     out << "\n";
   }
   const ranges::BetaDistribution& b = table.betas;
@@ -78,12 +77,52 @@ void print_table(std::ostream& out, const ranges::RangeTable& table) {
   out << "\n";
 }
 
+// The joints a table is shown for without --model: the first family (SMPL, SMPL+H, SMPL-X, MANO,
+// SMAL) whose tree has every joint the table lists, else the table's own joints.
+std::vector<std::string> display_joints(const ranges::RangeTable& table) {
+  for (const body::FamilyLayout& family : body::family_layouts()) {
+    bool has_all = true;
+    for (int j = 0; j < table.joint_count(); ++j)
+      has_all = has_all && (!table.listed[j] ||
+                            std::ranges::find(family.joint_names, table.joints[j]) !=
+                                family.joint_names.end());
+    if (has_all) return {family.joint_names.begin(), family.joint_names.end()};
+  }
+  return table.joints;
+}
+
+// The file's findings, and the table resolved for the model's joints (or the display joints): a
+// joint the model lacks is a warning, a table that bounds none of the model's joints an error.
+ranges::Validation validate_for_model(const std::string& file, const body::Model* model) {
+  ranges::Validation v = ranges::validate_table_file(file);
+  if (!v.table) return v;
+  const std::vector<std::string> joints =
+      model ? model->arrays().joint_names : display_joints(*v.table);
+  const std::string skeleton = model ? model->source() : "its family's joints";
+  try {
+    ranges::ResolvedTable resolved = ranges::resolve_table(*v.table, joints, skeleton);
+    if (!resolved.dropped.empty()) {
+      std::string message = "bounds joints " + skeleton + " does not have:";
+      for (const std::string& joint : resolved.dropped)
+        message += " " + joint;
+      v.findings.push_back({ranges::Finding::Severity::kWarning, file, message + " (left out)"});
+    }
+    v.table = std::move(resolved.table);
+  } catch (const Error& e) {
+    v.findings.push_back({ranges::Finding::Severity::kError, file, e.what()});
+    v.table.reset();
+  }
+  return v;
+}
+
 void run_ranges_validate(const RangesValidateOptions& options, Output& output) {
   const int samples = options.samples >= 0 ? options.samples : options.model.empty() ? 0 : 1000;
   std::optional<body::Model> model;
+  if (!options.model.empty() || samples > 0) model = load_model_option(options.model);
   int invalid = 0;
   for (const std::string& file : options.files) {
-    const ranges::Validation v = ranges::validate_table_file(file);
+    const ranges::Validation v =
+        validate_for_model(file, options.model.empty() ? nullptr : &*model);
     output.out << file << ":\n";
     if (v.table) print_table(output.out, *v.table);
     for (const ranges::Finding& f : v.findings)
@@ -96,15 +135,11 @@ void run_ranges_validate(const RangesValidateOptions& options, Output& output) {
                << (errors == 1 ? " error, " : " errors, ") << warnings
                << (warnings == 1 ? " warning" : " warnings")
                << (!ok && errors == 0 ? "; warnings are errors with --strict" : "") << ")\n";
-    if (ok && samples > 0) {
-      if (!model)
-        model = body::load_model(options.model.empty() ? body::default_model_path()
-                                                       : std::filesystem::path(options.model));
+    if (ok && samples > 0)
       output.out << "plausibility on " << model->source() << " (" << samples << " samples, seed "
                  << options.seed << "):\n"
                  << ranges::format_report(
                         ranges::check_plausibility(*v.table, *model, samples, options.seed));
-    }
   }
   if (invalid > 0)
     fail("ranges validate",
@@ -122,7 +157,8 @@ void setup_ranges_validate(CLI::App& ranges, Output& output) {
   command->add_flag("--strict", options->strict,
                     "treat warnings (hard and anatomical limits) as errors");
   command->add_option("--model", options->model,
-                      "SMPL model for the plausibility check (default: the built-in body)");
+                      "model whose joints the tables are checked against, and posed for the "
+                      "plausibility check (default: the built-in body)");
   command->add_option("--samples", options->samples,
                       "N: poses sampled for the plausibility check (default 1000 with --model)");
   command->add_option("--seed", options->seed, "seed of the plausibility samples")

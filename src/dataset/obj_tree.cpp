@@ -99,12 +99,12 @@ ObjTreeResult write_obj_tree(const Plan& plan, const body::Model& model, const f
     const bool batched = plan.streams == Streams::kCounter;
     if (batched) {
       betas.resize(count, B);
-      poses.resize(count, body::kSmplPoseSize);
+      poses.resize(count, 3 * model.joint_count());
       for (std::int64_t b = 0; b < count; ++b) {
         const auto [i, p] = todo[first + static_cast<std::size_t>(b)];
         betas.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.identity_betas(i).data(), B);
         poses.row(b) = Eigen::Map<const Eigen::RowVectorXf>(parameters.pose_parameters(p).data(),
-                                                            body::kSmplPoseSize);
+                                                            poses.cols());
       }
       pass.run(betas, poses, RowMatrixXf(0, 3), bodies);
     }

@@ -66,6 +66,11 @@ std::string plan_json(const Plan& plan, ListedTriplets listed) {
                               {"count", source.count},
                               {"sha256", sha256_hex(std::as_bytes(std::span(source.text)))},
                               {"toml", source.text}});
+    for (const JoinedTable& joined : source.joined)
+      json["ranges"].back()["joined"].push_back(
+          {{"name", joined.name},
+           {"sha256", sha256_hex(std::as_bytes(std::span(joined.text)))},
+           {"toml", joined.text}});
     if (plan.streams != Streams::kCounter)
       json["ranges"].back()["sampler"] = pose_sampler(plan, source);
   }
@@ -126,7 +131,16 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
       PoseSource pose_source;
       pose_source.name = source.at("name").get<std::string>();
       pose_source.text = source.at("toml").get<std::string>();
-      pose_source.table = ranges::parse_table(pose_source.text, pose_source.name);
+      std::vector<ranges::RangeTable> tables{
+          ranges::parse_table(pose_source.text, pose_source.name)};
+      if (source.contains("joined"))
+        for (const Json& joined : source.at("joined")) {
+          pose_source.joined.push_back(
+              {joined.at("name").get<std::string>(), joined.at("toml").get<std::string>()});
+          tables.push_back(
+              ranges::parse_table(pose_source.joined.back().text, pose_source.joined.back().name));
+        }
+      pose_source.table = ranges::join_tables(tables);
       pose_source.first_pose = json_integer<std::int64_t>(source.at("first_pose"));
       pose_source.count = json_integer<std::int64_t>(source.at("count"));
       plan.pose_sources.push_back(std::move(pose_source));

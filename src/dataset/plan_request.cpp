@@ -29,6 +29,7 @@ std::int64_t parse_count(std::string_view text, std::string_view argument, std::
   return value;
 }
 
+// TABLE[+TABLE...][:COUNT]: one table, or several joined (ranges::join_tables).
 PoseSource load_source(std::string_view argument, std::size_t k, std::int64_t first_pose) {
   std::string_view name = argument;
   std::int64_t count = -1;
@@ -36,12 +37,27 @@ PoseSource load_source(std::string_view argument, std::size_t k, std::int64_t fi
     name = argument.substr(0, colon);
     count = parse_count(argument.substr(colon + 1), argument, k);
   }
-  const std::filesystem::path path = ranges::resolve_table_path(name);
-  const std::vector<std::byte> bytes = io::read_file_bytes(path);
   PoseSource source;
   source.name = std::string(name);
-  source.text.assign(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-  source.table = ranges::parse_table(source.text, path.string());
+  std::vector<ranges::RangeTable> tables;
+  for (std::size_t begin = 0; begin <= name.size();) {
+    const std::size_t plus = std::min(name.find('+', begin), name.size());
+    const std::string part(name.substr(begin, plus - begin));
+    if (part.empty())
+      throw RequestError(ranges_field(k), "'" + std::string(argument) +
+                                              "': expected TABLE[+TABLE...][:COUNT], got an "
+                                              "empty table name");
+    const std::filesystem::path path = ranges::resolve_table_path(part);
+    const std::vector<std::byte> bytes = io::read_file_bytes(path);
+    std::string text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    tables.push_back(ranges::parse_table(text, path.string()));
+    if (begin == 0)
+      source.text = std::move(text);
+    else
+      source.joined.push_back({part, std::move(text)});
+    begin = plus + 1;
+  }
+  source.table = ranges::join_tables(tables);
   source.first_pose = first_pose;
   source.count = count;
   return source;

@@ -17,6 +17,7 @@ struct SampleMaker::State {
   const Plan& plan;
   body::ForwardPass pass;
   int V, J, K;  // vertices, joints, betas per identity
+  int P = 0;    // pose parameters: 3J
   RowMatrixXf betas;  // identities×K: every identity's betas
   RowMatrixXf poses;  // poses×3J: every pose
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
@@ -43,7 +44,7 @@ body::ReferenceModel reference_model_for(const Plan& plan, const body::Model& mo
 
 SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
     : state_(std::make_unique<State>(
-          State{plan, body::ForwardPass(model), 0, 0, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}})) {
+          State{plan, body::ForwardPass(model), 0, 0, 0, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}})) {
   State& s = *state_;
   s.V = model.vertex_count();
   s.J = model.joint_count();
@@ -54,7 +55,7 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
     fail(plan.pose_sources.front().name, "betas: draws " + std::to_string(s.K) +
                                              " components, the model " + model.source() +
                                              " has only " + std::to_string(model.shape_count()));
-  if (s.J != 24) fail(model.source(), "dataset generation needs a 24-joint SMPL model");
+  s.P = 3 * s.J;
 
   // 1. Every identity's betas and every pose, once (they are small: identities×K and poses×72).
   if (plan.streams == Streams::kNptReleased) {
@@ -66,12 +67,13 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
   for (std::int64_t i = 0; i < plan.identities; ++i)
     betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
                         std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.K)));
-  s.poses.resize(plan.poses, body::kSmplPoseSize);
+  s.poses.resize(plan.poses, s.P);
   for (const PoseSource& source : plan.pose_sources) {
-    const ranges::Sampler sampler(source.table);
+    const ranges::Sampler sampler(
+        ranges::resolve_table(source.table, model.arrays().joint_names, model.source()).table);
     for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p)
       sampler.pose(plan.seed, 0, static_cast<std::uint64_t>(p),
-                   std::span<float, body::kSmplPoseSize>(s.poses.row(p).data(), body::kSmplPoseSize));
+                   std::span<float>(s.poses.row(p).data(), static_cast<std::size_t>(s.P)));
   }
 }
 
@@ -81,6 +83,9 @@ void SampleMaker::draw_released(const body::Model& model) {
   State& s = *state_;
   const Plan& plan = s.plan;
   s.reference = reference_model_for(plan, model);
+  if (s.J != body::kSmplJointCount)
+    fail(model.source(), "the NPT authors' streams pose SMPL's 24 joints; this model has " +
+                             std::to_string(s.J));
   const ranges::ReleasedSampler betas_sampler(plan.pose_sources.front().table);
   s.betas64.resize(plan.identities, s.K);
   for (std::int64_t i = 0; i < plan.identities; ++i)
@@ -137,7 +142,7 @@ std::span<const float> SampleMaker::identity_betas(std::int64_t identity) const 
   return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->K)};
 }
 std::span<const float> SampleMaker::pose_parameters(std::int64_t pose) const {
-  return {state_->poses.row(pose).data(), body::kSmplPoseSize};
+  return {state_->poses.row(pose).data(), static_cast<std::size_t>(state_->P)};
 }
 
 // Where each mesh's random draws come from, per split (docs/format.md).
@@ -161,7 +166,7 @@ void size_block(SampleBlock& block, const Plan& plan, std::int64_t count, std::i
     meshes.index.resize(static_cast<std::size_t>(count * 2));
     const bool parameters = has_parameters(role);
     meshes.betas.resize(parameters ? static_cast<std::size_t>(count * K) : 0);
-    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * body::kSmplPoseSize) : 0);
+    meshes.pose.resize(parameters ? static_cast<std::size_t>(count * 3 * J) : 0);
     meshes.permutation.resize(
         parameters && plan.shuffle_vertices ? static_cast<std::size_t>(count * V) : 0);
   }
@@ -176,7 +181,7 @@ void SampleMaker::gather_bodies(const SplitPlan& split, std::int64_t first, std:
   s.triplets.resize(static_cast<std::size_t>(count));
   s.body_ids.resize(static_cast<std::size_t>(3 * count));
   s.batch_betas.resize(3 * count, s.K);
-  s.batch_poses.resize(3 * count, body::kSmplPoseSize);
+  s.batch_poses.resize(3 * count, s.P);
   for (std::int64_t n = 0; n < count; ++n) {
     const TripletDraw t = draw_triplet(s.plan, split, first + n);
     s.triplets[static_cast<std::size_t>(n)] = t;
@@ -208,8 +213,7 @@ void SampleMaker::store_mesh(Role role, std::int64_t first, std::int64_t n, std:
   std::copy_n(s.bodies.joints.row(row).data(), J * 3, meshes.joints.data() + n * J * 3);
   if (has_parameters(role)) {
     std::copy_n(s.batch_betas.row(row).data(), K, meshes.betas.data() + n * K);
-    std::copy_n(s.batch_poses.row(row).data(), body::kSmplPoseSize,
-                meshes.pose.data() + n * body::kSmplPoseSize);
+    std::copy_n(s.batch_poses.row(row).data(), s.P, meshes.pose.data() + n * s.P);
   }
   const float* source = s.bodies.vertices.row(row).data();
   if (role == Role::kPose && plan.pose_noise > 0) {

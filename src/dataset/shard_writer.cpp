@@ -24,6 +24,10 @@ std::string ranges_text(const Plan& plan) {
             std::to_string(source.first_pose + source.count - 1) + "\n";
     text += source.text;
     if (!text.empty() && text.back() != '\n') text += '\n';
+    for (const JoinedTable& joined : source.joined) {
+      text += "# smplsynth: joined with " + joined.name + "\n" + joined.text;
+      if (text.back() != '\n') text += '\n';
+    }
   }
   return text;
 }

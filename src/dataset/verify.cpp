@@ -43,14 +43,15 @@ struct Expected {
   io::DType dtype;
   std::vector<std::int64_t> row_shape;
 };
-std::vector<Expected> expected_datasets(const Plan& plan, Role role, std::int64_t V,
+std::vector<Expected> expected_datasets(const Plan& plan, Role role, const body::Model& model,
                                         std::int64_t B) {
+  const std::int64_t V = model.vertex_count(), J = model.joint_count();
   std::vector<Expected> expected{{"vertices", io::DType::kFloat32, {V, 3}},
-                                 {"joints", io::DType::kFloat32, {24, 3}},
+                                 {"joints", io::DType::kFloat32, {J, 3}},
                                  {"index", io::DType::kInt32, {2}}};
   if (!has_parameters(role)) return expected;
   expected.push_back({"betas", io::DType::kFloat32, {B}});
-  expected.push_back({"pose", io::DType::kFloat32, {body::kSmplPoseSize}});
+  expected.push_back({"pose", io::DType::kFloat32, {3 * J}});
   if (plan.shuffle_vertices) expected.push_back({"permutation", io::DType::kInt32, {V}});
   return expected;
 }
@@ -82,7 +83,7 @@ class Checker {
         problem(span.file, "plan: differs from the manifest");
       check_faces(span.file, shard.faces());
       for (const Role role : kRoles)
-        for (const Expected& expected : expected_datasets(plan_, role, model_.vertex_count(), B))
+        for (const Expected& expected : expected_datasets(plan_, role, model_, B))
           check_dataset(shard, span, role, expected);
       report_.samples += span.count;
     } catch (const Error& e) {
@@ -98,7 +99,7 @@ class Checker {
     const std::int64_t row = n - span.first_sample;
     for (const Role role : kRoles) {
       for (const Expected& expected :
-           expected_datasets(plan_, role, model_.vertex_count(), maker.beta_count())) {
+           expected_datasets(plan_, role, model_, maker.beta_count())) {
         const io::NdArray stored = shard.read(role, expected.name, row, 1);
         const std::span<const std::byte> made = stored_bytes(block[role], expected.name);
         if (stored.data.size() == made.size() &&

@@ -6,6 +6,8 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "errors.hpp"
+#include "smplsynth/body/default_body.hpp"
+#include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/clamp.hpp"
 #include "smplsynth/ranges/sampler.hpp"
@@ -13,8 +15,6 @@
 
 namespace smplsynth::python {
 namespace {
-
-constexpr int kPoseSize = body::kSmplPoseSize;
 
 // Poses clamped between two looks for Ctrl-C.
 constexpr std::int64_t kPosesPerBlock = 65536;
@@ -34,8 +34,15 @@ py::dict report_of(const ranges::Validation& validation, bool strict) {
                   py::arg("findings") = findings);
 }
 
-ranges::RangeTable load_range_table(const std::filesystem::path& table) {
-  return run_released("RangeTable", "reading the table", [&] { return ranges::load_table(table); });
+// The table for the joints of `model` (a model file; None: the default body).
+ranges::RangeTable load_range_table(const std::filesystem::path& table,
+                                    const std::optional<std::filesystem::path>& model) {
+  return run_released("RangeTable", "reading the table", [&] {
+    const body::Model posed = model ? body::load_model(*model) : body::load_default_model();
+    return ranges::resolve_table(ranges::load_table(table), posed.arrays().joint_names,
+                                 posed.source())
+        .table;
+  });
 }
 
 py::dict stats_of(const ranges::ClampStats& stats) {
@@ -47,7 +54,9 @@ py::dict stats_of(const ranges::ClampStats& stats) {
 
 class PyRangeTable {
  public:
-  explicit PyRangeTable(const std::filesystem::path& table) : sampler_(load_range_table(table)) {}
+  PyRangeTable(const std::filesystem::path& table,
+               const std::optional<std::filesystem::path>& model)
+      : sampler_(load_range_table(table, model)) {}
 
   const ranges::RangeTable& table() const { return sampler_.table(); }
 
@@ -60,38 +69,43 @@ class PyRangeTable {
     const py::ssize_t K = bodies.betas.cols();
     auto [owner, drawn] = own(std::move(bodies));
     return py::make_tuple(array_over(drawn->betas.data(), {n, K}, owner),
-                          array_over(drawn->pose.data(), {n, py::ssize_t{kPoseSize}}, owner));
+                          array_over(drawn->pose.data(), {n, pose_size()}, owner));
   }
 
-  // A clamped copy of `pose`, (72,) or (N, 72); with the statistics when asked.
+  py::ssize_t pose_size() const { return 3 * py::ssize_t{table().joint_count()}; }
+
+  // A clamped copy of `pose`, (3J,) or (N, 3J); with the statistics when asked.
   py::object clamp(const py::handle& pose, bool return_stats) const {
+    const py::ssize_t P = pose_size();
     const FloatArray given = float_array(pose, "pose");
     if (given.ndim() == 1)
-      check_shape(given, "pose", {{kPoseSize, ""}});
+      check_shape(given, "pose", {{P, ""}});
     else
-      check_shape(given, "pose", {{-1, "N"}, {kPoseSize, ""}});
+      check_shape(given, "pose", {{-1, "N"}, {P, ""}});
     check_finite(given, "pose");
     py::array_t<float> clamped(
         std::vector<py::ssize_t>(given.shape(), given.shape() + given.ndim()), given.data());
     ranges::ClampStats stats;
     float* values = clamped.mutable_data();
-    const std::int64_t N = clamped.size() / kPoseSize;
+    const std::int64_t N = clamped.size() / P;
     run_in_blocks("RangeTable.clamp", "clamping " + std::to_string(N) + " poses", N, kPosesPerBlock,
                   [&](std::int64_t first, std::int64_t count) {
                     for (std::int64_t k = first; k < first + count; ++k)
                       ranges::clamp_pose(
-                          table(), std::span<float, kPoseSize>(values + k * kPoseSize, kPoseSize),
+                          table(),
+                          std::span<float>(values + k * P, std::size_t(P)),
                           stats);
                   });
     if (return_stats) return py::make_tuple(clamped, stats_of(stats));
     return clamped;
   }
 
-  // (24, 3, 2) float64: [lo, hi] of each joint and axis, radians.
+  // (J, 3, 2) float64: [lo, hi] of each joint and axis, radians.
   py::array_t<double> bounds() const {
-    py::array_t<double> out({py::ssize_t{body::kSmplJointCount}, py::ssize_t{3}, py::ssize_t{2}});
+    const int J = table().joint_count();
+    py::array_t<double> out({py::ssize_t{J}, py::ssize_t{3}, py::ssize_t{2}});
     auto view = out.mutable_unchecked<3>();
-    for (int j = 0; j < body::kSmplJointCount; ++j)
+    for (int j = 0; j < J; ++j)
       for (int a = 0; a < 3; ++a) {
         view(j, a, 0) = table().bounds[j][a].lo;
         view(j, a, 1) = table().bounds[j][a].hi;
@@ -116,16 +130,18 @@ class PyRangeTable {
 void bind_ranges(py::module_& m) {
   py::class_<PyRangeTable>(m, "RangeTable", R"(A pose-range table (docs/ranges.md).
 
-RangeTable(table): a TOML file, or the name of a shipped table ("npt-code", "npt-table5", ...),
-as every `smplsynth` command takes it. A table with errors raises smplsynth.Error with the first
-("file:line:column: message"); validate_table() reports them all.)")
-      .def(py::init<const std::filesystem::path&>(), py::arg("table"))
+RangeTable(table, model=None): a TOML file, or the name of a shipped table ("npt-code",
+"npt-table5", ...), as every `smplsynth` command takes it, for the joints of `model` (a model
+file; None: the default body, SMPL's 24 joints). A table with errors raises smplsynth.Error with
+the first ("file:line:column: message"); validate_table() reports them all.)")
+      .def(py::init<const std::filesystem::path&, const std::optional<std::filesystem::path>&>(),
+           py::arg("table"), py::arg("model") = py::none())
       .def("sample", &PyRangeTable::sample, py::arg("n"), py::arg("seed") = 0,
            py::arg("stream") = 0,
-           R"((betas (n, K) float32, pose (n, 72) float32 axis-angle radians): draws 0..n-1 of
+           R"((betas (n, K) float32, pose (n, 3J) float32 axis-angle radians): draws 0..n-1 of
 (seed, stream), bit for bit what `smplsynth ranges sample` writes.)")
       .def("clamp", &PyRangeTable::clamp, py::arg("pose"), py::arg("return_stats") = false,
-           R"(pose (72,) or (N, 72) axis-angle radians projected into the table (a new float32
+           R"(pose (3J,) or (N, 3J) axis-angle radians projected into the table (a new float32
 array; `smplsynth ranges clamp`). With return_stats, (clamped, stats): poses, poses_changed,
 components_changed, max_change and mean_change (radians).)")
       .def("validate", &PyRangeTable::validate, py::arg("strict") = false,
@@ -139,7 +155,10 @@ components_changed, max_change and mean_change (radians).)")
       .def_property_readonly("num_betas",
                              [](const PyRangeTable& t) { return t.table().betas.count; })
       .def_property_readonly("bounds", &PyRangeTable::bounds,
-                             "(24, 3, 2) float64 [lo, hi] per joint and axis, radians");
+                             "(J, 3, 2) float64 [lo, hi] per joint and axis, radians")
+      .def_property_readonly(
+          "joints", [](const PyRangeTable& t) { return t.table().joints; },
+          "the J joint names the bounds and poses follow (the model's)");
 
   m.def(
       "validate_table",

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "smplsynth/body/model.hpp"
+
 namespace smplsynth::ranges {
 namespace {
 
@@ -97,7 +99,10 @@ std::vector<AnatomyViolation> check_anatomy(const RangeTable& table) {
   static const char kAxes[] = "xyz";
   std::vector<AnatomyViolation> violations;
   for (const AnatomicalLimit& l : anatomical_limits()) {
-    const Bound b = table.bounds[l.component.joint][l.component.axis];
+    // The limits are SMPL's joints (their indices there); the table may index other joints.
+    const int j = table.joint_index(body::smpl_joint_names()[l.component.joint]);
+    if (j < 0) continue;
+    const Bound b = table.bounds[j][l.component.axis];
     if (b.lo >= l.range.lo - kSlack && b.hi <= l.range.hi + kSlack) continue;
     std::ostringstream message;
     message << body::smpl_joint_names()[l.component.joint] << "." << kAxes[l.component.axis] << ": "

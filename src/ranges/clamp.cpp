@@ -7,14 +7,15 @@
 #include <limits>
 #include <numbers>
 #include <type_traits>
+#include <vector>
 
 #include "smplsynth/body/rotation.hpp"
+#include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/sampler.hpp"
 
 namespace smplsynth::ranges {
 namespace {
 
-constexpr int kJoints = body::kSmplJointCount;
 constexpr double kPi = std::numbers::pi;
 
 // How far x lies outside [lo, hi] (0 inside).
@@ -76,7 +77,7 @@ float clamp_to(float x, const Bound& bound) {
 // Sets every tie's members to the clamped mean of their values (double accumulation; a tie whose
 // members are equal and in range keeps its value exactly).
 template <typename Value>
-void apply_ties(const RangeTable& table, std::array<Value, 3 * kJoints>& values) {
+void apply_ties(const RangeTable& table, std::vector<Value>& values) {
   for (const Tie& tie : table.ties) {
     if (tie.members.empty()) continue;
     double sum = 0.0;
@@ -95,20 +96,20 @@ void apply_ties(const RangeTable& table, std::array<Value, 3 * kJoints>& values)
   }
 }
 
-void clamp_axis_angle(const RangeTable& table, std::array<float, 3 * kJoints>& values) {
+void clamp_axis_angle(const RangeTable& table, std::vector<float>& values) {
   apply_ties(table, values);  // first: a tie takes the clamped mean of its members' values
-  for (int c = 0; c < 3 * kJoints; ++c)
+  for (std::size_t c = 0; c < values.size(); ++c)
     values[c] = clamp_to(values[c], table.bounds[c / 3][c % 3]);
 }
 
-void clamp_euler(const RangeTable& table, std::array<float, 3 * kJoints>& values) {
+void clamp_euler(const RangeTable& table, std::vector<float>& values) {
   // 1. Each joint's Euler triple nearest its box; whether it is inside (within the tolerance).
-  std::array<double, 3 * kJoints> euler;
-  std::array<bool, kJoints> inside;
-  for (int j = 0; j < kJoints; ++j) {
+  const int J = table.joint_count();
+  std::vector<double> euler(3 * std::size_t(J));
+  std::vector<bool> inside(std::size_t(J), true);
+  for (int j = 0; j < J; ++j) {
     const Eigen::Vector3d omega(values[3 * j], values[3 * j + 1], values[3 * j + 2]);
     const Eigen::Vector3d e = nearest_euler(body::rodrigues(omega), table.bounds[j]);
-    inside[j] = true;
     for (int a = 0; a < 3; ++a) {
       euler[3 * j + a] = e[a];
       if (outside(e[a], table.bounds[j][a]) > kEulerTolerance) inside[j] = false;
@@ -130,11 +131,11 @@ void clamp_euler(const RangeTable& table, std::array<float, 3 * kJoints>& values
       inside[m.joint] = false;
   }
   // 3. Clamp the angles of the joints outside, set the ties, convert those joints back.
-  for (int c = 0; c < 3 * kJoints; ++c)
+  for (int c = 0; c < 3 * J; ++c)
     if (!inside[c / 3])
       euler[c] = std::clamp(euler[c], table.bounds[c / 3][c % 3].lo, table.bounds[c / 3][c % 3].hi);
   apply_ties(table, euler);
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < J; ++j) {
     if (inside[j]) continue;
     const Eigen::Vector3d omega =
         euler_xyz_to_axis_angle({euler[3 * j], euler[3 * j + 1], euler[3 * j + 2]});
@@ -177,9 +178,9 @@ Eigen::Vector3d rotation_to_euler_xyz(const Eigen::Matrix3d& r) {
   return {std::atan2(-r(1, 2), r(2, 2)), b, std::atan2(-r(0, 1), r(0, 0))};
 }
 
-void clamp_pose(const RangeTable& table, std::span<float, body::kSmplPoseSize> pose, ClampStats& stats) {
-  std::array<float, 3 * kJoints> values;
-  std::copy(pose.begin(), pose.end(), values.begin());
+void clamp_pose(const RangeTable& table, std::span<float> pose, ClampStats& stats) {
+  SMPLSYNTH_CHECK(static_cast<int>(pose.size()) == 3 * table.joint_count());
+  std::vector<float> values(pose.begin(), pose.end());
   if (table.representation == Representation::kAxisAngle)
     clamp_axis_angle(table, values);
   else
@@ -187,7 +188,7 @@ void clamp_pose(const RangeTable& table, std::span<float, body::kSmplPoseSize> p
   // Stats, and the result.
   std::int64_t changed = 0;
   double sum = stats.mean_change * static_cast<double>(stats.components_changed);
-  for (int c = 0; c < 3 * kJoints; ++c) {
+  for (std::size_t c = 0; c < values.size(); ++c) {
     if (values[c] == pose[c] || (std::isnan(values[c]) && std::isnan(pose[c]))) continue;
     const double change = std::abs(static_cast<double>(values[c]) - pose[c]);
     ++changed;

@@ -25,10 +25,6 @@ bool same(Bound a, Bound b) {
   return same(a.lo, b.lo) && same(a.hi, b.hi);
 }
 
-std::string component_name(Component c) {
-  return body::smpl_joint_names()[c.joint] + "." + std::string(kAxes[c.axis]);
-}
-
 std::vector<Component> sorted_members(const Tie& tie) {
   std::vector<Component> members = tie.members;
   std::sort(members.begin(), members.end(), [](Component x, Component y) {
@@ -74,25 +70,44 @@ void compare_betas(const BetaDistribution& a, const BetaDistribution& b,
 
 }  // namespace
 
+std::string TableDiff::component_name(Component c) const {
+  return joints[c.joint] + "." + std::string(kAxes[c.axis]);
+}
+
 std::string format_degrees(Bound bound) {
   const double scale = 180.0 / std::numbers::pi;
   if (bound.fixed()) return number(bound.lo * scale);
   return interval(bound.lo * scale, bound.hi * scale, ']');
 }
 
-TableDiff diff_tables(const RangeTable& a, const RangeTable& b) {
+// Every joint either table names, a's first: the tables compared on one index space.
+std::vector<std::string> joint_union(const RangeTable& a, const RangeTable& b) {
+  std::vector<std::string> joints = a.joints;
+  for (const std::string& name : b.joints)
+    if (a.joint_index(name) < 0) joints.push_back(name);
+  return joints;
+}
+
+TableDiff diff_tables(const RangeTable& a_table, const RangeTable& b_table) {
   TableDiff diff;
+  diff.joints = joint_union(a_table, b_table);
+  const RangeTable a = resolve_table(a_table, diff.joints, "the compared joints").table;
+  const RangeTable b = resolve_table(b_table, diff.joints, "the compared joints").table;
   if (a.representation != b.representation)
     diff.fields.push_back({"representation", std::string(to_string(a.representation)),
                            std::string(to_string(b.representation))});
-  for (int j = 0; j < body::kSmplJointCount; ++j)
+  for (int j = 0; j < a.joint_count(); ++j)
     for (int axis = 0; axis < 3; ++axis)
       if (!same(a.bounds[j][axis], b.bounds[j][axis]))
         diff.bounds.push_back({{j, axis}, a.bounds[j][axis], b.bounds[j][axis]});
+  const auto draw = [](const RangeTable& owner, const Tie& tie) {
+    const Component first = tie.members.front();
+    return owner.bounds[first.joint][first.axis];
+  };
   for (const Tie& tie : a.ties)
-    if (!has_tie(b.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInA, tie});
+    if (!has_tie(b.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInA, tie, draw(a, tie)});
   for (const Tie& tie : b.ties)
-    if (!has_tie(a.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInB, tie});
+    if (!has_tie(a.ties, tie)) diff.ties.push_back({TieChange::Side::kOnlyInB, tie, draw(b, tie)});
   compare_betas(a.betas, b.betas, diff.fields);
   return diff;
 }
@@ -112,20 +127,15 @@ std::string format_diff(const TableDiff& diff, const RangeTable& a, const RangeT
   if (!diff.bounds.empty()) out << "bounds (degrees):\n";
   for (const BoundChange& c : diff.bounds) {
     out << "  ";
-    field(component_name(c.component));
+    field(diff.component_name(c.component));
     out << format_degrees(c.a) << " -> " << format_degrees(c.b) << "\n";
   }
   if (!diff.ties.empty()) out << "ties:\n";
   for (const TieChange& t : diff.ties) {
     out << (t.side == TieChange::Side::kOnlyInA ? "  - " : "  + ") << t.tie.name << ":";
     for (Component c : t.tie.members)
-      out << " " << component_name(c);
-    const RangeTable& owner = t.side == TieChange::Side::kOnlyInA ? a : b;
-    if (!t.tie.members.empty()) {
-      const Component first = t.tie.members.front();
-      out << "  (one draw from " << format_degrees(owner.bounds[first.joint][first.axis]) << ")";
-    }
-    out << "\n";
+      out << " " << diff.component_name(c);
+    out << "  (one draw from " << format_degrees(t.draw) << ")\n";
   }
   bool betas_header = false;
   for (const FieldChange& f : diff.fields) {

@@ -15,7 +15,6 @@
 namespace smplsynth::ranges {
 namespace {
 
-constexpr int kJoints = body::kSmplJointCount;
 constexpr int kChunk = 32;  // poses per forward call
 
 // Per face, the body part (joint) it belongs to; see check_plausibility.
@@ -61,27 +60,38 @@ std::vector<int> face_parts(const body::Model& model) {
 
 }  // namespace
 
-PlausibilityReport check_plausibility(const RangeTable& table, const body::Model& model,
+PartIntersectionTest::PartIntersectionTest(const body::Model& model)
+    : parts_(face_parts(model)), parents_(model.arrays().parents), faces_(model.arrays().faces) {}
+
+bool PartIntersectionTest::intersects(const Eigen::Ref<const RowMatrixXf>& vertices) const {
+  const auto adjacent = [this](int a, int b) { return parents_[b] == a || parents_[a] == b; };
+  return body::find_self_intersections(vertices, faces_, parts_, adjacent).intersecting_pairs > 0;
+}
+
+PlausibilityReport check_plausibility(const RangeTable& file_table, const body::Model& model,
                                       int samples, std::uint64_t seed) {
   if (samples < 1)
     fail("samples", "expected at least 1, got " + std::to_string(samples));
-  if (model.joint_count() != kJoints)
-    fail(model.source(), "expected SMPL's 24 joints, got " + std::to_string(model.joint_count()));
-  // 1. Face labels and the parent/child filter.
-  const std::vector<int> parts = face_parts(model);
-  const std::vector<int>& parents = model.arrays().parents;
-  const auto adjacent = [&parents](int a, int b) { return parents[b] == a || parents[a] == b; };
+  // 1. The table for the model's joints, and the parts' intersection test.
+  ResolvedTable resolved = resolve_table(file_table, model.arrays().joint_names, model.source());
+  const RangeTable& table = resolved.table;
+  const int J = table.joint_count();
+  const PartIntersectionTest intersection_test(model);
 
   // 2. The poses.
   const Sampler sampler(table);
-  RowMatrixXf poses(samples, 3 * kJoints);
+  RowMatrixXf poses(samples, 3 * J);
   for (int k = 0; k < samples; ++k)
     sampler.pose(seed, 0, static_cast<std::uint64_t>(k),
-                 std::span<float, body::kSmplPoseSize>(poses.row(k).data(), body::kSmplPoseSize));
+                 std::span<float>(poses.row(k).data(), 3 * std::size_t(J)));
 
   PlausibilityReport report;
   report.samples = samples;
-  for (int j = 0; j < kJoints; ++j)
+  report.joints = table.joints;
+  report.dropped = std::move(resolved.dropped);
+  report.low.resize(J);
+  report.high.resize(J);
+  for (int j = 0; j < J; ++j)
     for (int a = 0; a < 3; ++a) {
       const auto column = poses.col(3 * j + a);
       report.low[j][a] = column.minCoeff();
@@ -94,7 +104,6 @@ PlausibilityReport check_plausibility(const RangeTable& table, const body::Model
   body::ForwardPass pass(model);
   body::BodyBatch batch;
   const RowMatrixXf betas = RowMatrixXf::Zero(kChunk, 1);
-  const FaceMatrix& faces = model.arrays().faces;
   const int V = model.vertex_count();
   for (int first = 0; first < samples; first += kChunk) {
     const int count = std::min(kChunk, samples - first);
@@ -104,9 +113,7 @@ PlausibilityReport check_plausibility(const RangeTable& table, const body::Model
       const Eigen::Map<const RowMatrixXf> vertices(batch.vertices.row(i).data(), V, 3);
       const float pelvis_y = batch.joints(i, 1);
       lowest[first + i] = static_cast<double>(vertices.col(1).minCoeff()) - pelvis_y;
-      const body::SelfIntersectionReport found =
-          body::find_self_intersections(vertices, faces, parts, adjacent);
-      intersecting[first + i] = found.intersecting_pairs > 0 ? 1 : 0;
+      intersecting[first + i] = intersection_test.intersects(vertices) ? 1 : 0;
     }
   }
 
@@ -149,8 +156,8 @@ std::string format_report(const PlausibilityReport& report) {
                 report.lowest_mean, report.lowest_min, report.lowest_max);
   text += line;
   text += "  sampled extremes (axis-angle, degrees: x / y / z):\n";
-  const auto names = body::smpl_joint_names();
-  for (int j = 0; j < kJoints; ++j) {
+  const std::vector<std::string>& names = report.joints;
+  for (std::size_t j = 0; j < names.size(); ++j) {
     bool moves = false;
     for (int a = 0; a < 3; ++a)
       moves = moves || report.low[j][a] != report.high[j][a] || report.low[j][a] != 0.0;

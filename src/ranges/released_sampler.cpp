@@ -22,6 +22,9 @@ void check_drawable(const RangeTable& table) {
          "the NPT authors' generator draws axis-angle components in degrees; this table is " +
              std::string(to_string(table.representation)) + " in " +
              std::string(to_string(table.units)));
+  if (!std::ranges::equal(table.joints, body::smpl_joint_names()))
+    fail(where, "the NPT authors' generator draws SMPL's 24 joints; this table also bounds " +
+                    table.joints[body::kSmplJointCount]);
   for (int j = 0; j < body::kSmplJointCount; ++j) {
     if (assigned_by_the_authors(j)) continue;
     for (int a = 0; a < 3; ++a)

@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/random.hpp"
@@ -14,8 +15,6 @@
 
 namespace smplsynth::ranges {
 namespace {
-
-constexpr int kComponents = body::kSmplPoseSize;
 
 // [0, 1) from the top 53 bits: exact.
 double unit_interval(std::uint64_t bits) {
@@ -97,14 +96,15 @@ Eigen::Vector3d euler_xyz_to_axis_angle(const Eigen::Vector3d& euler) {
   return rotation_to_axis_angle(euler_xyz_to_rotation(euler));
 }
 
-Sampler::Sampler(RangeTable table) : table_(std::move(table)) {
-  tie_of_.fill(-1);
+Sampler::Sampler(RangeTable table)
+    : table_(std::move(table)), tie_of_(3 * std::size_t(table_.joint_count()), -1) {
+  const int components = 3 * table_.joint_count();
   tie_slot_.reserve(table_.ties.size());
   for (std::size_t t = 0; t < table_.ties.size(); ++t) {
-    int first = kComponents;
+    int first = components;
     for (const Component& member : table_.ties[t].members) {
       const int slot = 3 * member.joint + member.axis;
-      if (member.joint < 0 || member.joint >= body::kSmplJointCount || member.axis < 0 ||
+      if (member.joint < 0 || member.joint >= table_.joint_count() || member.axis < 0 ||
           member.axis > 2)
         fail(table_.source.string(), "tie '" + table_.ties[t].name + "': member out of range");
       tie_of_[slot] = static_cast<int>(t);
@@ -115,26 +115,26 @@ Sampler::Sampler(RangeTable table) : table_(std::move(table)) {
 }
 
 void Sampler::pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
-                   std::span<float, body::kSmplPoseSize> pose) const {
-  // 1. The 72 slots.
+                   std::span<float> pose) const {
+  const int components = 3 * table_.joint_count();
+  if (static_cast<int>(pose.size()) != components)
+    fail("Sampler::pose", "expected room for " + std::to_string(components) + " values (3J), got " +
+                              std::to_string(pose.size()));
+  // 1. The 3J slots.
   RandomStream random(seed, purpose("pose", stream), k);
-  std::array<std::uint64_t, kComponents> slots;
+  std::vector<std::uint64_t> slots(static_cast<std::size_t>(components));
   for (std::uint64_t& slot : slots)
     slot = random.next_u64();
   // 2. Each component from its own slot, or its tie's.
-  std::array<float, kComponents> values;
-  for (int c = 0; c < kComponents; ++c) {
+  for (int c = 0; c < components; ++c) {
     const Bound& bound = table_.bounds[c / 3][c % 3];
     const int tie = tie_of_[c];
-    values[c] = uniform_in(bound, slots[tie < 0 ? c : tie_slot_[tie]]);
+    pose[c] = uniform_in(bound, slots[tie < 0 ? c : tie_slot_[tie]]);
   }
   // 3. Euler-xyz: each joint's angles to axis-angle.
-  if (table_.representation == Representation::kAxisAngle) {
-    std::copy(values.begin(), values.end(), pose.begin());
-    return;
-  }
-  for (int j = 0; j < body::kSmplJointCount; ++j) {
-    const Eigen::Vector3d euler(values[3 * j], values[3 * j + 1], values[3 * j + 2]);
+  if (table_.representation == Representation::kAxisAngle) return;
+  for (int j = 0; j < table_.joint_count(); ++j) {
+    const Eigen::Vector3d euler(pose[3 * j], pose[3 * j + 1], pose[3 * j + 2]);
     const Eigen::Vector3d omega = euler_xyz_to_axis_angle(euler);
     for (int a = 0; a < 3; ++a)
       pose[3 * j + a] = static_cast<float>(omega[a]) + 0.0f;  // no −0
@@ -173,13 +173,14 @@ SampledBodies sample_bodies(const Sampler& sampler, std::uint64_t seed, std::uin
                             std::int64_t B) {
   SMPLSYNTH_CHECK(B >= 0);
   const std::int64_t K = sampler.table().betas.count;
-  SampledBodies bodies{RowMatrixXf(B, K), RowMatrixXf(B, body::kSmplPoseSize)};
+  const std::int64_t P = 3 * sampler.table().joint_count();
+  SampledBodies bodies{RowMatrixXf(B, K), RowMatrixXf(B, P)};
 #pragma omp parallel for schedule(static)
   for (std::int64_t k = 0; k < B; ++k) {
     sampler.betas(seed, stream, std::uint64_t(k),
                   std::span<float>(bodies.betas.row(k).data(), std::size_t(K)));
     sampler.pose(seed, stream, std::uint64_t(k),
-                 std::span<float, body::kSmplPoseSize>(bodies.pose.row(k).data(), body::kSmplPoseSize));
+                 std::span<float>(bodies.pose.row(k).data(), std::size_t(P)));
   }
   return bodies;
 }

@@ -7,10 +7,12 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <tuple>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/ranges/anatomy.hpp"
@@ -20,16 +22,11 @@ namespace smplsynth::ranges {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-constexpr int kJoints = body::kSmplJointCount;
 constexpr std::string_view kAxisNames[3] = {"x", "y", "z"};
 // Rounding slack for comparisons against limits that a bound may equal exactly (±180°).
 constexpr double kSlack = 1e-9;
 // SMPL v1.1 has 300 shape components; no model has more.
 constexpr std::int64_t kMostBetas = 300;
-
-std::string component_name(Component c) {
-  return body::smpl_joint_names()[c.joint] + "." + std::string(kAxisNames[c.axis]);
-}
 
 std::string number_text(double v) {
   std::ostringstream out;
@@ -291,20 +288,36 @@ class Validator {
     if (units_known) check_limits();
   }
 
+  // The index of joint `name` (a key or a tie member) in table_.joints, adding a joint of another
+  // SMPL-family tree the first time it is named; nullopt (and an error) for any other name.
+  std::optional<int> joint_named(const std::string& name, const toml::source_region& region,
+                                 std::string_view context) {
+    if (const int j = table_.joint_index(name); j >= 0) return j;
+    const auto known = body::family_joint_names();
+    if (std::ranges::find(known, name) != known.end()) {
+      const int j = table_.add_joint(name);
+      regions_.emplace_back();
+      given_.emplace_back();
+      return j;
+    }
+    const std::string hint = did_you_mean(name, known);
+    error(region, std::string(context) + "unknown joint '" + name +
+                      "' (not a joint of SMPL, SMPL+H, SMPL-X, MANO or SMAL)" +
+                      (hint.empty() ? "" : "; " + hint));
+    return std::nullopt;
+  }
+
   void read_joints(const toml::table& joints) {
-    const std::span<const std::string> names = body::smpl_joint_names();
     const double scale = table_.units == Units::kDegrees ? kDegree : 1.0;
     static const std::vector<std::string> kAxes = {"x", "y", "z"};
     for (auto&& [key, node] : joints) {
-      const auto it = std::find(names.begin(), names.end(), key.str());
-      if (it == names.end()) {
-        error(key.source(), unknown_name("joint", key.str(), names));
-        continue;
-      }
-      const int j = int(it - names.begin());
+      const std::optional<int> found = joint_named(std::string(key.str()), key.source(), "");
+      if (!found) continue;
+      const int j = *found;
+      const std::string& joint = table_.joints[j];
       const toml::table* axes = node.as_table();
       if (axes == nullptr) {
-        error(node.source(), "joints." + *it + ": expected a table of x, y, z, got " +
+        error(node.source(), "joints." + joint + ": expected a table of x, y, z, got " +
                                  std::string(type_name(node)));
         continue;
       }
@@ -312,11 +325,11 @@ class Validator {
       for (auto&& [axis_key, value] : *axes) {
         const auto a = std::find(kAxes.begin(), kAxes.end(), axis_key.str());
         if (a == kAxes.end()) {
-          unknown_key(axis_key, "joints." + *it, kAxes);
+          unknown_key(axis_key, "joints." + joint, kAxes);
           continue;
         }
         const int axis = int(a - kAxes.begin());
-        const std::string name = *it + "." + *a;
+        const std::string name = joint + "." + *a;
         if (auto b = bound_value(value, name, /*scale=*/1.0, /*allow_fixed=*/true)) {
           // An Euler angle beyond a full turn is a mistake (1e308 degrees made poses of 3.4e38).
           if (std::max(std::abs(b->lo), std::abs(b->hi)) * scale > 2 * M_PI + 1e-9) {
@@ -341,14 +354,10 @@ class Validator {
     const std::string_view member = *text;
     const std::size_t dot = member.find('.');
     const std::string joint(member.substr(0, dot));
-    const std::span<const std::string> names = body::smpl_joint_names();
-    const auto it = std::find(names.begin(), names.end(), joint);
-    if (it == names.end()) {
-      error(node.source(), std::string(tie) + ": member '" + *text +
-                               "': " + unknown_name("joint", joint, names));
-      return {};
-    }
-    const int j = int(it - names.begin());
+    const std::optional<int> found =
+        joint_named(joint, node.source(), std::string(tie) + ": member '" + *text + "': ");
+    if (!found) return {};
+    const int j = *found;
     if (dot == std::string_view::npos) return {{j, 0}, {j, 1}, {j, 2}};
     const std::string_view axis = member.substr(dot + 1);
     for (int a = 0; a < 3; ++a)
@@ -360,7 +369,7 @@ class Validator {
   }
 
   // The tie each component is in, by its label, while the ties are read.
-  using TieOwners = std::array<std::array<std::string, 3>, kJoints>;
+  using TieOwners = std::map<std::pair<int, int>, std::string>;
 
   void read_ties(const toml::array& ties) {
     TieOwners owner;
@@ -423,12 +432,12 @@ class Validator {
       const std::vector<Component> parsed = parse_member(m, what);
       if (parsed.empty()) members_ok = false;
       for (Component c : parsed) {
-        std::string& previous = owner[c.joint][c.axis];
+        std::string& previous = owner[{c.joint, c.axis}];
         if (std::find(result.members.begin(), result.members.end(), c) != result.members.end()) {
-          error(m.source(), what + ": " + component_name(c) + " is listed twice");
+          error(m.source(), what + ": " + table_.component_name(c) + " is listed twice");
           members_ok = false;
         } else if (!previous.empty()) {
-          error(m.source(), what + ": " + component_name(c) + " is already in " + previous +
+          error(m.source(), what + ": " + table_.component_name(c) + " is already in " + previous +
                                 " (a component can share only one draw)");
           members_ok = false;
         } else {
@@ -447,7 +456,7 @@ class Validator {
     const std::string units = table_.units == Units::kDegrees ? "°" : " rad";
     const auto describe = [&](Component c) {
       const Bound b = table_.bounds[c.joint][c.axis];
-      return component_name(c) + " " + bound_text(b, scale) + units +
+      return table_.component_name(c) + " " + bound_text(b, scale) + units +
              (given_[c.joint][c.axis] ? "" : " (not given: fixed at 0)");
     };
     const Component first = tie.members[0];
@@ -565,11 +574,11 @@ class Validator {
 
   // Warnings: the hard ±180° limit and the anatomical limits (anatomy.hpp).
   void check_limits() {
-    for (int j = 0; j < kJoints; ++j)
+    for (int j = 0; j < table_.joint_count(); ++j)
       for (int a = 0; a < 3; ++a) {
         const Bound b = table_.bounds[j][a];
         if (std::max(std::abs(b.lo), std::abs(b.hi)) > std::numbers::pi + kSlack)
-          warning(regions_[j][a], component_name({j, a}) + ": " + bound_text(b, kDegree) +
+          warning(regions_[j][a], table_.component_name({j, a}) + ": " + bound_text(b, kDegree) +
                                       "° exceeds the hard limit |angle| <= 180°");
       }
     for (const AnatomyViolation& v : check_anatomy(table_))
@@ -579,8 +588,10 @@ class Validator {
   std::string source_;
   RangeTable table_;
   std::vector<Positioned> findings_;
-  std::array<std::array<toml::source_region, 3>, kJoints> regions_{};
-  std::array<std::array<bool, 3>, kJoints> given_{};
+  // Per joint of table_.joints and axis: where the file gives its bound, and whether it does.
+  std::vector<std::array<toml::source_region, 3>> regions_ =
+      std::vector<std::array<toml::source_region, 3>>(table_.joint_count());
+  std::vector<std::array<bool, 3>> given_ = std::vector<std::array<bool, 3>>(table_.joint_count());
 };
 
 }  // namespace

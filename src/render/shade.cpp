@@ -12,7 +12,7 @@ namespace smplsynth::render {
 namespace {
 
 // part_palette(), as 0xRRGGBB: see shade.hpp for how it was chosen.
-constexpr std::array<std::uint32_t, body::kSmplJointCount> kPartColours = {
+constexpr std::array<std::uint32_t, kPaletteSize> kPartColours = {
     0xdd3333, 0x00ee00, 0x2222ff, 0x00ccff, 0x556611, 0xee88ee, 0xffcc00, 0x44eeaa,
     0xeebbaa, 0x0055aa, 0xff00ff, 0x774455, 0x116666, 0xff0088, 0x99cc33, 0xaa6600,
     0x6666ff, 0xbbaadd, 0x991177, 0x99ddcc, 0xee7799, 0xccbb66, 0x009933, 0x9911bb};
@@ -62,13 +62,10 @@ std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::i
     fail("render", "part: expected " + std::to_string(frame.face.size()) +
                             " entries (H×W), got " + std::to_string(part.size()));
   for (std::int32_t p : part)
-    if (p < -1 || p >= body::kSmplJointCount)
-      fail("render", "part: expected indices in [-1, 24), got " + std::to_string(p));
-  const auto palette = part_palette();
+    if (p < -1) fail("render", "part: expected indices of -1 or more, got " + std::to_string(p));
   const Eigen::Vector3f grey = Eigen::Vector3f::Constant(0.7f);
   return shade_pixels(
-      frame, [&](std::size_t i) { return part[i] >= 0 ? palette[std::size_t(part[i])] : grey; },
-      options);
+      frame, [&](std::size_t i) { return part[i] >= 0 ? part_colour(part[i]) : grey; }, options);
 }
 
 std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vector3f> face_colour,
@@ -83,15 +80,21 @@ std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vecto
       frame, [&](int, int face) { return face_colour[static_cast<std::size_t>(face)]; }, options);
 }
 
-std::array<Eigen::Vector3f, body::kSmplJointCount> part_palette() {
-  std::array<Eigen::Vector3f, body::kSmplJointCount> palette;
-  for (int j = 0; j < body::kSmplJointCount; ++j) {
+std::array<Eigen::Vector3f, kPaletteSize> part_palette() {
+  std::array<Eigen::Vector3f, kPaletteSize> palette;
+  for (int j = 0; j < kPaletteSize; ++j) {
     const std::uint32_t hex = kPartColours[j];
     palette[j] =
         Eigen::Vector3f(float((hex >> 16) & 0xFF), float((hex >> 8) & 0xFF), float(hex & 0xFF)) /
         255.0f;
   }
   return palette;
+}
+
+Eigen::Vector3f part_colour(int joint) {
+  static const std::array<Eigen::Vector3f, kPaletteSize> palette = part_palette();
+  SMPLSYNTH_CHECK(joint >= 0);
+  return palette[static_cast<std::size_t>(joint % kPaletteSize)];
 }
 
 }  // namespace smplsynth::render

@@ -37,14 +37,14 @@ Eigen::Vector3d hue_to_rgb(double hue) {
 }  // namespace
 
 VertexColours part_colours(std::span<const std::int32_t> part) {
-  const auto palette = part_palette();
   VertexColours colours(Eigen::Index(part.size()), 3);
   for (std::size_t v = 0; v < part.size(); ++v) {
-    if (part[v] < 0 || part[v] >= std::int32_t(palette.size()))
+    if (part[v] < 0)
       fail("render", "vertex " + std::to_string(v) + " has part " + std::to_string(part[v]) +
-                               ", expected [0, 24)");
+                         ", expected a joint (0 or more)");
+    const Eigen::Vector3f colour = part_colour(part[v]);
     for (int c = 0; c < 3; ++c)
-      colours(Eigen::Index(v), c) = to_byte(palette[std::size_t(part[v])][c]);
+      colours(Eigen::Index(v), c) = to_byte(colour[c]);
   }
   return colours;
 }

@@ -64,7 +64,8 @@ TEST(RangesCli, EveryCommandTakesTheShippedTablesByName) {
                                      "--seed", "1", "--out", (dir / "c.npz").string()});
   EXPECT_NE(misspelt.status, 0);
   EXPECT_TRUE(contains(misspelt.err, "no such file; unknown shipped table 'npt-cod'; expected "
-                                     "npt-code, npt-code-straight or npt-paper"))
+                                     "hands, mano-left, mano-right, npt-code, npt-code-straight, "
+                                     "npt-paper or smal"))
       << misspelt.err;
   EXPECT_TRUE(contains(misspelt.err, "did you mean 'npt-code'?")) << misspelt.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "c.npz"));
@@ -81,10 +82,8 @@ TEST(RangesCli, ValidateFailsWithEveryFindingOfAnInvalidFile) {
   const Result r = smplsynth({"ranges", "validate", bad("many_findings.toml")});
   EXPECT_EQ(r.status, 1);
   EXPECT_TRUE(contains(r.out,
-                       "many_findings.toml:4:9: error: unknown joint 'left_elbw'; expected "
-                       "pelvis, "))
-      << r.out;
-  EXPECT_TRUE(contains(r.out, "left_hand or right_hand; did you mean 'left_elbow'?"))
+                       "many_findings.toml:4:9: error: unknown joint 'left_elbw' (not a joint of "
+                       "SMPL, SMPL+H, SMPL-X, MANO or SMAL); did you mean 'left_elbow'?"))
       << r.out;
   EXPECT_TRUE(contains(r.out, "many_findings.toml:8:5: error: right_knee.x: lo > hi"));
   EXPECT_TRUE(contains(r.out, "many_findings.toml:11:5: warning: left_knee.x"));

@@ -125,7 +125,7 @@ TEST(RangesCli, ClampRejectsBadInput) {
   io::write_npz(p, in);
   Result r = smplsynth({"ranges", "clamp", "--ranges", table, "--in", p, "--out", q});
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find("p.npz: pose: expected (B,72), got (1,70)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("p.npz: pose: expected (B,72) (3 per joint of the model), got (1,70)"), std::string::npos) << r.err;
   std::vector<float> nan(72, 0.0f);
   nan[5] = NAN;
   in["pose"] = io::make_ndarray<float>(nan, {1, 72});

@@ -45,4 +45,8 @@ std::span<const FamilyLayout> family_layouts();  // all five, in the order of Mo
 // (a custom model). SMPL+H and SMPL-X are told apart by J (52, 55); MANO by J = 16.
 std::optional<ModelFamily> family_of_tree(std::span<const int> parents);
 
+// Every joint name of the five trees, each once, in family order (SMPL's first): the names a
+// range table may use.
+std::span<const std::string> family_joint_names();
+
 }  // namespace smplsynth::body

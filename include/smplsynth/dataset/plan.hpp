@@ -17,10 +17,16 @@
 namespace smplsynth::dataset {
 
 // One range table and the poses it supplies: global pose ids [first_pose, first_pose + count).
+// A table the plan's poses come from: one table file, or several joined with '+'.
+struct JoinedTable {
+  std::string name;  // as given
+  std::string text;  // its TOML text, byte for byte
+};
 struct PoseSource {
-  std::string name;  // the table as given ("ranges/npt-code.toml", or a shipped name)
-  std::string text;  // the table file's TOML text, byte for byte
-  ranges::RangeTable table;
+  std::string name;  // as given ("ranges/npt-code.toml", a shipped name, or "npt-code+hands")
+  std::string text;  // the (first) table file's TOML text, byte for byte
+  std::vector<JoinedTable> joined;  // the tables after the first '+', in order; usually none
+  ranges::RangeTable table;         // the table (joined), indexed as read (ranges/table.hpp)
   std::int64_t first_pose = 0;
   std::int64_t count = 0;
 };

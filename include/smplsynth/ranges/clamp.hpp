@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <span>
 
-#include "smplsynth/body/model.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::ranges {
@@ -34,7 +33,7 @@ FloatInterval float_interval(const Bound& bound);
 // be idempotent.
 inline constexpr double kEulerTolerance = 1e-5;
 
-// Clamps one pose (72 axis-angle radians, in place) into `table`:
+// Clamps one pose (3J axis-angle radians, in place; J = table.joint_count()) into `table`:
 //  * axis-angle tables: per component, onto float_interval(bound) (fixed and unlisted components
 //    become their value); tied components all take the clamped mean of their values;
 //  * euler-xyz tables: each joint whose rotation is not inside its box (see kEulerTolerance) is
@@ -44,7 +43,7 @@ inline constexpr double kEulerTolerance = 1e-5;
 // Idempotent, and the identity on poses already inside the table. Values must be finite (NaN
 // stays NaN; the CLI rejects non-finite input). Accumulates into `stats`
 // (changes measured per axis-angle component).
-void clamp_pose(const RangeTable& table, std::span<float, body::kSmplPoseSize> pose, ClampStats& stats);
+void clamp_pose(const RangeTable& table, std::span<float> pose, ClampStats& stats);
 
 // Intrinsic XYZ Euler angles (a, b, c) of a rotation, R = Rx(a)·Ry(b)·Rz(c), with b ∈ [−π/2, π/2]
 // and a, c ∈ (−π, π]. At gimbal lock (|cos b| < 1e-9) only a ± c is determined; c = 0 there.

@@ -22,7 +22,8 @@ struct BoundChange {
 struct TieChange {
   enum class Side { kOnlyInA, kOnlyInB };
   Side side;
-  Tie tie;
+  Tie tie;    // members index TableDiff::joints
+  Bound draw;  // the bound its one draw comes from, radians
 };
 
 // A scalar setting that differs: "representation", "betas.count", "betas.distribution",
@@ -33,11 +34,13 @@ struct FieldChange {
 };
 
 struct TableDiff {
+  std::vector<std::string> joints;  // the joints components index: a's, then those only b names
   std::vector<FieldChange> fields;
   std::vector<BoundChange> bounds;  // joint-major, x/y/z order
   std::vector<TieChange> ties;      // a's ties first, in file order
   bool empty() const { return fields.empty() && bounds.empty() && ties.empty(); }
   std::size_t size() const { return fields.size() + bounds.size() + ties.size(); }
+  std::string component_name(Component c) const;  // "left_elbow.x"
 };
 
 // What changes from `a` to `b`. Names, descriptions and file units are not compared (bounds are

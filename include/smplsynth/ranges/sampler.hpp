@@ -7,7 +7,6 @@
 #include <span>
 #include <vector>
 
-#include "smplsynth/body/model.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/ranges/table.hpp"
 
@@ -20,7 +19,7 @@ namespace smplsynth::ranges {
 // The generator. Pose k of (seed, stream) reads the counter-based RandomStream (core/random.hpp,
 // SplitMix64 over a Weyl sequence) keyed by (seed, "ranges.pose.<stream>", k), stream written in
 // decimal; betas use (seed, "ranges.betas.<stream>", k).
-//  * Pose: the stream's first 72 u64 draws are slots, one per component in joint-major order
+//  * Pose: the stream's first 3J u64 draws are slots, one per component in joint-major order
 //    (slot 3j + a is joint j, axis a), whether the component uses it or not, so that changing one
 //    joint's bound leaves every other joint's values unchanged. A free component takes
 //    u = (slot >> 11)·2⁻⁵³ ∈ [0, 1) (exact) and x = lo + (hi − lo)·u in double (IEEE-rounded; the
@@ -40,14 +39,16 @@ namespace smplsynth::ranges {
 //    stddev·z. Then the optional clamp to [clamp.lo, clamp.hi].
 class Sampler {
  public:
+  // `table` indexed by the joints of the poses to draw: resolve_table's, for a model.
   explicit Sampler(RangeTable table);
   const RangeTable& table() const { return table_; }
 
-  // pose: 72 values (3J, J = 24), axis-angle radians, joint-major (the forward pass's layout):
+  // pose: 3J values (J = table().joint_count(); SMPL: 72), axis-angle radians, joint-major (the
+  // forward pass's layout):
   // uniform within each component's bound, ties honoured, fixed and unlisted components exact;
   // for euler-xyz tables the Euler angles are drawn and converted to axis-angle.
   void pose(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
-            std::span<float, body::kSmplPoseSize> pose) const;
+            std::span<float> pose) const;
   // betas: table().betas.count values (K) from the table's distribution (clamped when it says so).
   // Throws Error when betas.size() != K.
   void betas(std::uint64_t seed, std::uint64_t stream, std::uint64_t k,
@@ -57,13 +58,13 @@ class Sampler {
   RangeTable table_;
   // Per joint-major component, the tie it belongs to (index into table_.ties) or −1, and for each
   // tie the slot of its first member.
-  std::array<int, body::kSmplPoseSize> tie_of_{};
+  std::vector<int> tie_of_;  // 3J
   std::vector<int> tie_slot_;
 };
 
 // Draws 0..B−1 of (seed, stream), in parallel (each draw depends only on its counter):
 //   betas  B×K, K = the table's betas.count
-//   pose   B×72, axis-angle radians
+//   pose   B×3J, axis-angle radians
 struct SampledBodies {
   RowMatrixXf betas;
   RowMatrixXf pose;

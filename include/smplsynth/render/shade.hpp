@@ -43,8 +43,8 @@ std::vector<std::uint8_t> shade(const Frame& frame, std::span<const Eigen::Vecto
 // The preview of the render passes: each pixel in the colour of its body part (part_palette();
 // part −1 on a covered pixel, a mesh without parts, in neutral grey 0.7), shaded as above:
 //   part  H×W body-part indices (Passes::part)
-// Throws Error as shade() does, and when `part` does not hold H×W entries or names a part
-// outside [−1, 24).
+// Throws Error as shade() does, and when `part` does not hold H×W entries or names a part below
+// −1.
 std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::int32_t> part,
                                       const ShadeOptions& options = {});
 
@@ -55,6 +55,10 @@ std::vector<std::uint8_t> shade_parts(const Frame& frame, std::span<const std::i
 // not black) and whose chroma is ≥ 20 (not grey); the first is the candidate nearest
 // (0.85, 0.2, 0.2), and each next one the candidate farthest from all chosen so far. Any two
 // differ by ΔE*ab ≥ 35, each left/right pair (consecutive joints) by ≥ 63.
-std::array<Eigen::Vector3f, body::kSmplJointCount> part_palette();
+inline constexpr int kPaletteSize = 24;
+std::array<Eigen::Vector3f, kPaletteSize> part_palette();
+// The colour of joint j's part (j ≥ 0) in a tree of any size: palette entry j mod 24, so SMPL's
+// joints keep their colours and the fingers of SMPL+H or the tail of SMAL repeat them.
+Eigen::Vector3f part_colour(int joint);
 
 }  // namespace smplsynth::render

@@ -5,6 +5,7 @@
 
 #include <set>
 
+#include "smplsynth/body/model.hpp"
 #include "smplsynth/ranges/table_file.hpp"
 #include "support/test_data.hpp"
 

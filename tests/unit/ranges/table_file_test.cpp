@@ -116,12 +116,8 @@ struct BadFile {
   std::string message;  // the whole "file:line:column: severity: message" tail after the dir
 };
 
-// SMPL's joints as an unknown joint's message lists them.
-const std::string kJoints =
-    "pelvis, left_hip, right_hip, spine1, left_knee, right_knee, spine2, left_ankle, "
-    "right_ankle, spine3, left_foot, right_foot, neck, left_collar, right_collar, head, "
-    "left_shoulder, right_shoulder, left_elbow, right_elbow, left_wrist, right_wrist, left_hand "
-    "or right_hand";
+// What an unknown joint's message says it is not.
+const std::string kNotAFamilyJoint = "(not a joint of SMPL, SMPL+H, SMPL-X, MANO or SMAL)";
 
 class RangeTableBadFile : public ::testing::TestWithParam<BadFile> {};
 
@@ -158,7 +154,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "duplicate_key.toml:6:5: error: Error while parsing key-value pair: cannot "
                 "redefine existing array 'x' (duplicate key)"},
         BadFile{"unknown_joint.toml", kError,
-                "unknown_joint.toml:4:9: error: unknown joint 'left_elbw'; expected " + kJoints +
+                "unknown_joint.toml:4:9: error: unknown joint 'left_elbw' " + kNotAFamilyJoint +
                     "; did you mean 'left_elbow'?"},
         BadFile{"unknown_axis.toml", kError,
                 "unknown_axis.toml:5:1: error: joints.left_hip: unknown key 'w'; expected x, y or "
@@ -181,7 +177,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "missing_units.toml: error: missing key 'units' (\"degrees\" or \"radians\")"},
         BadFile{"tie_unknown_joint.toml", kError,
                 "tie_unknown_joint.toml:9:24: error: tie 'spine': member 'spin2.x': unknown joint "
-                "'spin2'; expected " + kJoints + "; did you mean 'spine2'?"},
+                "'spin2' " + kNotAFamilyJoint + "; did you mean 'spine2'?"},
         BadFile{"tie_unknown_axis.toml", kError,
                 "tie_unknown_axis.toml:10:24: error: tie 'spine': member 'spine1.w': unknown axis "
                 "'w'; expected x, y or z; did you mean 'x'?"},

@@ -21,8 +21,15 @@ TEST(PartColours, ArePaletteEntries) {
   for (Eigen::Index v = 0; v < 3; ++v)
     for (int c = 0; c < 3; ++c)
       EXPECT_EQ(colours(v, c), std::lround(palette[std::size_t(part[std::size_t(v)])][c] * 255));
-  const std::vector<std::int32_t> bad = {24};
-  EXPECT_TRUE(testing::throws_error_with([&] { part_colours(bad); }, {"vertex 0", "part 24"}));
+  // Trees beyond SMPL's 24 joints (SMPL+H's fingers, SMAL's tail) repeat the palette.
+  const VertexColours beyond = part_colours(std::vector<std::int32_t>{24, 24 + 23, 51});
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(beyond(0, c), std::lround(palette[0][c] * 255));
+    EXPECT_EQ(beyond(1, c), std::lround(palette[23][c] * 255));
+    EXPECT_EQ(beyond(2, c), std::lround(palette[3][c] * 255));
+  }
+  const std::vector<std::int32_t> bad = {-1};
+  EXPECT_TRUE(testing::throws_error_with([&] { part_colours(bad); }, {"vertex 0", "part -1"}));
 }
 
 TEST(OrderColours, RampFromRedToMagentaInSmallSteps) {
