@@ -140,10 +140,10 @@ smplsynth_module(body BELOW io core
           src/body/vertex_parts.cpp src/body/synth/body_plan.cpp src/body/synth/isosurface.cpp
           src/body/synth/remesh.cpp src/body/synth/rig.cpp
   PRIVATE OpenMeshCore OpenMeshTools)
-smplsynth_module(ranges BELOW body core
+smplsynth_module(ranges BELOW body io core
   SOURCES src/ranges/anatomy.cpp src/ranges/clamp.cpp src/ranges/diff.cpp
-          src/ranges/plausibility.cpp src/ranges/released_sampler.cpp src/ranges/sampler.cpp
-          src/ranges/shipped.cpp src/ranges/table_file.cpp
+          src/ranges/motion_file.cpp src/ranges/plausibility.cpp src/ranges/released_sampler.cpp
+          src/ranges/sampler.cpp src/ranges/shipped.cpp src/ranges/table_file.cpp
   PRIVATE tomlplusplus::tomlplusplus)
 smplsynth_module(dataset BELOW ranges body io core
   SOURCES src/dataset/assemble.cpp src/dataset/generate.cpp src/dataset/generate_pieces.cpp

@@ -100,6 +100,7 @@ add_executable(smplsynth_tests
   unit/io/report_html_test.cpp
   unit/body/fit_model_test.cpp
   unit/body/family_test.cpp
+  unit/ranges/motion_file_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

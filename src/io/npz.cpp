@@ -1,5 +1,6 @@
 #include "smplsynth/io/npz.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -17,7 +18,9 @@ namespace {
 
 constexpr std::string_view kSuffix = ".npy";
 
-NpzArrays read_members(detail::ZipReader zip) {
+// The members whose key `wanted` accepts (every member's name is checked all the same).
+template <class Wanted>
+NpzArrays read_members(detail::ZipReader zip, const Wanted& wanted) {
   NpzArrays arrays;
   for (std::size_t i = 0; i < zip.size(); ++i) {
     const std::string member = zip.name(i);
@@ -26,20 +29,33 @@ NpzArrays read_members(detail::ZipReader zip) {
       fail(member_where, "expected only .npy members in an .npz archive");
     const std::string key = member.substr(0, member.size() - kSuffix.size());
     if (arrays.contains(key)) fail(member_where, "duplicate member");
-    arrays.emplace(key, parse_npy(zip.read(i), member_where));
+    if (wanted(key)) arrays.emplace(key, parse_npy(zip.read(i), member_where));
   }
   return arrays;
+}
+
+bool every_member(const std::string&) {
+  return true;
 }
 
 }  // namespace
 
 NpzArrays read_npz(const std::filesystem::path& path) {
-  return naming_memory(path.string(), "reading it",
-                       [&] { return read_members(detail::ZipReader::open_file(path)); });
+  return naming_memory(path.string(), "reading it", [&] {
+    return read_members(detail::ZipReader::open_file(path), every_member);
+  });
 }
 
 NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view where) {
-  return read_members(detail::ZipReader::open_memory(bytes, std::string(where)));
+  return read_members(detail::ZipReader::open_memory(bytes, std::string(where)), every_member);
+}
+
+NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view where,
+                         std::span<const std::string_view> keys) {
+  const auto listed = [keys](const std::string& key) {
+    return std::find(keys.begin(), keys.end(), key) != keys.end();
+  };
+  return read_members(detail::ZipReader::open_memory(bytes, std::string(where)), listed);
 }
 
 struct NpzWriter::Spool {

@@ -22,6 +22,11 @@ using NpzArrays = std::map<std::string, NdArray>;
 NpzArrays read_npz(const std::filesystem::path& path);
 // The same from bytes in memory; `where` names them in errors.
 NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view where);
+// Only the members named in `keys` that the archive has (a missing one is not an error: the
+// caller says which it needs). The others are not parsed, so members io does not read (numpy's
+// bytes "|S7", object arrays: AMASS motion files have both) do not matter.
+NpzArrays read_npz_bytes(std::span<const std::byte> bytes, std::string_view where,
+                         std::span<const std::string_view> keys);
 
 enum class NpzCompression { kStored, kDeflate };
 

@@ -231,6 +231,28 @@ TEST(NpzRead, HandMadeArchive) {
   EXPECT_TRUE(read_bytes(make_zip({})).empty());
 }
 
+TEST(NpzRead, OnlyTheListedKeysAreParsed) {
+  // numpy's bytes dtype (AMASS's marker_labels), which io does not read, written by hand.
+  std::string header = "{'descr': '|S7', 'fortran_order': False, 'shape': (2,), }";
+  header.resize(128 - 10 - 1, ' ');  // magic, version and length take 10 bytes
+  header += '\n';
+  const std::string labels = std::string("\x93NUMPY\x01\x00", 8) + char(header.size()) +
+                             std::string(1, '\0') + header +
+                             std::string("LFHD\0\0\0RFHD\0\0\0", 14);
+  const NdArray a = float_array({2, 2}, 1.0f);
+  const std::string zip = make_zip({{"a.npy", npy_text(a)}, {"labels.npy", labels}});
+  EXPECT_TRUE(throws_error_with([&] { read_bytes(zip); }, {"memory.npz: labels.npy", "|S7"}));
+
+  constexpr std::array<std::string_view, 2> keys = {"a", "absent"};
+  const NpzArrays arrays = read_npz_bytes(as_span(zip), "memory.npz", keys);
+  ASSERT_EQ(arrays.size(), 1u);
+  EXPECT_EQ(arrays.at("a").data, a.data);
+  // Member names are checked whether listed or not.
+  const std::string mixed = make_zip({{"a.npy", npy_text(a)}, {"readme.txt", "hello"}});
+  EXPECT_TRUE(throws_error_with([&] { read_npz_bytes(as_span(mixed), "m.npz", keys); },
+                                {"m.npz: readme.txt", ".npy"}));
+}
+
 // -- writing -----------------------------------------------------------------------------------
 
 TEST(NpzWrite, RoundTripStoredAndDeflate) {
