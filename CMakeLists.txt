@@ -138,7 +138,7 @@ smplsynth_module(body BELOW io core
           src/body/self_intersection.cpp src/body/skinned_body.cpp src/body/skinning.cpp
           src/body/triangle_bvh.cpp src/body/vertex_normals.cpp
           src/body/vertex_parts.cpp src/body/synth/body_plan.cpp src/body/synth/isosurface.cpp
-          src/body/synth/remesh.cpp src/body/synth/rig.cpp
+          src/body/synth/remesh.cpp src/body/synth/rig.cpp src/body/synth/synthesis.cpp
   PRIVATE OpenMeshCore OpenMeshTools)
 smplsynth_module(ranges BELOW body core
   SOURCES src/ranges/anatomy.cpp src/ranges/clamp.cpp src/ranges/diff.cpp

@@ -15,8 +15,9 @@ constexpr std::array<std::pair<int, int>, 10> kMirror = {
 
 constexpr double kShieldStrength = 0.9;
 
-Vec mirrored(const Vec& v) {
-  return {-v.x(), v.y(), v.z()};
+Vec mirrored(Vec v, int axis) {
+  v[axis] = -v[axis];
+  return v;
 }
 
 double smooth_min(double a, double b, double k) {
@@ -24,6 +25,8 @@ double smooth_min(double a, double b, double k) {
   const double h = std::max(k - std::abs(a - b), 0.0) / k;
   return std::min(a, b) - h * h * k * 0.25;
 }
+
+}  // namespace
 
 Primitive capsule(int joint, const Vec& a, const Vec& b, double ra, double rb, double blend) {
   return {.kind = Primitive::Kind::kCapsule,
@@ -34,6 +37,7 @@ Primitive capsule(int joint, const Vec& a, const Vec& b, double ra, double rb, d
           .rb = rb,
           .blend = blend};
 }
+
 Primitive ellipsoid(int joint, const Vec& centre, const Vec& radii, double blend) {
   return {.kind = Primitive::Kind::kEllipsoid,
           .joint = joint,
@@ -42,16 +46,27 @@ Primitive ellipsoid(int joint, const Vec& centre, const Vec& radii, double blend
           .radii = radii,
           .blend = blend};
 }
-Primitive mirror(const Primitive& p, int joint) {
+
+Primitive mirror(const Primitive& p, int joint, int axis) {
   Primitive q = p;
   q.joint = joint;
-  q.a = mirrored(p.a);
-  q.b = mirrored(p.b);
-  q.shield = mirrored(p.shield);
+  q.a = mirrored(p.a, axis);
+  q.b = mirrored(p.b, axis);
+  q.shield = mirrored(p.shield, axis);
   return q;
 }
 
-}  // namespace
+void scale_plan(BodyPlan& plan, double factor) {
+  for (Vec& joint : plan.joints)
+    joint *= factor;
+  for (Primitive& primitive : plan.primitives) {
+    primitive.a *= factor;
+    primitive.b *= factor;
+    primitive.ra *= factor;
+    primitive.rb *= factor;
+    primitive.radii *= factor;
+  }
+}
 
 double Primitive::distance(const Vec& x) const {
   if (kind == Kind::kEllipsoid) {
@@ -104,6 +119,7 @@ BodyPlan build_plan(const ShapeVector& s) {
   //    Metres; y up, the body faces +z, its left is +x (docs/design.md §3).
   BodyPlan plan;
   auto& j = plan.joints;
+  j.resize(24);
   j[0] = Vec(0, 0, 0);
   j[3] = j[0] + sy(Vec(0, 0.105, -0.015), torso);
   j[6] = j[3] + sy(Vec(0, 0.130, 0.010), torso);
@@ -156,23 +172,15 @@ BodyPlan build_plan(const ShapeVector& s) {
   p.push_back(ellipsoid(10, j[10] + Vec(0, 0.000, 0.035), Vec(0.046, 0.022, 0.050), kHand));
   const std::size_t last_left = p.size();
   for (const auto& [left, right] : kMirror)
-    j[right] = mirrored(j[left]);
+    j[right] = mirrored(j[left], 0);
   for (std::size_t i = first_left; i < last_left; ++i) {
     const auto pair = std::find_if(kMirror.begin(), kMirror.end(),
                                    [&](const auto& m) { return m.first == p[i].joint; });
-    p.push_back(mirror(p[i], pair->second));
+    p.push_back(mirror(p[i], pair->second, 0));
   }
 
   // 4. Stature scales the whole body about the pelvis.
-  for (Vec& joint : j)
-    joint *= stature;
-  for (Primitive& primitive : p) {
-    primitive.a *= stature;
-    primitive.b *= stature;
-    primitive.ra *= stature;
-    primitive.rb *= stature;
-    primitive.radii *= stature;
-  }
+  scale_plan(plan, stature);
   return plan;
 }
 

@@ -1,8 +1,9 @@
-// The default body's blueprint: a 24-joint SMPL skeleton and the smooth primitives (tapered
-// capsules and ellipsoids) whose blended signed distance is the skin, as functions of ten shape
-// parameters. The same plan gives the surface (at parameters 0), the skinning weights (which
-// primitive a skin point belongs to) and the shape space (how each primitive moves when one
-// parameter changes).
+// A blueprint of a procedural body: a skeleton and the smooth primitives (tapered capsules and
+// ellipsoids) whose blended signed distance is the skin, as functions of shape parameters. The
+// same plan gives the surface (at parameters 0), the skinning weights (which primitive a skin
+// point belongs to) and the shape space (how each primitive moves when one parameter changes).
+// This file holds the pieces every blueprint shares and the default body's 24-joint SMPL plan;
+// animal_plan.hpp holds the default animal's.
 #pragma once
 
 #include <Eigen/Core>
@@ -55,12 +56,29 @@ struct Primitive {
 };
 
 struct BodyPlan {
-  std::array<Eigen::Vector3d, 24> joints;  // rest joints, metres (SMPL order, docs/design.md §4)
-  std::vector<Primitive> primitives;       // the same list, in the same order, for every shape
+  std::vector<Eigen::Vector3d> joints;  // J rest joints, metres, in the model's joint order
+  std::vector<Primitive> primitives;    // the same list, in the same order, for every shape
+  // The axis across the body (0 = x for the body, 1 = y for the animal): joints off its zero
+  // plane belong to a left or right limb.
+  int lateral_axis = 0;
+  // Rounds of diffusing the skinning weights over the skin where its edges are of mean length
+  // (skinning_weights): the reach is about √rounds edges, so a coarser mesh wants fewer.
+  int weight_diffusion_rounds = 24;
 };
 
-// The blueprint at the given shape parameters.
+// The default body's blueprint at the given shape parameters (24 joints in SMPL's order,
+// docs/design.md §4).
 BodyPlan build_plan(const ShapeVector& shape);
+
+// Primitive constructors for the blueprints (metres).
+Primitive capsule(int joint, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra,
+                  double rb, double blend);
+Primitive ellipsoid(int joint, const Eigen::Vector3d& centre, const Eigen::Vector3d& radii,
+                    double blend);
+// `p` reflected across the plane where coordinate `axis` is 0, owned by `joint`.
+Primitive mirror(const Primitive& p, int joint, int axis);
+// Every joint and primitive scaled by `factor` about the origin (a taller or larger body).
+void scale_plan(BodyPlan& plan, double factor);
 
 // Smooth union of the primitives' distances, in order, each with its own blend radius (metres,
 // negative inside): the skin is its zero set.

@@ -31,7 +31,7 @@ Mesh to_openmesh(const TriangleMesh& mesh) {
     handles.push_back(out.add_vertex(to_openmesh(p)));
   for (const auto& f : mesh.faces)
     if (!out.add_face(handles[f[0]], handles[f[1]], handles[f[2]]).is_valid())
-      fail("default body", "isosurface is not 2-manifold");
+      fail("body synthesis", "isosurface is not 2-manifold");
   return out;
 }
 
@@ -62,8 +62,8 @@ void decimate(Mesh& mesh, int vertex_count) {
   decimater.decimate_to(static_cast<std::size_t>(vertex_count));
   mesh.garbage_collection();
   if (static_cast<int>(mesh.n_vertices()) != vertex_count)
-    fail("default body", "decimation stopped at " + std::to_string(mesh.n_vertices()) +
-                             " vertices, expected " + std::to_string(vertex_count));
+    fail("body synthesis", "decimation stopped at " + std::to_string(mesh.n_vertices()) +
+                               " vertices, expected " + std::to_string(vertex_count));
 }
 
 // One round of tangential smoothing: each vertex moves halfway to the centroid of its

@@ -17,8 +17,7 @@ using Vec = Eigen::Vector3d;
 constexpr int kRayCount = 96;
 constexpr int kTetrahedraAveraged = 8;
 constexpr double kMinBarycentric = 0.02;  // a tetrahedron must hold the joint well inside
-constexpr int kWeightDiffusionRounds = 24;
-constexpr double kMidlineFade = 0.05;  // metres
+constexpr double kMidlineFade = 0.05;     // metres
 
 // A point on the skin as a convex combination of one face's three vertices.
 struct SkinPoint {
@@ -110,13 +109,14 @@ std::vector<double> enclosing_weights(const std::vector<SkinPoint>& hits, const 
 // zero from kMidlineFade metres left of the midline to a little right of it (mirrored for the
 // right side), and the central joints take the rest. Without this the two thighs share the
 // crotch, and spreading the legs tears it open.
-void midline_fade(const BodyPlan& plan, const Vec& x, std::array<double, kSmplJointCount>& share) {
+void midline_fade(const BodyPlan& plan, const Vec& x, std::span<double> share) {
+  const int axis = plan.lateral_axis;
   double total = 0, kept = 0;
-  for (int j = 0; j < kSmplJointCount; ++j) {
+  for (std::size_t j = 0; j < share.size(); ++j) {
     total += share[j];
-    const double side = plan.joints[j].x();
+    const double side = plan.joints[j][axis];
     if (std::abs(side) > 1e-9) {
-      const double reach = (std::copysign(1.0, side) * x.x() + 0.2 * kMidlineFade) / kMidlineFade;
+      const double reach = (std::copysign(1.0, side) * x[axis] + 0.2 * kMidlineFade) / kMidlineFade;
       share[j] *= std::clamp(reach, 0.0, 1.0);
     }
     kept += share[j];
@@ -130,16 +130,18 @@ void midline_fade(const BodyPlan& plan, const Vec& x, std::array<double, kSmplJo
 
 SparseRowMatrixXf skinning_weights(const BodyPlan& plan, const TriangleMesh& skin) {
   const int V = static_cast<int>(skin.vertices.size());
-  using JointShares = std::array<double, kSmplJointCount>;
+  const int J = static_cast<int>(plan.joints.size());
+  // share(v, j): vertex v's share of joint j, a row per vertex.
+  using Shares = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const auto row = [J](Shares& m, int v) { return std::span<double>(m.data() + v * J, J); };
   // 1. Primitive shares summed per joint.
-  std::vector<JointShares> share(V);
+  Shares share = Shares::Zero(V, J);
   std::vector<double> primitive;
   for (int v = 0; v < V; ++v) {
-    share[v].fill(0.0);
     primitive_shares(plan, skin.vertices[v], kSkinShareWidth, primitive);
     for (std::size_t p = 0; p < primitive.size(); ++p)
-      share[v][plan.primitives[p].joint] += primitive[p];
-    midline_fade(plan, skin.vertices[v], share[v]);
+      share(v, plan.primitives[p].joint) += primitive[p];
+    midline_fade(plan, skin.vertices[v], row(share, v));
   }
   // 2. Diffused over the mesh to about the same geodesic reach everywhere: where the triangles are
   //    small (creases, the crotch) a vertex takes more rounds, so the weights still change over
@@ -155,40 +157,41 @@ SparseRowMatrixXf skinning_weights(const BodyPlan& plan, const TriangleMesh& ski
       edge[v] += (skin.vertices[u] - skin.vertices[v]).norm() / neighbours[v].size();
     mean_edge += edge[v] / V;
   }
+  const int base = plan.weight_diffusion_rounds;
   std::vector<int> rounds(V);
   for (int v = 0; v < V; ++v)
     rounds[v] =
-        std::clamp(static_cast<int>(kWeightDiffusionRounds * std::pow(mean_edge / edge[v], 2)),
-                   kWeightDiffusionRounds, 4 * kWeightDiffusionRounds);
-  for (int round = 0; round < 4 * kWeightDiffusionRounds; ++round) {
-    std::vector<JointShares> next = share;
+        std::clamp(static_cast<int>(base * std::pow(mean_edge / edge[v], 2)), base, 4 * base);
+  std::vector<double> mean(J);
+  for (int round = 0; round < 4 * base; ++round) {
+    Shares next = share;
     for (int v = 0; v < V; ++v) {
       if (round >= rounds[v]) continue;
-      JointShares mean{};
+      std::fill(mean.begin(), mean.end(), 0.0);
       for (const int u : neighbours[v])
-        for (int j = 0; j < kSmplJointCount; ++j)
-          mean[j] += share[u][j] / neighbours[v].size();
-      for (int j = 0; j < kSmplJointCount; ++j)
-        next[v][j] = 0.5 * share[v][j] + 0.5 * mean[j];
+        for (int j = 0; j < J; ++j)
+          mean[j] += share(u, j) / neighbours[v].size();
+      for (int j = 0; j < J; ++j)
+        next(v, j) = 0.5 * share(v, j) + 0.5 * mean[j];
     }
     share = std::move(next);
   }
   // 3. The four largest, renormalised (ties to the lower joint index).
   std::vector<Eigen::Triplet<float>> triplets;
+  std::vector<int> order(J);
   for (int v = 0; v < V; ++v) {
-    std::array<int, kSmplJointCount> order;
-    for (int j = 0; j < kSmplJointCount; ++j)
+    for (int j = 0; j < J; ++j)
       order[j] = j;
     std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return share[v][a] > share[v][b]; });
+                     [&](int a, int b) { return share(v, a) > share(v, b); });
     double kept = 0;
     for (int k = 0; k < kMaxWeightsPerVertex; ++k)
-      kept += share[v][order[k]];
+      kept += share(v, order[k]);
     for (int k = 0; k < kMaxWeightsPerVertex; ++k)
-      if (share[v][order[k]] > 1e-6 * kept)
-        triplets.emplace_back(v, order[k], static_cast<float>(share[v][order[k]] / kept));
+      if (share(v, order[k]) > 1e-6 * kept)
+        triplets.emplace_back(v, order[k], static_cast<float>(share(v, order[k]) / kept));
   }
-  SparseRowMatrixXf weights(V, kSmplJointCount);
+  SparseRowMatrixXf weights(V, J);
   weights.setFromTriplets(triplets.begin(), triplets.end());
   weights.makeCompressed();
   return weights;
@@ -196,8 +199,9 @@ SparseRowMatrixXf skinning_weights(const BodyPlan& plan, const TriangleMesh& ski
 
 SparseRowMatrixXf joint_regressor(const BodyPlan& plan, const TriangleMesh& skin) {
   const std::vector<Vec> directions = sphere_directions(kRayCount);
+  const int J = static_cast<int>(plan.joints.size());
   std::vector<Eigen::Triplet<double>> triplets;
-  for (int j = 0; j < kSmplJointCount; ++j) {
+  for (int j = 0; j < J; ++j) {
     // 1. Where rays from the joint meet the skin, nearest first.
     std::vector<SkinPoint> hits;
     for (const Vec& direction : directions)
@@ -206,31 +210,29 @@ SparseRowMatrixXf joint_regressor(const BodyPlan& plan, const TriangleMesh& skin
                      [](const auto& a, const auto& b) { return a.distance < b.distance; });
     // 2. Enclosing tetrahedra on the nearest hits, widening the search until some contain it.
     std::vector<double> weights;
-    for (int candidates = 12; candidates <= 40; candidates += 4) {
+    for (int candidates = 12; candidates <= kRayCount; candidates += 4) {
       weights = enclosing_weights(hits, plan.joints[j], candidates);
       if (*std::max_element(weights.begin(), weights.end()) > 0) break;
     }
     if (*std::max_element(weights.begin(), weights.end()) == 0)
-      fail("default body", "joint " + std::to_string(j) + " is not enclosed by the skin");
+      fail("body synthesis", "joint " + std::to_string(j) + " is not enclosed by the skin");
     // 3. Each hit is a convex combination of its face's vertices.
     for (std::size_t h = 0; h < hits.size(); ++h)
       if (weights[h] > 0)
         for (int k = 0; k < 3; ++k)
           triplets.emplace_back(j, hits[h].vertex[k], weights[h] * hits[h].barycentric[k]);
   }
-  Eigen::SparseMatrix<double, Eigen::RowMajor> regressor(kSmplJointCount,
-                                                         static_cast<int>(skin.vertices.size()));
+  Eigen::SparseMatrix<double, Eigen::RowMajor> regressor(J, static_cast<int>(skin.vertices.size()));
   regressor.setFromTriplets(triplets.begin(), triplets.end());  // duplicates add up
   return regressor.cast<float>();
 }
 
-RowMatrixXf shape_directions(const BodyPlan& rest, const TriangleMesh& skin) {
+RowMatrixXf shape_directions(const BodyPlan& rest, std::span<const BodyPlan> moved,
+                             const TriangleMesh& skin) {
   const int V = static_cast<int>(skin.vertices.size());
-  RowMatrixXf directions(3 * V, kShapeParameters);
-  for (int k = 0; k < kShapeParameters; ++k) {
-    ShapeVector unit{};
-    unit[k] = 1.0;
-    const BodyPlan moved = build_plan(unit);
+  const int K = static_cast<int>(moved.size());
+  RowMatrixXf directions(3 * V, K);
+  for (int k = 0; k < K; ++k) {
 #pragma omp parallel for schedule(static)
     for (int v = 0; v < V; ++v) {
       std::vector<double> shares;
@@ -238,7 +240,7 @@ RowMatrixXf shape_directions(const BodyPlan& rest, const TriangleMesh& skin) {
       primitive_shares(rest, x, kShapeShareWidth, shares);
       Vec target = Vec::Zero();
       for (std::size_t p = 0; p < shares.size(); ++p)
-        target += shares[p] * rest.primitives[p].map_to(moved.primitives[p], x);
+        target += shares[p] * rest.primitives[p].map_to(moved[k].primitives[p], x);
       for (int c = 0; c < 3; ++c)
         directions(3 * v + c, k) = static_cast<float>(target[c] - x[c]);
     }
