@@ -7,7 +7,8 @@ target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
-  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp)
+  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp
+  support/model_checks.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <queue>
 #include <set>
 
 #include "smplsynth/body/forward.hpp"
@@ -13,6 +12,7 @@
 #include "smplsynth/body/self_intersection.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/io/file.hpp"
+#include "support/model_checks.hpp"
 #include "support/npt_table5.hpp"
 #include "support/test_data.hpp"
 
@@ -25,10 +25,7 @@ const Model& default_model() {
 }
 
 RowMatrixXf shaped(const Model& model, const Eigen::VectorXf& betas) {
-  const Eigen::VectorXf flat = Eigen::Map<const Eigen::VectorXf>(model.arrays().v_template.data(),
-                                                                 3 * model.vertex_count()) +
-                               model.arrays().shapedirs * betas;
-  return Eigen::Map<const RowMatrixXf>(flat.data(), model.vertex_count(), 3);
+  return smplsynth::testing::shaped_rest(model, betas);
 }
 
 Eigen::VectorXf random_betas(std::uint64_t index) {
@@ -39,16 +36,8 @@ Eigen::VectorXf random_betas(std::uint64_t index) {
   return betas;
 }
 
-// Vertex labels by the largest weight (ties to the lower joint).
 std::vector<int> part_labels(const Model& model) {
-  const SparseRowMatrixXf& w = model.arrays().weights;
-  std::vector<int> label(model.vertex_count(), -1);
-  for (int v = 0; v < model.vertex_count(); ++v) {
-    float best = -1;
-    for (SparseRowMatrixXf::InnerIterator it(w, v); it; ++it)
-      if (it.value() > best) best = it.value(), label[v] = static_cast<int>(it.col());
-  }
-  return label;
+  return smplsynth::testing::largest_weight_parts(model);
 }
 
 TEST(DefaultBody, HasSmplSizesAndLayout) {
@@ -105,36 +94,11 @@ TEST(DefaultBody, NoSelfIntersectionAtRestForManyShapes) {
 
 TEST(DefaultBody, WeightsAreAPartitionOfUnityWithFourNonzeros) {
   const SparseRowMatrixXf& w = default_model().arrays().weights;
-  for (int v = 0; v < w.rows(); ++v) {
-    EXPECT_LE(w.outerIndexPtr()[v + 1] - w.outerIndexPtr()[v], 4) << v;
-    EXPECT_NEAR(w.row(v).sum(), 1.0f, 1e-5) << v;
-    for (SparseRowMatrixXf::InnerIterator it(w, v); it; ++it)
-      EXPECT_GT(it.value(), 0.0f);
-  }
+  EXPECT_TRUE(smplsynth::testing::is_partition_of_unity(w, 4));
 }
 
 TEST(DefaultBody, PartLabelsForm24ConnectedRegions) {
-  const Model& model = default_model();
-  const std::vector<int> label = part_labels(model);
-  std::vector<std::vector<int>> neighbours(model.vertex_count());
-  for (int f = 0; f < model.face_count(); ++f)
-    for (int c = 0; c < 3; ++c)
-      neighbours[model.arrays().faces(f, c)].push_back(model.arrays().faces(f, (c + 1) % 3));
-  std::vector<int> regions(24, 0);
-  std::vector<bool> seen(model.vertex_count(), false);
-  for (int start = 0; start < model.vertex_count(); ++start) {
-    if (seen[start]) continue;
-    ++regions[label[start]];
-    std::queue<int> queue;
-    queue.push(start);
-    seen[start] = true;
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop();
-      for (const int u : neighbours[v])
-        if (!seen[u] && label[u] == label[v]) seen[u] = true, queue.push(u);
-    }
-  }
+  const std::vector<int> regions = smplsynth::testing::part_region_counts(default_model());
   for (int j = 0; j < 24; ++j)
     EXPECT_EQ(regions[j], 1) << smpl_joint_names()[j];
 }
@@ -148,17 +112,11 @@ TEST(DefaultBody, VerticesBelongToTheBoneTheySitOn) {
   // the bone's joint; near a joint they blend two or more.
   for (const auto& [joint, child] :
        {std::pair{16, 18}, {18, 20}, {1, 4}, {4, 7}, {17, 19}, {2, 5}}) {
-    const Eigen::Vector3f a = skeleton[joint].cast<float>(), b = skeleton[child].cast<float>();
-    const Eigen::Vector3f axis = (b - a).normalized(), middle = (a + b) / 2;
-    int checked = 0;
-    for (int i = 0; i < model.vertex_count(); ++i) {
-      const Eigen::Vector3f p = v.row(i).transpose();
-      const float along = (p - middle).dot(axis);
-      if (std::abs(along) > 0.03f || (p - middle - along * axis).norm() > 0.12f) continue;
+    const std::vector<int> middle =
+        smplsynth::testing::mid_bone_vertices(v, skeleton[joint], skeleton[child], 0.12);
+    for (const int i : middle)
       EXPECT_EQ(label[i], joint) << i;
-      ++checked;
-    }
-    EXPECT_GT(checked, 10) << joint;
+    EXPECT_GT(middle.size(), 10u) << joint;
   }
   int blended = 0;
   for (int i = 0; i < model.vertex_count(); ++i)
@@ -167,21 +125,8 @@ TEST(DefaultBody, VerticesBelongToTheBoneTheySitOn) {
 }
 
 TEST(DefaultBody, JointRegressorReproducesTheSkeletonFromNearbyVertices) {
-  const Model& model = default_model();
-  const SparseRowMatrixXf& r = model.arrays().j_regressor;
-  const RowMatrixXf joints = RowMatrixXf(r * model.arrays().v_template);
   const auto skeleton = default_body_skeleton();
-  for (int j = 0; j < 24; ++j) {
-    EXPECT_LT((joints.row(j).transpose().cast<double>() - skeleton[j]).norm(), 1e-3) << j;
-    EXPECT_NEAR(r.row(j).sum(), 1.0f, 1e-5);
-    for (SparseRowMatrixXf::InnerIterator it(r, j); it; ++it) {
-      EXPECT_GT(it.value(), 0.0f);
-      EXPECT_LT(
-          (model.arrays().v_template.row(it.col()).transpose().cast<double>() - skeleton[j]).norm(),
-          0.25)
-          << smpl_joint_names()[j];
-    }
-  }
+  EXPECT_TRUE(smplsynth::testing::regressor_reproduces(default_model(), skeleton, 1e-3, 0.25));
 }
 
 TEST(DefaultBody, JointsStayInsideTheBodyForAnyShape) {
@@ -211,14 +156,9 @@ TEST(DefaultBody, ShapeComponentsAreSmoothAndSizeable) {
     const RowMatrixXf d =
         Eigen::Map<const RowMatrixXf>(model.arrays().shapedirs.col(k).eval().data(), 6890, 3);
     EXPECT_GT(d.rowwise().norm().maxCoeff(), 0.004) << "component " << k << " does something";
-    double worst = 0;  // displacement difference across an edge relative to the edge length
-    for (int f = 0; f < model.face_count(); ++f)
-      for (int c = 0; c < 3; ++c) {
-        const int a = model.arrays().faces(f, c), b = model.arrays().faces(f, (c + 1) % 3);
-        worst =
-            std::max(worst, double((d.row(a) - d.row(b)).norm() / (v.row(a) - v.row(b)).norm()));
-      }
-    EXPECT_LT(worst, 0.5) << "component " << k;
+    // The displacement's change across an edge relative to the edge's length.
+    EXPECT_LT(smplsynth::testing::worst_edge_ratio(model.arrays().faces, v, d), 0.5)
+        << "component " << k;
   }
 }
 
@@ -236,14 +176,8 @@ TEST(DefaultBody, HundredTable5PosesStayFiniteWithoutStretchedEdges) {
   for (int i = 0; i < 100; ++i) {
     const RowMatrixXf rest = shaped(model, betas.row(i).transpose());
     const RowMatrixXf posed = Eigen::Map<const RowMatrixXf>(out.vertices.row(i).data(), 6890, 3);
-    double worst = 0;
-    for (int f = 0; f < model.face_count(); ++f)
-      for (int c = 0; c < 3; ++c) {
-        const int a = model.arrays().faces(f, c), b = model.arrays().faces(f, (c + 1) % 3);
-        worst = std::max(worst, double((posed.row(a) - posed.row(b)).norm() /
-                                       (rest.row(a) - rest.row(b)).norm()));
-      }
-    EXPECT_LT(worst, 3.0) << "pose " << i;
+    EXPECT_LT(smplsynth::testing::worst_edge_ratio(model.arrays().faces, rest, posed), 3.0)
+        << "pose " << i;
   }
 }
 
