@@ -130,15 +130,17 @@ smplsynth_module(io BELOW core
   PRIVATE PkgConfig::LIBZIP PkgConfig::HDF5 OpenMeshCore PkgConfig::OPENEXR nlohmann_json::nlohmann_json)
 smplsynth_module(body BELOW io core
   SOURCES src/body/blend_basis.cpp src/body/bone_heat.cpp src/body/checked_mesh.cpp
-          src/body/default_body.cpp src/body/family.cpp src/body/fit_jacobian.cpp src/body/fit_model.cpp
+          src/body/default_animal.cpp src/body/default_body.cpp src/body/family.cpp
+          src/body/fit_jacobian.cpp src/body/fit_model.cpp
           src/body/forward.cpp src/body/linear_blend_skinning.cpp src/body/mesh_topology.cpp
           src/body/model.cpp src/body/model_file.cpp src/body/model_topology.cpp
           src/body/random_model.cpp src/body/reference_forward.cpp src/body/regress_joints.cpp
           src/body/rotation.cpp
           src/body/self_intersection.cpp src/body/skinned_body.cpp src/body/skinning.cpp
           src/body/triangle_bvh.cpp src/body/vertex_normals.cpp
-          src/body/vertex_parts.cpp src/body/synth/body_plan.cpp src/body/synth/isosurface.cpp
-          src/body/synth/remesh.cpp src/body/synth/rig.cpp src/body/synth/synthesis.cpp
+          src/body/vertex_parts.cpp src/body/synth/animal_plan.cpp src/body/synth/body_plan.cpp
+          src/body/synth/isosurface.cpp src/body/synth/remesh.cpp src/body/synth/rig.cpp
+          src/body/synth/synthesis.cpp
   PRIVATE OpenMeshCore OpenMeshTools)
 smplsynth_module(ranges BELOW body core
   SOURCES src/ranges/anatomy.cpp src/ranges/clamp.cpp src/ranges/diff.cpp
@@ -246,33 +248,46 @@ add_executable(smplsynth-cli src/cli/main.cpp)
 set_target_properties(smplsynth-cli PROPERTIES OUTPUT_NAME smplsynth)
 target_link_libraries(smplsynth-cli PRIVATE smplsynth_cli)
 
-# --- the default body: made by the tool itself at build time (docs/default-body.md) -------------
+# --- the default body and animal: made by the tool itself at build time (docs/default-body.md,
+# docs/default-animal.md) ---------------------------------------------------------------------------
 include(GNUInstallDirs)
 set(SMPLSYNTH_DEFAULT_BODY ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
+set(SMPLSYNTH_DEFAULT_ANIMAL ${PROJECT_BINARY_DIR}/share/smplsynth/default_animal.npz)
 file(GLOB SMPLSYNTH_SYNTH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/body/synth/*)
-# A sanitizer build synthesises it 9x slower (97 s against 11 s); CI's gives it the release build's
-# file instead (SMPLSYNTH_DEFAULT_BODY_FROM), and its test DefaultBody.SynthesisIsDeterministic...
-# still synthesises the body under the sanitizers and compares the two bit for bit.
+# A sanitizer build synthesises them 9x slower (97 s against 11 s for the body); CI's gives it the
+# release build's files instead (SMPLSYNTH_DEFAULT_BODY_FROM, SMPLSYNTH_DEFAULT_ANIMAL_FROM), and
+# the tests DefaultBody.SynthesisIsDeterministic... and DefaultAnimal.SynthesisIsDeterministic...
+# still synthesise them under the sanitizers and compare the two bit for bit.
 set(SMPLSYNTH_DEFAULT_BODY_FROM "" CACHE FILEPATH
     "Take the default body from this file (made by another build of the same sources) instead of synthesising it")
-if(SMPLSYNTH_DEFAULT_BODY_FROM)
-  add_custom_command(
-    OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
-    COMMAND ${CMAKE_COMMAND} -E copy ${SMPLSYNTH_DEFAULT_BODY_FROM} ${SMPLSYNTH_DEFAULT_BODY}
-    DEPENDS ${SMPLSYNTH_DEFAULT_BODY_FROM}
-    COMMENT "Copying the default body from ${SMPLSYNTH_DEFAULT_BODY_FROM}"
-    VERBATIM)
-else()
-  add_custom_command(
-    OUTPUT ${SMPLSYNTH_DEFAULT_BODY}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
-    COMMAND smplsynth-cli model synth --quiet --out ${SMPLSYNTH_DEFAULT_BODY}
-    DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/default_body.cpp
-            ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
-    COMMENT "Synthesising the default body"
-    VERBATIM)
-endif()
+set(SMPLSYNTH_DEFAULT_ANIMAL_FROM "" CACHE FILEPATH
+    "Take the default animal from this file (made by another build of the same sources) instead of synthesising it")
+# OUTPUT made by `smplsynth model synth ARGN...` (WHAT, made by src/body/SOURCE), or copied from
+# FROM when that is set.
+function(smplsynth_synthesised_model output from what source)
+  if(from)
+    add_custom_command(
+      OUTPUT ${output}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
+      COMMAND ${CMAKE_COMMAND} -E copy ${from} ${output}
+      DEPENDS ${from}
+      COMMENT "Copying the ${what} from ${from}"
+      VERBATIM)
+  else()
+    add_custom_command(
+      OUTPUT ${output}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/smplsynth
+      COMMAND smplsynth-cli model synth --quiet ${ARGN} --out ${output}
+      DEPENDS ${SMPLSYNTH_SYNTH_SOURCES} ${PROJECT_SOURCE_DIR}/src/body/${source}
+              ${PROJECT_SOURCE_DIR}/src/body/model_file.cpp ${PROJECT_SOURCE_DIR}/src/cli/model_synth.cpp
+      COMMENT "Synthesising the ${what}"
+      VERBATIM)
+  endif()
+endfunction()
+smplsynth_synthesised_model(${SMPLSYNTH_DEFAULT_BODY} "${SMPLSYNTH_DEFAULT_BODY_FROM}"
+                            "default body" default_body.cpp)
+smplsynth_synthesised_model(${SMPLSYNTH_DEFAULT_ANIMAL} "${SMPLSYNTH_DEFAULT_ANIMAL_FROM}"
+                            "default animal" default_animal.cpp --animal)
 # The shipped range tables, beside the executable as they are once installed.
 # The shipped range tables and the follow-up papers' published test lists (protocols/), beside the
 # executable as they are once installed.
@@ -288,13 +303,16 @@ foreach(table ${SMPLSYNTH_RANGE_TABLES})
 endforeach()
 add_custom_target(range_tables ALL DEPENDS ${SMPLSYNTH_BUILT_TABLES})
 if(SMPLSYNTH_FUZZ)
-  add_custom_target(default_body DEPENDS ${SMPLSYNTH_DEFAULT_BODY})  # fuzzers do not need it
+  add_custom_target(default_body DEPENDS ${SMPLSYNTH_DEFAULT_BODY})  # fuzzers do not need them
+  add_custom_target(default_animal DEPENDS ${SMPLSYNTH_DEFAULT_ANIMAL})
 else()
   add_custom_target(default_body ALL DEPENDS ${SMPLSYNTH_DEFAULT_BODY})
+  add_custom_target(default_animal ALL DEPENDS ${SMPLSYNTH_DEFAULT_ANIMAL})
 endif()
 
 install(TARGETS smplsynth-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${SMPLSYNTH_DEFAULT_BODY} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
+install(FILES ${SMPLSYNTH_DEFAULT_BODY} ${SMPLSYNTH_DEFAULT_ANIMAL}
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
 install(DIRECTORY ranges/ DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth/ranges)
 install(DIRECTORY protocols/ DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth/protocols)
 

@@ -101,6 +101,7 @@ add_executable(smplsynth_tests
   unit/io/report_html_test.cpp
   unit/body/fit_model_test.cpp
   unit/body/family_test.cpp
+  unit/body/default_animal_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,
@@ -114,8 +115,8 @@ target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR nl
 # reports a false -Wmaybe-uninitialized inside OpenMesh's and libstdc++'s headers (it is
 # OpenMesh's code inlined here, so -isystem does not hide it). The file compiles on its own.
 set_source_files_properties(cli/export_cli_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-# The tests read the built default body and range tables and run the built binary.
-add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
+# The tests read the built default body and animal and range tables and run the built binary.
+add_dependencies(smplsynth_tests default_body default_animal range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # generate's output read by h5py and checked against an independent numpy forward pass, plus the

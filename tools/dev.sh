@@ -137,9 +137,11 @@ run_tests() {
   stage "build: release + MPI (ci)" build_preset ci
   log "tests (release + MPI: every test, generate under mpirun too)"
   stage "tests: release + MPI" ctest --preset ci -j "$JOBS"
-  # The sanitizer build takes the default body the ci build made (CMakeLists.txt says why).
+  # The sanitizer build takes the default body and animal the ci build made (CMakeLists.txt says
+  # why).
   stage "build: ASan + UBSan (asan)" build_preset asan asan \
-    -DSMPLSYNTH_DEFAULT_BODY_FROM="$PWD/build/ci/share/smplsynth/default_body.npz"
+    -DSMPLSYNTH_DEFAULT_BODY_FROM="$PWD/build/ci/share/smplsynth/default_body.npz" \
+    -DSMPLSYNTH_DEFAULT_ANIMAL_FROM="$PWD/build/ci/share/smplsynth/default_animal.npz"
   log "tests (AddressSanitizer + UBSan; the fuzz corpora replayed)"
   stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset asan -j "$JOBS"
 }

@@ -63,4 +63,14 @@ Model load_default_model() {
   return load_model(default_model_path());
 }
 
+std::filesystem::path model_argument_path(std::string_view text) {
+  if (text.empty() || text == "default-body") return default_model_path();
+  if (text == "default-animal") return default_animal_path();
+  return std::filesystem::path(text);
+}
+
+Model load_model_argument(std::string_view text) {
+  return load_model(model_argument_path(text));
+}
+
 }  // namespace smplsynth::body

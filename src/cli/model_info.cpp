@@ -1,4 +1,4 @@
-// smplsynth model info FILE — what a model file holds.
+// smplsynth model info [FILE | default-body | default-animal] — what a model file holds.
 #include <algorithm>
 #include <iomanip>
 #include <memory>
@@ -20,15 +20,29 @@ void print_vector(std::ostream& out, const Eigen::RowVector3f& v) {
   out << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
 }
 
+// What the argument named, when it was no file name.
+std::string built_in_note(const std::string& argument) {
+  if (argument.empty()) return "  (the default body: no --model given)";
+  if (argument == "default-body") return "  (the default body)";
+  if (argument == "default-animal") return "  (the default animal)";
+  return "";
+}
+
+void print_identities(std::ostream& out, const body::AnimalIdentities& identities) {
+  out << "identities:  toys_betas " << identities.toys_betas.rows() << " toys, cluster_means "
+      << identities.cluster_means.rows() << " families (";
+  for (std::size_t f = 0; f < body::kAnimalFamilyNames.size(); ++f)
+    out << (f ? ", " : "") << body::kAnimalFamilyNames[f];
+  out << ")\n";
+}
+
 void run_model_info(const ModelInfoOptions& options, Output& output) {
-  const bool is_default = options.file.empty();
-  const std::string file = is_default ? body::default_model_path().string() : options.file;
+  const std::string file = body::model_argument_path(options.file).string();
   const body::Model model = body::load_model(file);
   const body::ModelArrays& a = model.arrays();
   std::ostream& out = output.out;
   out << std::fixed << std::setprecision(4);
-  out << "file:        " << file << (is_default ? "  (the default body: no --model given)" : "")
-      << "\n";
+  out << "file:        " << file << built_in_note(options.file) << "\n";
   out << "format:      " << body::to_string(body::detect_model_format(file)) << "\n";
   out << "sha256:      " << sha256_file(file) << "\n";
   out << "vertices:    " << model.vertex_count() << "\n";
@@ -51,6 +65,8 @@ void run_model_info(const ModelInfoOptions& options, Output& output) {
   out << " max ";
   print_vector(out, a.v_template.colwise().maxCoeff());
   out << " metres (rest pose, betas 0)\n";
+  if (const auto identities = body::load_animal_identities(file))
+    print_identities(out, *identities);
   out << "skeleton:\n";
   for (int j = 0; j < model.joint_count(); ++j)
     out << "  " << std::setw(2) << j << "  " << std::left << std::setw(16) << a.joint_names[j]
@@ -65,7 +81,8 @@ void setup_model_info(CLI::App& model, Output& output) {
   CLI::App* command =
       model.add_subcommand("info", "Print a model file's sizes, skeleton and SHA-256");
   command->add_option("file", options->file,
-                      "SMPL model file (.pkl or .npz); the built-in default body when absent");
+                      "SMPL-family model file (.pkl or .npz), or default-body or default-animal; "
+                      "the built-in default body when absent");
   command->callback([options, &output] { run_model_info(*options, output); });
 }
 

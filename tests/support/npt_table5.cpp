@@ -42,6 +42,16 @@ constexpr std::array<std::array<Range, 3>, 24> kTable5 = {{
     {sym(5), Range{-10, 0}, Range{0, 10}},  // right_hand
 }};
 
+// The σ of each SMAL joint's rotation, radians, by group (modest_animal_pose()).
+double animal_joint_sigma(int joint) {
+  if (joint == 0) return 0.0;                                   // root
+  if (joint <= 6) return 0.08;                                  // spine
+  if (joint <= 14 || (joint >= 17 && joint <= 24)) return 0.2;  // legs
+  if (joint <= 16) return 0.15;                                 // neck, head
+  if (joint <= 31) return 0.25;                                 // tail
+  return 0.1;                                                   // jaw
+}
+
 }  // namespace
 
 Eigen::VectorXf table5_pose(RandomStream& random) {
@@ -50,6 +60,14 @@ Eigen::VectorXf table5_pose(RandomStream& random) {
     for (int a = 0; a < 3; ++a)
       pose[3 * j + a] = static_cast<float>(random.uniform(kTable5[j][a].lo, kTable5[j][a].hi) *
                                            std::numbers::pi / 180.0);
+  return pose;
+}
+
+Eigen::VectorXf modest_animal_pose(RandomStream& random) {
+  Eigen::VectorXf pose(99);
+  for (int j = 0; j < 33; ++j)
+    for (int a = 0; a < 3; ++a)
+      pose[3 * j + a] = static_cast<float>(animal_joint_sigma(j) * random.normal());
   return pose;
 }
 
