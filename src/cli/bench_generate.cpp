@@ -67,8 +67,7 @@ void run_bench_generate(const BenchGenerateOptions& options, Output& output) {
     request.ranges = {"npt-code:" + std::to_string(request.poses)};
   }
   dataset::Plan plan = make_plan_from_flags(request, options.model);
-  const std::filesystem::path model_path =
-      options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
+  const std::filesystem::path model_path = body::model_argument_path(options.model);
   const body::Model model = body::load_model(model_path);
   plan.model_sha256 = sha256_file(model_path);
 

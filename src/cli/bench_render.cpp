@@ -41,8 +41,7 @@ RowMatrixXf bench_body(const body::Model& model) {
 
 void run_bench_render(const BenchRenderOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const body::Model model =
-      options.model.empty() ? body::load_default_model() : body::load_model(options.model);
+  const body::Model model = body::load_model_argument(options.model);
   const render::Method method = render::parse_method(options.method, "--method");
   const render::SceneObject object{bench_body(model), model.arrays().faces,
                                    body::vertex_parts(model.arrays().weights), 0};

@@ -36,8 +36,7 @@ body::BodyBatch random_pair(const body::Model& model) {
 
 void run_bench_skeleton(const BenchSkeletonOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const body::Model model =
-      options.model.empty() ? body::load_default_model() : body::load_model(options.model);
+  const body::Model model = body::load_model_argument(options.model);
   const transfer::SkeletonTransfer method(model);
   const body::BodyBatch pair = random_pair(model);
   const int V = model.vertex_count();

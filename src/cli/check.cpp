@@ -80,8 +80,7 @@ FaceMatrix faces_of(const dataset::DatasetSplit& split) {
 // The model the dataset was made with: --model, or the built-in body; refused when its SHA-256 is
 // not the one the dataset records.
 body::Model dataset_model(const CheckCliOptions& options, const dataset::DatasetSplit& split) {
-  const std::filesystem::path path =
-      options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
+  const std::filesystem::path path = body::model_argument_path(options.model);
   const std::string made_with =
       dataset::plan_from_json(split.reader.plan_json(), split.reader.path().string()).model_sha256;
   if (const std::string digest = sha256_file(path); digest != made_with)

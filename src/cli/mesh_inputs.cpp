@@ -163,7 +163,7 @@ void add_mesh_input_options(CLI::App& command, MeshInputOptions& options, bool m
 }
 
 body::Model load_input_model(const MeshInputOptions& options) {
-  return options.model.empty() ? body::load_default_model() : body::load_model(options.model);
+  return body::load_model_argument(options.model);
 }
 
 std::vector<NamedMesh> load_input_meshes(const MeshInputOptions& options, const body::Model& model,

@@ -98,8 +98,7 @@ void run_ranges_validate(const RangesValidateOptions& options, Output& output) {
                << (!ok && errors == 0 ? "; warnings are errors with --strict" : "") << ")\n";
     if (ok && samples > 0) {
       if (!model)
-        model = body::load_model(options.model.empty() ? body::default_model_path()
-                                                       : std::filesystem::path(options.model));
+        model = body::load_model_argument(options.model);
       output.out << "plausibility on " << model->source() << " (" << samples << " samples, seed "
                  << options.seed << "):\n"
                  << ranges::format_report(

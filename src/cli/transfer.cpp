@@ -170,8 +170,7 @@ void run_transfer(const TransferOptions& options, Output& output) {
       fail(options.out, "unknown output mesh extension; expected .obj or .ply");
   }
   if (skeleton) {
-    const body::Model model =
-        options.model.empty() ? body::load_default_model() : body::load_model(options.model);
+    const body::Model model = body::load_model_argument(options.model);
     transfer_pair(options, nullptr, &model, output);
     return;
   }

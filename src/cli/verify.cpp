@@ -24,8 +24,7 @@ struct VerifyCliOptions {
 
 void run_verify(const VerifyCliOptions& options, Output& output) {
   set_thread_count(options.threads);
-  const std::filesystem::path model =
-      options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
+  const std::filesystem::path model = body::model_argument_path(options.model);
   const dataset::VerifyReport report =
       dataset::verify_dataset(options.dir, model, {options.sample, options.seed, options.splits});
   for (const std::string& problem : report.problems)
