@@ -7,7 +7,8 @@ target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
-  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp)
+  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp
+  support/model_checks.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
@@ -102,6 +103,7 @@ add_executable(smplsynth_tests
   unit/body/family_test.cpp
   unit/ranges/family_tables_test.cpp
   unit/ranges/motion_file_test.cpp
+  unit/body/default_animal_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,
@@ -115,8 +117,8 @@ target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR nl
 # reports a false -Wmaybe-uninitialized inside OpenMesh's and libstdc++'s headers (it is
 # OpenMesh's code inlined here, so -isystem does not hide it). The file compiles on its own.
 set_source_files_properties(cli/export_cli_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-# The tests read the built default body and range tables and run the built binary.
-add_dependencies(smplsynth_tests default_body range_tables smplsynth-cli)
+# The tests read the built default body and animal and range tables and run the built binary.
+add_dependencies(smplsynth_tests default_body default_animal range_tables smplsynth-cli)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # generate's output read by h5py and checked against an independent numpy forward pass, plus the

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "ranges_for_model.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/npz.hpp"
 #include "smplsynth/ranges/clamp.hpp"
@@ -26,7 +27,7 @@ struct RangesClampOptions {
 void run_ranges_clamp(const RangesClampOptions& options, Output& output) {
   refuse_output_over_input("--out", options.out, {options.ranges, options.in, options.model});
   const ranges::RangeTable table =
-      table_for_model(options.ranges, load_model_option(options.model), output);
+      table_for_model(options.ranges, body::load_model_argument(options.model), output);
   const std::int64_t P = 3 * table.joint_count();
   io::NpzArrays arrays = io::read_npz(options.in);
   const std::string where = options.in + ": pose";
@@ -66,7 +67,7 @@ void setup_ranges_clamp(CLI::App& ranges, Output& output) {
       "clamp", "Clamp the poses of an npz (pose (B,3J) axis-angle radians) into a table");
   command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
   command->add_option("--model", options->model,
-                      "model whose joints the poses are (default: the built-in body, SMPL's 24)");
+                      "model whose joints the poses are: a file, default-body (SMPL's 24 joints) or default-animal");
   command->add_option("--in", options->in, "input npz with pose (B,3J) float32 or float64")
       ->required();
   command

@@ -2,15 +2,9 @@
 
 #include <ostream>
 
-#include "smplsynth/body/default_body.hpp"
-#include "smplsynth/body/model_file.hpp"
 #include "smplsynth/ranges/table_file.hpp"
 
 namespace smplsynth::cli {
-
-body::Model load_model_option(const std::string& model) {
-  return model.empty() ? body::load_default_model() : body::load_model(model);
-}
 
 ranges::RangeTable table_for_model(const std::string& table, const body::Model& model,
                                    Output& output) {

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "ranges_for_model.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/io/npz.hpp"
@@ -31,7 +32,7 @@ void run_ranges_sample(const RangesSampleOptions& options, Output& output) {
   set_thread_count(options.threads);
   refuse_output_over_input("--out", options.out, {options.ranges, options.model});
   const ranges::Sampler sampler(
-      table_for_model(options.ranges, load_model_option(options.model), output));
+      table_for_model(options.ranges, body::load_model_argument(options.model), output));
   const ranges::SampledBodies bodies =
       ranges::sample_bodies(sampler, options.seed, options.stream, options.count);
   const std::int64_t N = options.count, K = bodies.betas.cols();

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "ranges_for_model.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/family.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/ranges/diff.hpp"
@@ -118,7 +119,7 @@ ranges::Validation validate_for_model(const std::string& file, const body::Model
 void run_ranges_validate(const RangesValidateOptions& options, Output& output) {
   const int samples = options.samples >= 0 ? options.samples : options.model.empty() ? 0 : 1000;
   std::optional<body::Model> model;
-  if (!options.model.empty() || samples > 0) model = load_model_option(options.model);
+  if (!options.model.empty() || samples > 0) model = body::load_model_argument(options.model);
   int invalid = 0;
   for (const std::string& file : options.files) {
     const ranges::Validation v =
