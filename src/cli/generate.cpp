@@ -33,6 +33,7 @@ struct GenerateCliOptions {
   std::string out;
   std::string model;
   std::vector<std::string> ranges;
+  std::vector<std::string> poses_from;
   std::string preset, protocol;
   std::int64_t identities = -1, poses = -1, triplets = -1, shard_size = 1000;
   std::uint64_t seed = 0;
@@ -75,6 +76,7 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.preset = parse_named(dataset::kPresetNames, options.preset, "--preset");
   request.protocol = options.protocol;
   request.ranges = options.ranges;
+  request.poses_from = options.poses_from;
   request.identities = options.identities;
   request.poses = options.poses;
   request.triplets = options.triplets;
@@ -192,8 +194,7 @@ void run_generate(GenerateCliOptions options, Output& output) {
                "`smplsynth manifest` has run, `generate --render --resume` renders it");
   const Views views = parsing_options(  // checked before any work
       [&] { return parse_views(options.render_views, "render-"); });
-  const std::filesystem::path model_path =
-      options.model.empty() ? body::default_model_path() : std::filesystem::path(options.model);
+  const std::filesystem::path model_path = body::model_argument_path(options.model);
   const body::Model model = body::load_model(model_path);
   plan.model_sha256 = sha256_file(model_path);
 
@@ -232,10 +233,17 @@ void setup_generate(CLI::App& app, Output& output) {
   CLI::App* command = app.add_subcommand(
       "generate", "Make a dataset of identity / pose / target triplets (docs/format.md)");
   command->add_option("--out", options->out, "output folder")->required();
-  command->add_option("--model", options->model, "SMPL model file (default: the built-in body)");
+  command->add_option("--model", options->model,
+                      "model: an SMPL-family file (.pkl, .npz), default-body (the default) or "
+                      "default-animal");
   command->add_option("--ranges", options->ranges,
-                      "pose-range table TABLE[:COUNT] (a file or a shipped name); repeat to take "
-                      "consecutive poses from several tables (default: npt-code)");
+                      "pose-range table TABLE[+TABLE...][:COUNT] (a file or a shipped name; '+' "
+                      "joins tables, e.g. npt-code+hands); repeat to take consecutive poses from "
+                      "several tables (default: npt-code)");
+  command->add_option("--poses-from", options->poses_from,
+                      "poses from motion files, after the tables' poses: FILE.npz or a folder "
+                      "(AMASS SMPL+H or SMPL-X npz), [:every=K][:range=a-b]; repeatable "
+                      "(docs/ranges.md)");
   command->add_option("--preset", options->preset,
                       "npt: the NPT protocol (30 identities × 800 poses; train, test-seen and "
                       "test-unseen splits); npt-released: the same bodies drawn by the NPT "

@@ -45,7 +45,9 @@ std::vector<NamedMesh> named_bodies(const std::string& stem, const body::Model& 
 BodyParams sampled_params(const MeshInputOptions& options, const body::Model& model) {
   if (options.count < 1)
     fail("--count", "expected at least 1, got " + std::to_string(options.count));
-  const ranges::Sampler sampler(ranges::load_table(options.ranges));
+  const ranges::Sampler sampler(ranges::resolve_table(ranges::load_table(options.ranges),
+                                                      model.arrays().joint_names, model.source())
+                                    .table);
   const std::int64_t N = options.count, K = sampler.table().betas.count;
   if (K > model.shape_count())
     fail(options.ranges, "draws " + std::to_string(K) + " betas, the model has only " +

@@ -12,11 +12,12 @@ namespace smplsynth::cli {
 namespace {
 
 // PlanRequest's fields, then the other options library messages name, and their flags.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 19> kFlags{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 20> kFlags{{
     {"preset", "--preset"},
     {"protocol", "--protocol"},
     {"obj_names", "--obj-names"},
     {"ranges", "--ranges"},
+    {"poses_from", "--poses-from"},
     {"identities", "--identities"},
     {"poses", "--poses"},
     {"triplets", "--triplets"},
@@ -89,7 +90,10 @@ std::string plan_command(const dataset::Plan& plan) {
   if (!plan.model_name.empty()) add("--model", plan.model_name);
   if (plan.preset == dataset::Preset::kNone) {
     for (const dataset::PoseSource& source : plan.pose_sources)
-      add("--ranges", source.name + ":" + std::to_string(source.count));
+      if (source.motion)
+        add("--poses-from", source.name);
+      else
+        add("--ranges", source.name + ":" + std::to_string(source.count));
     add("--identities", std::to_string(plan.identities));
     add("--poses", std::to_string(plan.poses));
   }

@@ -41,6 +41,32 @@ std::string pose_sampler(const Plan& plan, const PoseSource& source) {
   return source.name == "npt-code-straight" ? "random_pose_straight" : "random_pose";
 }
 
+// A motion source's files: what `verify` and `--resume` compare the files on disk with.
+Json motion_json(const MotionSource& motion) {
+  Json files = Json::array();
+  for (const ranges::MotionFile& file : motion.files)
+    files.push_back({{"path", file.path.string()},
+                     {"sha256", file.sha256},
+                     {"layout", file.layout},
+                     {"frames", file.frames},
+                     {"frames_taken", file.frames_taken}});
+  return {{"files", files}};
+}
+
+MotionSource motion_from_json(const Json& json) {
+  MotionSource motion;
+  for (const Json& file : json.at("files")) {
+    ranges::MotionFile record;
+    record.path = file.at("path").get<std::string>();
+    record.sha256 = file.at("sha256").get<std::string>();
+    record.layout = file.at("layout").get<std::string>();
+    record.frames = json_integer<std::int64_t>(file.at("frames"));
+    record.frames_taken = json_integer<std::int64_t>(file.at("frames_taken"));
+    motion.files.push_back(std::move(record));
+  }
+  return motion;
+}
+
 Json listed_json(const SplitPlan& split) {
   Json triplets = Json::array();
   for (const TripletDraw& t : split.listed)
@@ -61,6 +87,13 @@ std::string plan_json(const Plan& plan, ListedTriplets listed) {
   json["poses"] = plan.poses;
   json["ranges"] = Json::array();
   for (const PoseSource& source : plan.pose_sources) {
+    if (source.motion) {
+      json["ranges"].push_back({{"name", source.name},
+                                {"first_pose", source.first_pose},
+                                {"count", source.count},
+                                {"motion", motion_json(*source.motion)}});
+      continue;
+    }
     json["ranges"].push_back({{"name", source.name},
                               {"first_pose", source.first_pose},
                               {"count", source.count},
@@ -130,6 +163,13 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
     for (const Json& source : field("ranges")) {
       PoseSource pose_source;
       pose_source.name = source.at("name").get<std::string>();
+      pose_source.first_pose = json_integer<std::int64_t>(source.at("first_pose"));
+      pose_source.count = json_integer<std::int64_t>(source.at("count"));
+      if (source.contains("motion")) {
+        pose_source.motion = motion_from_json(source.at("motion"));
+        plan.pose_sources.push_back(std::move(pose_source));
+        continue;
+      }
       pose_source.text = source.at("toml").get<std::string>();
       std::vector<ranges::RangeTable> tables{
           ranges::parse_table(pose_source.text, pose_source.name)};
@@ -141,8 +181,6 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
               ranges::parse_table(pose_source.joined.back().text, pose_source.joined.back().name));
         }
       pose_source.table = ranges::join_tables(tables);
-      pose_source.first_pose = json_integer<std::int64_t>(source.at("first_pose"));
-      pose_source.count = json_integer<std::int64_t>(source.at("count"));
       plan.pose_sources.push_back(std::move(pose_source));
     }
     for (const Json& split : field("splits")) {

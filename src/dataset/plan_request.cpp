@@ -6,6 +6,8 @@
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/dataset/protocol.hpp"
 #include "smplsynth/io/file.hpp"
+#include "smplsynth/body/model.hpp"
+#include "smplsynth/ranges/motion_file.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "smplsynth/ranges/table_file.hpp"
 
@@ -96,21 +98,48 @@ Plan plan_settings(const PlanRequest& request) {
 std::vector<std::string> table_arguments(const Plan& plan, const PlanRequest& request) {
   if (plan.preset != Preset::kNone) {
     // The protocol fixes the bodies; only the train triplet count may change.
-    if (!request.ranges.empty() || request.identities >= 0 || request.poses >= 0)
+    if (!request.ranges.empty() || !request.poses_from.empty() || request.identities >= 0 ||
+        request.poses >= 0)
       throw RequestError("preset", std::string(name_of(kPresetNames, plan.preset)) +
                                        " fixes the ranges, identities and poses (30 "
                                        "identities, 800 poses from npt-code:400 and "
                                        "npt-code-straight:400); leave them out");
     return {"npt-code:400", "npt-code-straight:400"};
   }
+  if (request.ranges.empty() && !request.poses_from.empty()) return {};  // motion only
   return request.ranges.empty() ? std::vector<std::string>{"npt-code"} : request.ranges;
+}
+
+// The poses of motion spec `poses_from[k]`: every frame it selects, counted now (the frames are
+// read again, and their files' SHA-256 checked, when the dataset is made).
+PoseSource motion_source(const std::string& spec, std::size_t k, std::int64_t first_pose) {
+  const std::string field = "poses_from[" + std::to_string(k) + "]";
+  ranges::MotionPoses read;
+  try {
+    read = ranges::read_motion_poses(ranges::parse_motion_spec(spec), body::smpl_joint_names());
+  } catch (const Error& e) {
+    throw RequestError(field, e.what());
+  }
+  PoseSource source;
+  source.name = spec;
+  source.motion = MotionSource{std::move(read.files)};
+  source.first_pose = first_pose;
+  source.count = read.poses.rows();
+  return source;
 }
 
 // plan.pose_sources and plan.poses from the table arguments, in order; a table without COUNT
 // takes the poses the others leave of `poses` (-1: kDefaultPoses then, else the COUNTs' sum).
-void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges, std::int64_t poses) {
+void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges,
+                      const std::vector<std::string>& poses_from, std::int64_t poses) {
   std::int64_t first_pose = 0;
   int open_ended = -1;
+  const auto add_motion = [&] {
+    for (std::size_t k = 0; k < poses_from.size(); ++k) {
+      plan.pose_sources.push_back(motion_source(poses_from[k], k, first_pose));
+      first_pose += plan.pose_sources.back().count;
+    }
+  };
   for (std::size_t k = 0; k < ranges.size(); ++k) {
     const std::string& argument = ranges[k];
     plan.pose_sources.push_back(load_source(argument, k, first_pose));
@@ -124,13 +153,15 @@ void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges, std::i
     }
     first_pose += source.count;
   }
+  add_motion();
   const std::int64_t counted = first_pose;
   plan.poses = poses >= 0 ? poses : (open_ended >= 0 ? kDefaultPoses : counted);
   require_positive(plan.poses, "poses");
   if (open_ended < 0) {
     if (plan.poses != counted)
       throw RequestError("poses", std::to_string(plan.poses) +
-                                      " does not match the tables' COUNTs, which add up to " +
+                                      " does not match the tables' COUNTs and the motion files' "
+                                      "frames, which add up to " +
                                       std::to_string(counted));
     return;
   }
@@ -172,7 +203,7 @@ void add_splits(Plan& plan, const PlanRequest& request) {
 
 Plan make_plan(const PlanRequest& request) {
   Plan plan = plan_settings(request);
-  add_pose_sources(plan, table_arguments(plan, request), request.poses);
+  add_pose_sources(plan, table_arguments(plan, request), request.poses_from, request.poses);
   add_splits(plan, request);
   check_plan(plan, "");
   return plan;

@@ -9,6 +9,7 @@
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/core/random.hpp"
+#include "smplsynth/ranges/motion_file.hpp"
 #include "smplsynth/ranges/released_sampler.hpp"
 #include "smplsynth/ranges/sampler.hpp"
 
@@ -40,6 +41,29 @@ body::ReferenceModel reference_model_for(const Plan& plan, const body::Model& mo
                                  : body::load_reference_model(model.source());
 }
 
+// The frames of a motion source for the model's joints (count×3J), read again from its files: a
+// file whose bytes or frames are not those the plan recorded is an error naming it.
+RowMatrixXf motion_poses(const PoseSource& source, const body::Model& model) {
+  ranges::MotionPoses read = ranges::read_motion_poses(ranges::parse_motion_spec(source.name),
+                                                       model.arrays().joint_names);
+  const std::vector<ranges::MotionFile>& planned = source.motion->files;
+  for (std::size_t f = 0; f < std::max(planned.size(), read.files.size()); ++f) {
+    const ranges::MotionFile* now = f < read.files.size() ? &read.files[f] : nullptr;
+    const ranges::MotionFile* then = f < planned.size() ? &planned[f] : nullptr;
+    if (!now || !then || now->path != then->path)
+      fail(source.name, "its files are not those of the plan (" +
+                            (then ? then->path.string() : std::string("none")) + " planned, " +
+                            (now ? now->path.string() : std::string("none")) + " found)");
+    if (now->sha256 != then->sha256)
+      fail(now->path.string(), "changed since the dataset was planned (SHA-256 " + now->sha256 +
+                                   ", planned " + then->sha256 + ")");
+  }
+  if (read.poses.rows() != source.count)
+    fail(source.name, "gives " + std::to_string(read.poses.rows()) + " frames, the plan " +
+                          std::to_string(source.count));
+  return std::move(read.poses);
+}
+
 }  // namespace
 
 SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
@@ -49,6 +73,11 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
   s.V = model.vertex_count();
   s.J = model.joint_count();
   SMPLSYNTH_CHECK(!plan.pose_sources.empty());
+  // Each table for the model's joints, first: a table for another skeleton is the error to see.
+  std::vector<ranges::RangeTable> tables;
+  for (const PoseSource& source : plan.pose_sources)
+    tables.push_back(
+        ranges::resolve_table(source.table, model.arrays().joint_names, model.source()).table);
   const ranges::RangeTable& betas_table = plan.pose_sources.front().table;
   s.K = betas_table.betas.count;
   if (s.K > model.shape_count())
@@ -68,9 +97,13 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
     betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
                         std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.K)));
   s.poses.resize(plan.poses, s.P);
-  for (const PoseSource& source : plan.pose_sources) {
-    const ranges::Sampler sampler(
-        ranges::resolve_table(source.table, model.arrays().joint_names, model.source()).table);
+  for (std::size_t k = 0; k < plan.pose_sources.size(); ++k) {
+    const PoseSource& source = plan.pose_sources[k];
+    if (source.motion) {
+      s.poses.middleRows(source.first_pose, source.count) = motion_poses(source, model);
+      continue;
+    }
+    const ranges::Sampler sampler(std::move(tables[k]));
     for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p)
       sampler.pose(plan.seed, 0, static_cast<std::uint64_t>(p),
                    std::span<float>(s.poses.row(p).data(), static_cast<std::size_t>(s.P)));

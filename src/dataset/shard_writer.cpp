@@ -22,6 +22,11 @@ std::string ranges_text(const Plan& plan) {
   for (const PoseSource& source : plan.pose_sources) {
     text += "# smplsynth: " + source.name + ", poses " + std::to_string(source.first_pose) + "-" +
             std::to_string(source.first_pose + source.count - 1) + "\n";
+    if (source.motion)
+      for (const ranges::MotionFile& file : source.motion->files)
+        text += "# smplsynth: motion file " + file.path.string() + ", SHA-256 " + file.sha256 +
+                ", " + std::to_string(file.frames_taken) + " of " + std::to_string(file.frames) +
+                " frames\n";
     text += source.text;
     if (!text.empty() && text.back() != '\n') text += '\n';
     for (const JoinedTable& joined : source.joined) {

@@ -16,6 +16,7 @@
 #include "smplsynth/dataset/manifest.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
 #include "smplsynth/io/file.hpp"
+#include "smplsynth/io/npz.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "support/test_data.hpp"
 
@@ -373,6 +374,77 @@ TEST(Generate, APlanTheModelCannotMakeLeavesTheFolderUntouched) {
   EXPECT_NE(r.err.find("draws 16 components"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "d/manifest.json"));
   EXPECT_FALSE(fs::exists(dir / "d/dataset.h5"));
+}
+
+
+// A motion file in AMASS's SMPL+H layout: poses (N,156) float64 whose value at frame f, column c
+// is 0.001·(c + 1) + 0.01·f (small rotations, each one distinct), plus trans and betas.
+fs::path write_amass_smplh(const fs::path& path, std::int64_t N) {
+  std::vector<double> poses(static_cast<std::size_t>(N * 156)), trans(static_cast<std::size_t>(N * 3), 0.5);
+  for (std::int64_t f = 0; f < N; ++f)
+    for (std::int64_t c = 0; c < 156; ++c) poses[f * 156 + c] = 0.001 * double(c + 1) + 0.01 * f;
+  io::NpzArrays arrays;
+  arrays["poses"] = io::make_ndarray<double>(std::span<const double>(poses), {N, 156});
+  arrays["trans"] = io::make_ndarray<double>(std::span<const double>(trans), {N, 3});
+  const std::vector<double> betas(16, 0.25), rate{120.0};
+  arrays["betas"] = io::make_ndarray<double>(std::span<const double>(betas), {16});
+  arrays["mocap_framerate"] = io::make_ndarray<double>(std::span<const double>(rate), {});
+  io::write_npz(path, arrays);
+  return path;
+}
+
+TEST(Generate, PosesFromAnAmassFileAreItsSelectedFramesOnTheBodyJoints) {
+  ScratchDir dir;
+  const fs::path motion = write_amass_smplh(dir / "walk_poses.npz", 11);
+  // Poses 0-3 from npt-code, then frames 0, 3, 6, 9 of the file as poses 4-7.
+  run_ok({"generate", "--out", (dir / "d").string(), "--ranges", "npt-code:4", "--poses-from",
+          motion.string() + ":every=3", "--identities", "3", "--triplets", "40", "--quiet"});
+  std::map<std::string, std::vector<std::byte>> arrays = split_arrays(dir / "d", "train");
+  const auto* index = reinterpret_cast<const std::int32_t*>(arrays["pose/index"].data());
+  const auto* pose = reinterpret_cast<const float*>(arrays["pose/pose"].data());
+  const std::size_t samples = arrays["pose/index"].size() / (2 * sizeof(std::int32_t));
+  int from_motion = 0;
+  for (std::size_t n = 0; n < samples; ++n) {
+    const std::int32_t p = index[2 * n + 1];
+    if (p < 4) continue;
+    ++from_motion;
+    const int frame = 3 * (p - 4);
+    // SMPL+H's root and 21 body joints are SMPL's joints 0-21; SMPL's hand joints stay at 0.
+    for (int c = 0; c < 66; ++c)
+      EXPECT_EQ(pose[72 * n + c], static_cast<float>(0.001 * (c + 1) + 0.01 * frame)) << p << " " << c;
+    for (int c = 66; c < 72; ++c) EXPECT_EQ(pose[72 * n + c], 0.0f) << p << " " << c;
+  }
+  EXPECT_GT(from_motion, 5);
+  const dataset::Manifest manifest = dataset::read_manifest(dir / "d/manifest.json");
+  EXPECT_NE(manifest.plan_json.find(sha256_file(motion)), std::string::npos);
+  run_ok({"verify", (dir / "d").string()});
+
+  // A changed file is noticed by verify and by --resume.
+  write_amass_smplh(motion, 12);
+  const Result verified = smplsynth({"verify", (dir / "d").string()});
+  EXPECT_NE(verified.status, 0);
+  EXPECT_NE((verified.out + verified.err).find("walk_poses.npz"), std::string::npos)
+      << verified.out << verified.err;
+  const Result resumed =
+      smplsynth({"generate", "--out", (dir / "d").string(), "--ranges", "npt-code:4",
+                 "--poses-from", motion.string() + ":every=3", "--identities", "3", "--triplets",
+                 "40", "--resume", "--quiet"});
+  EXPECT_NE(resumed.status, 0) << resumed.out;
+}
+
+TEST(Generate, TheDefaultAnimalMakesADatasetOfItsJointsThatVerifies) {
+  ScratchDir dir;
+  run_ok({"generate", "--out", (dir / "d").string(), "--model", "default-animal", "--ranges",
+          "smal:6", "--identities", "3", "--triplets", "8", "--quiet"});
+  const ShardReader shard(dir / "d/train/shard-00000.h5");
+  EXPECT_EQ(shard.read(Role::kTarget, "joints", 0, 1).shape, (std::vector<std::int64_t>{1, 33, 3}));
+  EXPECT_EQ(shard.read(Role::kPose, "pose", 0, 1).shape, (std::vector<std::int64_t>{1, 99}));
+  EXPECT_EQ(shard.read(Role::kIdentity, "betas", 0, 1).shape, (std::vector<std::int64_t>{1, 41}));
+  run_ok({"verify", (dir / "d").string(), "--model", "default-animal"});
+  // The same table on the human has no joints to bound.
+  EXPECT_TRUE(fails_with(smplsynth({"generate", "--out", (dir / "h").string(), "--ranges", "smal:6",
+                                    "--identities", "3", "--triplets", "8", "--quiet"}),
+                         1, {"smal.toml", "written for another skeleton"}));
 }
 
 }  // namespace

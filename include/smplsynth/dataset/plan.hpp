@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "smplsynth/core/named_values.hpp"
 #include "smplsynth/dataset/id_set.hpp"
 #include "smplsynth/dataset/layout.hpp"
+#include "smplsynth/ranges/motion_file.hpp"
 #include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::dataset {
@@ -22,11 +24,19 @@ struct JoinedTable {
   std::string name;  // as given
   std::string text;  // its TOML text, byte for byte
 };
+// Poses taken from motion files (ranges/motion_file.hpp) rather than drawn from a table.
+struct MotionSource {
+  std::vector<ranges::MotionFile> files;  // each file's path, SHA-256 and frames, as planned
+};
 struct PoseSource {
-  std::string name;  // as given ("ranges/npt-code.toml", a shipped name, or "npt-code+hands")
-  std::string text;  // the (first) table file's TOML text, byte for byte
+  std::string name;  // as given ("ranges/npt-code.toml", a shipped name, or "npt-code+hands"; a
+                     // motion spec "FILE.npz:every=100:range=0.1-0.9")
+  std::string text;  // the (first) table file's TOML text, byte for byte; "" for motion
   std::vector<JoinedTable> joined;  // the tables after the first '+', in order; usually none
-  ranges::RangeTable table;         // the table (joined), indexed as read (ranges/table.hpp)
+  // The table (joined), indexed as read (ranges/table.hpp). A motion source has the default
+  // table: no joint bounds, and the default betas (10, uniform [-4, 4)), should it come first.
+  ranges::RangeTable table;
+  std::optional<MotionSource> motion;  // present for poses from motion files
   std::int64_t first_pose = 0;
   std::int64_t count = 0;
 };
@@ -117,6 +127,8 @@ struct PlanRequest {
   std::string protocol;  // "": npt's splits for a preset; a name implies the preset npt
   ObjNames obj_names = ObjNames::kId;
   std::vector<std::string> ranges;  // "TABLE[:COUNT]", resolved with resolve_table_path
+  // Motion specs (ranges::parse_motion_spec), after the tables: all their selected frames.
+  std::vector<std::string> poses_from;
   std::int64_t identities = -1;     // -1: the preset's (kNptIdentities) or kDefaultIdentities
   std::int64_t poses = -1;          // -1: the sum of the COUNTs (npt: 800), or kDefaultPoses
   std::int64_t triplets = -1;       // train triplets; -1: kNptTrainTriplets or kDefaultTrainTriplets
