@@ -42,6 +42,7 @@ struct GenerateCliOptions {
   std::string obj_names = "id";
   bool shuffle_vertices = false;
   double pose_noise = 0.0;
+  bool reject_intersecting = false;
   std::string compression = "none";
   std::string shard_range;
   bool resume = false, force = false, quiet = false, json = false;
@@ -86,6 +87,7 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.obj_names = parse_named(dataset::kObjNamesNames, options.obj_names, "--obj-names");
   request.shuffle_vertices = options.shuffle_vertices;
   request.pose_noise = options.pose_noise;
+  request.reject_intersecting = options.reject_intersecting;
   request.compression = dataset::parse_compression(options.compression, "--compression");
   return make_plan_from_flags(request, options.model);
 }
@@ -115,6 +117,13 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
     output.out << " (" << mb << " MB) in " << std::setprecision(2) << seconds
                << " s: " << std::setprecision(0) << rate << " " << unit << "/s, "
                << std::setprecision(1) << (seconds > 0 ? mb / seconds : 0.0) << " MB/s\n";
+    for (std::size_t k = 0; k < result.poses_redrawn.size(); ++k) {
+      const dataset::PoseSource& source = plan.pose_sources[k];
+      if (source.motion) continue;
+      output.out << "  " << source.name << ": " << result.poses_redrawn[k]
+                 << " draws made again (a self-intersecting body) for " << source.count
+                 << " poses\n";
+    }
   }
 }
 
@@ -281,6 +290,9 @@ void setup_generate(CLI::App& app, Output& output) {
       ->add_option("--pose-noise", options->pose_noise,
                    "standard deviation (metres) of Gaussian noise on the pose mesh")
       ->capture_default_str();
+  command->add_flag("--reject-intersecting", options->reject_intersecting,
+                    "draw again each table pose whose body (the mean shape) intersects itself, "
+                    "as `ranges validate` tests it; the manifest records how often");
   command->add_option("--compression", options->compression, "none or gzip (shuffle + deflate)")
       ->capture_default_str()
       ->check(one_of(dataset::kCompressionNames));

@@ -12,7 +12,7 @@ namespace smplsynth::cli {
 namespace {
 
 // PlanRequest's fields, then the other options library messages name, and their flags.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 20> kFlags{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 21> kFlags{{
     {"preset", "--preset"},
     {"protocol", "--protocol"},
     {"obj_names", "--obj-names"},
@@ -26,6 +26,7 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 20> kFlags{{
     {"layout", "--layout"},
     {"shuffle_vertices", "--shuffle-vertices"},
     {"pose_noise", "--pose-noise"},
+    {"reject_intersecting", "--reject-intersecting"},
     {"out", "--out"},
     {"resume", "--resume"},
     {"force", "--force"},
@@ -104,6 +105,7 @@ std::string plan_command(const dataset::Plan& plan) {
   if (plan.obj_names != dataset::ObjNames::kId)
     add("--obj-names", name_of(dataset::kObjNamesNames, plan.obj_names));
   if (plan.shuffle_vertices) command += " --shuffle-vertices";
+  if (plan.reject_intersecting) command += " --reject-intersecting";
   if (plan.pose_noise > 0) {
     char sigma[32];
     std::snprintf(sigma, sizeof sigma, "%.17g", plan.pose_noise);

@@ -254,6 +254,17 @@ GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
   return result;
 }
 
+// The rejections in the finished manifest, by the process that wrote it. A piece of a job array
+// leaves them to `smplsynth manifest`, which does not know them: they are then in no manifest.
+void record_rejections(const GenerateOptions& options, const std::vector<std::int64_t>& redrawn) {
+  if (options.shard_range || (options.ranks && options.ranks->rank() != 0)) return;
+  const fs::path path = options.out / kManifestName;
+  if (!fs::exists(path)) return;
+  Manifest manifest = read_manifest(path);
+  manifest.poses_redrawn = redrawn;
+  write_manifest(path, manifest);
+}
+
 }  // namespace
 
 GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
@@ -261,20 +272,25 @@ GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
   const bool scaled_out = options.shard_range || (options.ranks && options.ranks->size() > 1);
   // Every check of the plan against the model (its betas, its joints, the tables the authors'
   // streams can draw) before the folder is touched: a plan refused here leaves no manifest.json.
-  { const SampleMaker checked(plan, model); }
+  std::vector<std::int64_t> redrawn = SampleMaker(plan, model).redrawn();
   // Two runs into one folder shared their .partial names and left shards verify rejects.
   create_output_folder(options.out);
   const io::FolderLock lock(
       options.out, scaled_out ? io::FolderLock::Mode::kShared : io::FolderLock::Mode::kExclusive);
   if (plan.layout == Layout::kNptObj && scaled_out)
     fail("`layout` npt-obj", "is made by one process; `shard_range` and mpirun need `layout` h5");
-  return naming_memory("`out` " + options.out.string(), "making the dataset", [&] {
+  GenerateResult result = naming_memory("`out` " + options.out.string(), "making the dataset", [&] {
     if (plan.layout == Layout::kNptObj) return generate_obj_tree(plan, model, options);
     if (options.ranks && options.ranks->size() > 1)
       return generate_across_ranks(plan, model, options);
     if (options.shard_range) return generate_piece(plan, model, options);
     return generate_shards(plan, model, options);
   });
+  if (plan.reject_intersecting) {
+    result.poses_redrawn = redrawn;
+    record_rejections(options, redrawn);
+  }
+  return result;
 }
 
 }  // namespace smplsynth::dataset

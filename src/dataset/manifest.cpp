@@ -48,6 +48,20 @@ std::string manifest_json(const Manifest& manifest) {
                               {"sha256", shard.sha256}});
   }
   if (manifest.layout == Layout::kNptObj) json["files"] = manifest.files;
+  if (!manifest.poses_redrawn.empty()) {
+    // The rejection rate of each table: draws made again per pose it supplies.
+    json["pose_rejections"] = Json::array();
+    const auto sources = plan.at("ranges");
+    for (std::size_t k = 0; k < manifest.poses_redrawn.size() && k < sources.size(); ++k) {
+      const std::int64_t poses = sources[k].at("count").get<std::int64_t>();
+      const std::int64_t redrawn = manifest.poses_redrawn[k];
+      json["pose_rejections"].push_back(
+          {{"name", sources[k].at("name")},
+           {"poses", poses},
+           {"redrawn", redrawn},
+           {"rate", poses + redrawn > 0 ? double(redrawn) / double(poses + redrawn) : 0.0}});
+    }
+  }
   if (manifest.layout == Layout::kH5) json["index"] = kIndexName;
   json["plan"] = plan;
   return json.dump(2) + "\n";
@@ -108,6 +122,9 @@ Manifest parse_manifest(std::string_view text, const std::string& where) {
       check_record(manifest.shards.back(), where);
     }
     if (json.contains("files")) manifest.files = json_integer<std::int64_t>(json.at("files"));
+    if (json.contains("pose_rejections"))
+      for (const Json& source : json.at("pose_rejections"))
+        manifest.poses_redrawn.push_back(json_integer<std::int64_t>(source.at("redrawn")));
     return manifest;
   } catch (const nlohmann::json::exception& error) {
     fail(where, key + ": " + error.what());

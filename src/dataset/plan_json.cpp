@@ -130,6 +130,7 @@ std::string plan_json(const Plan& plan, ListedTriplets listed) {
   json["shard_size"] = plan.shard_size;
   json["shuffle_vertices"] = plan.shuffle_vertices;
   json["pose_noise"] = plan.pose_noise;
+  if (plan.reject_intersecting) json["reject_intersecting"] = true;  // absent: as before
   json["compression"] = to_string(plan.compression);
   return json.dump(2);
 }
@@ -205,6 +206,8 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
     plan.shard_size = json_integer<std::int64_t>(field("shard_size"));
     plan.shuffle_vertices = field("shuffle_vertices").get<bool>();
     plan.pose_noise = field("pose_noise").get<double>();
+    if (json.contains("reject_intersecting"))
+      plan.reject_intersecting = field("reject_intersecting").get<bool>();
     plan.compression = parse_compression(field("compression").get<std::string>(),
                                          join_context(where, "plan: compression"));
     if (plan_json(plan) != json.dump(2)) fail(where, "plan: not in canonical form");

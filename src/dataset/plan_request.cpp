@@ -84,6 +84,7 @@ Plan plan_settings(const PlanRequest& request) {
   plan.shuffle_vertices = request.shuffle_vertices;
   plan.compression = request.compression;
   plan.pose_noise = request.pose_noise;
+  plan.reject_intersecting = request.reject_intersecting;
   plan.shard_size = request.shard_size;
   // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
   // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.

@@ -10,6 +10,7 @@
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/core/random.hpp"
 #include "smplsynth/ranges/motion_file.hpp"
+#include "smplsynth/ranges/plausibility.hpp"
 #include "smplsynth/ranges/released_sampler.hpp"
 #include "smplsynth/ranges/sampler.hpp"
 
@@ -19,6 +20,7 @@ struct SampleMaker::State {
   body::ForwardPass pass;
   int V, J, K;  // vertices, joints, betas per identity
   int P = 0;    // pose parameters: 3J
+  std::vector<std::int64_t> redrawn;  // per pose source
   RowMatrixXf betas;  // identities×K: every identity's betas
   RowMatrixXf poses;  // poses×3J: every pose
   // Scratch of one call: the 3·count bodies (identity meshes, pose meshes, targets).
@@ -68,7 +70,7 @@ RowMatrixXf motion_poses(const PoseSource& source, const body::Model& model) {
 
 SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
     : state_(std::make_unique<State>(
-          State{plan, body::ForwardPass(model), 0, 0, 0, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}})) {
+          State{plan, body::ForwardPass(model), 0, 0, 0, 0, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}})) {
   State& s = *state_;
   s.V = model.vertex_count();
   s.J = model.joint_count();
@@ -103,10 +105,47 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
       s.poses.middleRows(source.first_pose, source.count) = motion_poses(source, model);
       continue;
     }
-    const ranges::Sampler sampler(std::move(tables[k]));
+    const ranges::Sampler sampler(tables[k]);
     for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p)
       sampler.pose(plan.seed, 0, static_cast<std::uint64_t>(p),
                    std::span<float>(s.poses.row(p).data(), static_cast<std::size_t>(s.P)));
+  }
+  s.redrawn.assign(plan.pose_sources.size(), 0);
+  if (plan.reject_intersecting) redraw_intersecting(model, std::move(tables));
+}
+
+// Step 2 of the constructor, when the plan asks: the poses whose body intersects itself, again.
+void SampleMaker::redraw_intersecting(const body::Model& model,
+                                      std::vector<ranges::RangeTable> tables) {
+  State& s = *state_;
+  const Plan& plan = s.plan;
+  const ranges::PartIntersectionTest test(model);
+  const Eigen::VectorXf mean_shape = Eigen::VectorXf::Zero(1);
+  for (std::size_t k = 0; k < plan.pose_sources.size(); ++k) {
+    const PoseSource& source = plan.pose_sources[k];
+    if (source.motion) continue;
+    const ranges::Sampler sampler(std::move(tables[k]));
+    std::int64_t redrawn = 0;
+    bool exhausted = false;
+#pragma omp parallel for schedule(dynamic) reduction(+ : redrawn) reduction(|| : exhausted)
+    for (std::int64_t p = source.first_pose; p < source.first_pose + source.count; ++p) {
+      const std::span<float> pose(s.poses.row(p).data(), static_cast<std::size_t>(s.P));
+      for (int r = 1;; ++r) {
+        const body::Body body = body::forward_body(
+            model, mean_shape, Eigen::Map<const Eigen::VectorXf>(pose.data(), s.P));
+        if (!test.intersects(body.vertices)) break;
+        if (r == kMostDraws) {
+          exhausted = true;
+          break;
+        }
+        sampler.pose(plan.seed, static_cast<std::uint64_t>(r), static_cast<std::uint64_t>(p), pose);
+        ++redrawn;
+      }
+    }
+    if (exhausted)
+      fail(source.name, "some pose intersected itself in all " + std::to_string(kMostDraws) +
+                            " draws: the table's poses are not plausible on " + model.source());
+    s.redrawn[k] = redrawn;
   }
 }
 
@@ -170,6 +209,9 @@ int SampleMaker::joint_count() const {
 }
 int SampleMaker::beta_count() const {
   return state_->K;
+}
+const std::vector<std::int64_t>& SampleMaker::redrawn() const {
+  return state_->redrawn;
 }
 std::span<const float> SampleMaker::identity_betas(std::int64_t identity) const {
   return {state_->betas.row(identity).data(), static_cast<std::size_t>(state_->K)};

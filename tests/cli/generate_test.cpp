@@ -17,6 +17,7 @@
 #include "smplsynth/dataset/shard_reader.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
+#include "smplsynth/ranges/plausibility.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "support/test_data.hpp"
 
@@ -445,6 +446,40 @@ TEST(Generate, TheDefaultAnimalMakesADatasetOfItsJointsThatVerifies) {
   EXPECT_TRUE(fails_with(smplsynth({"generate", "--out", (dir / "h").string(), "--ranges", "smal:6",
                                     "--identities", "3", "--triplets", "8", "--quiet"}),
                          1, {"smal.toml", "written for another skeleton"}));
+}
+
+TEST(Generate, RejectIntersectingDrawsAgainTheSameWayForAnyThreads) {
+  ScratchDir dir;
+  const auto make = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"generate", "--out", (dir / name).string(), "--model",
+                                  "default-animal", "--ranges", "smal:12", "--identities", "3",
+                                  "--triplets", "12", "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    run_ok(args);
+    return dataset::read_manifest(dir / name / "manifest.json");
+  };
+  const dataset::Manifest one = make("one", {"--reject-intersecting", "--threads", "1"});
+  const dataset::Manifest two = make("two", {"--reject-intersecting", "--threads", "2"});
+  const dataset::Manifest plain = make("plain", {});
+  ASSERT_EQ(one.shards.size(), two.shards.size());
+  for (std::size_t k = 0; k < one.shards.size(); ++k)
+    EXPECT_EQ(one.shards[k].sha256, two.shards[k].sha256);
+  ASSERT_EQ(one.poses_redrawn.size(), 1u);
+  EXPECT_GT(one.poses_redrawn[0], 0);  // SMALify's limits often fold the default animal
+  EXPECT_TRUE(plain.poses_redrawn.empty());
+
+  // Every stored pose, posed at the mean shape, is free of intersections between parts.
+  const body::Model animal = body::load_default_animal();
+  const ranges::PartIntersectionTest test(animal);
+  const ShardReader shard(dir / "one/train/shard-00000.h5");
+  const io::NdArray poses = shard.read(Role::kPose, "pose", 0, shard.num_samples());
+  const auto* values = reinterpret_cast<const float*>(poses.data.data());
+  for (std::int64_t n = 0; n < shard.num_samples(); ++n) {
+    const body::Body body = body::forward_body(animal, Eigen::VectorXf::Zero(1),
+                                               Eigen::Map<const Eigen::VectorXf>(values + 99 * n, 99));
+    EXPECT_FALSE(test.intersects(body.vertices)) << n;
+  }
+  run_ok({"verify", (dir / "one").string(), "--model", "default-animal"});
 }
 
 }  // namespace

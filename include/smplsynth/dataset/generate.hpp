@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "smplsynth/body/model.hpp"
 #include "smplsynth/dataset/communicator.hpp"
@@ -39,6 +40,8 @@ struct GenerateResult {
   std::int64_t kept = 0;     // kept from an earlier run (--resume)
   std::int64_t bytes = 0;    // bytes written by this run
   bool interrupted = false;  // stopped early; the manifest says complete = false
+  // With plan.reject_intersecting: per pose source, the draws made again (also in the manifest).
+  std::vector<std::int64_t> poses_redrawn;
 };
 
 // Makes the dataset of `plan` (whose model fields describe `model`) in options.out.

@@ -30,6 +30,8 @@ struct Manifest {
   Layout layout = Layout::kH5;
   std::vector<ShardRecord> shards;  // h5 layout: in plan order; npt-obj: none
   std::int64_t files = 0;           // npt-obj: the OBJ files written
+  // With plan.reject_intersecting: per pose source, the draws made again (samples.hpp).
+  std::vector<std::int64_t> poses_redrawn;
 };
 
 // The manifest as JSON (the plan embedded as an object, splits summarised from the shards).

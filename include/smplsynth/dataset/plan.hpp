@@ -105,6 +105,8 @@ struct Plan {
   std::int64_t shard_size = 1000;
   bool shuffle_vertices = false;
   double pose_noise = 0.0;  // metres: the standard deviation of the pose mesh's vertex noise
+  // Drawn poses whose posed mesh (at the mean shape) intersects itself are drawn again (samples.hpp).
+  bool reject_intersecting = false;
   Compression compression = Compression::kNone;
   // How the caller asked for this plan, recorded in the manifest and every shard (the CLI: the
   // generate command line). Provenance only: not part of plan_json, so not of the plan's identity.
@@ -137,6 +139,7 @@ struct PlanRequest {
   Layout layout = Layout::kH5;
   bool shuffle_vertices = false;
   double pose_noise = 0.0;
+  bool reject_intersecting = false;
   Compression compression = Compression::kNone;
 };
 // An inconsistency in one field of a PlanRequest. field() is the member's name ("shard_size",

@@ -39,7 +39,12 @@ struct SampleBlock {
 // permutations are Fisher–Yates shuffles from RandomStream(seed, "dataset.permutation.<role>.
 // <split>", n) (the target shares the identity's), and the noise is σ·N(0,1) per coordinate of
 // each model vertex from RandomStream(seed, "dataset.pose-noise.<split>", n), added before
-// permuting. Not thread-safe; each call is itself parallel.
+// permuting. With plan.reject_intersecting, a table pose p whose body at betas 0 intersects itself
+// (ranges::PartIntersectionTest, as `ranges validate` counts) is drawn again from stream r, r = 1,
+// 2, … (index p), up to kMostDraws draws; the first that does not is kept. Each pose's draws depend
+// only on (plan, model, p), so the poses are the same for any threads and pieces, and a pose whose
+// first draw passes is the pose made without the option. Not thread-safe; each call is itself
+// parallel.
 class SampleMaker {
  public:
   SampleMaker(const Plan& plan, const body::Model& model);
@@ -55,6 +60,10 @@ class SampleMaker {
   // betas: K values of identity i; pose: 3J values of pose p (as stored).
   std::span<const float> identity_betas(std::int64_t identity) const;
   std::span<const float> pose_parameters(std::int64_t pose) const;
+  // Per pose source (plan order): the draws made again because a body intersected itself (0
+  // without plan.reject_intersecting, and for motion sources, whose poses are given).
+  const std::vector<std::int64_t>& redrawn() const;
+  static constexpr int kMostDraws = 1000;
   // Identity i in pose p through the authors' float64 forward pass, from their float64 draws:
   // plans with Streams::kNptReleased only.
   body::ReferenceBody reference_body(std::int64_t identity, std::int64_t pose) const;
@@ -64,6 +73,7 @@ class SampleMaker {
   struct MeshStreams;
   void gather_bodies(const SplitPlan& split, std::int64_t first, std::int64_t count);
   void draw_released(const body::Model& model);
+  void redraw_intersecting(const body::Model& model, std::vector<ranges::RangeTable> tables);
   void reference_bodies();
   void store_mesh(Role role, std::int64_t first, std::int64_t n, std::int64_t count,
                   const MeshStreams& streams, SampleBlock& block, std::vector<float>& noisy) const;
