@@ -127,6 +127,13 @@ std::optional<ModelFamily> family_of_tree(std::span<const int> parents) {
   return std::nullopt;
 }
 
+int expression_count_of(std::optional<ModelFamily> family, int shape_columns) {
+  const int shape = family_layout(ModelFamily::kSmplx).shape;  // 300
+  if (family != ModelFamily::kSmplx) return 0;
+  if (shape_columns > shape) return shape_columns - shape;
+  return shape_columns == kSmplxV10ShapeColumns ? kSmplxV10ShapeColumns / 2 : 0;
+}
+
 std::span<const std::string> smpl_joint_names() {
   return family_layout(ModelFamily::kSmpl).joint_names;
 }

@@ -36,6 +36,23 @@ class Validator {
   const std::string& source_;
 };
 
+// Each hand's PCA components (45,45) and mean (45,), or none; named by the SMPL-X file's keys.
+void validate_hands(const ModelArrays& a, const Validator& check) {
+  constexpr std::int64_t n = kHandPoseSize;
+  for (const auto& [key, components] : {std::pair{"hands_componentsl", &a.hands_components_left},
+                                        std::pair{"hands_componentsr", &a.hands_components_right}})
+    if (components->size() != 0) {
+      check.expect_shape(key, {components->rows(), components->cols()}, {n, n});
+      check.expect_finite(key, *components);
+    }
+  for (const auto& [key, mean] : {std::pair{"hands_meanl", &a.hands_mean_left},
+                                  std::pair{"hands_meanr", &a.hands_mean_right}})
+    if (mean->size() != 0) {
+      check.expect_shape(key, {mean->size()}, {n});
+      check.expect_finite(key, *mean);
+    }
+}
+
 void validate(const ModelArrays& a, const std::string& source) {
   const Validator check(source);
   const std::int64_t V = a.v_template.rows();
@@ -58,6 +75,12 @@ void validate(const ModelArrays& a, const std::string& source) {
   if (static_cast<std::int64_t>(a.joint_names.size()) != J)
     check.error("joint_names", "expected " + std::to_string(J) + " names, got " +
                                    std::to_string(a.joint_names.size()));
+
+  if (a.expression_count < 0 || a.expression_count > a.shapedirs.cols())
+    check.error("shapedirs", "expected at least " + std::to_string(a.expression_count) +
+                                 " columns (the expression components), got " +
+                                 std::to_string(a.shapedirs.cols()));
+  validate_hands(a, check);
 
   check.expect_finite("v_template", a.v_template);
   check.expect_finite("shapedirs", a.shapedirs);
@@ -140,6 +163,9 @@ int Model::joint_count() const {
 }
 int Model::shape_count() const {
   return static_cast<int>(data_->arrays.shapedirs.cols());
+}
+std::optional<ModelFamily> Model::family() const {
+  return family_of_tree(data_->arrays.parents);
 }
 bool Model::has_pose_blend() const {
   return data_->has_pose_blend;

@@ -45,6 +45,9 @@ class ModelReader {
     a.weights = sparse_matrix("weights");
     a.faces = faces();
     a.joint_names = joint_names(a.parents);
+    a.expression_count =
+        expression_count_of(family_of_tree(a.parents), static_cast<int>(a.shapedirs.cols()));
+    read_hands(a);
     if (a.posedirs.rows() == 0) a.posedirs.resize(a.v_template.size(), 0);
     return a;
   }
@@ -208,6 +211,34 @@ class ModelReader {
     return names;
   }
 
+  // The dense array `key` as float32 in C order, which must have `shape`; nullopt when absent.
+  std::optional<std::vector<float>> optional_values(const std::string& key,
+                                                    const std::vector<std::int64_t>& shape) const {
+    const std::optional<Entry> entry = lookup_(key);
+    if (!entry) return std::nullopt;
+    if (!entry->dense) fail(where(key), "expected a dense array, got a sparse matrix");
+    if (entry->dense->shape != shape)
+      fail(where(key),
+           "expected " + io::shape_string(shape) + ", got " + entry->dense->shape_string());
+    return io::to_c_order<float>(*entry->dense, where(key));
+  }
+
+  // Hand PCA: hands_componentsl/r and hands_meanl/r (SMPL+H's merged pkl, SMPL-X), or MANO's
+  // one hand's hands_components and hands_mean, kept as the right hand's.
+  void read_hands(ModelArrays& a) const {
+    constexpr std::int64_t n = kHandPoseSize;
+    const bool two_hands = lookup_("hands_componentsr") || lookup_("hands_meanr");
+    const auto read_hand = [&](const std::string& suffix, RowMatrixXf& components,
+                               Eigen::VectorXf& mean) {
+      if (const auto values = optional_values("hands_components" + suffix, {n, n}))
+        components = Eigen::Map<const RowMatrixXf>(values->data(), n, n);
+      if (const auto values = optional_values("hands_mean" + suffix, {n}))
+        mean = Eigen::Map<const Eigen::VectorXf>(values->data(), n);
+    };
+    read_hand("l", a.hands_components_left, a.hands_mean_left);
+    read_hand(two_hands ? "r" : "", a.hands_components_right, a.hands_mean_right);
+  }
+
   FaceMatrix faces() const {
     const io::NdArray f = dense("f");
     if (f.shape.size() != 2 || f.shape[1] != 3)
@@ -287,6 +318,23 @@ ModelReader reader_for(const std::filesystem::path& path) {
   return pkl_reader(path, bytes);
 }
 
+// The hand PCA under the official keys: MANO's one hand (kept as the right) as hands_components
+// and hands_mean, the others' as hands_componentsl/r and hands_meanl/r; nothing for empty arrays.
+void add_hands(const ModelArrays& a, bool mano, io::NpzArrays& out) {
+  constexpr std::int64_t n = kHandPoseSize;
+  const auto add = [&](const std::string& suffix, const RowMatrixXf& components,
+                       const Eigen::VectorXf& mean) {
+    if (components.size() != 0)
+      out["hands_components" + suffix] = array_of(
+          std::vector<float>(components.data(), components.data() + components.size()), {n, n});
+    if (mean.size() != 0)
+      out["hands_mean" + suffix] =
+          array_of(std::vector<float>(mean.data(), mean.data() + mean.size()), {n});
+  };
+  add("l", a.hands_components_left, a.hands_mean_left);
+  add(mano ? "" : "r", a.hands_components_right, a.hands_mean_right);
+}
+
 }  // namespace
 
 std::string_view to_string(ModelFileFormat format) {
@@ -309,8 +357,7 @@ ReferenceModel load_reference_model(const std::filesystem::path& path) {
   return reader.read_reference(checked.arrays());
 }
 
-void save_model_npz(const Model& model, const std::filesystem::path& path,
-                    io::NpzCompression compression) {
+io::NpzArrays model_file_arrays(const Model& model) {
   const ModelArrays& a = model.arrays();
   const std::int64_t V = model.vertex_count(), J = model.joint_count();
   io::NpzArrays out;
@@ -337,7 +384,13 @@ void save_model_npz(const Model& model, const std::filesystem::path& path,
   const std::vector<std::uint32_t> faces(a.faces.data(), a.faces.data() + a.faces.size());
   out["f"] = array_of(faces, {a.faces.rows(), 3});
   out["joint_names"] = io::make_text_array(a.joint_names);
-  io::write_npz(path, out, compression);
+  add_hands(a, model.family() == ModelFamily::kMano, out);
+  return out;
+}
+
+void save_model_npz(const Model& model, const std::filesystem::path& path,
+                    io::NpzCompression compression) {
+  io::write_npz(path, model_file_arrays(model), compression);
 }
 
 }  // namespace smplsynth::body

@@ -45,4 +45,12 @@ std::span<const FamilyLayout> family_layouts();  // all five, in the order of Mo
 // (a custom model). SMPL+H and SMPL-X are told apart by J (52, 55); MANO by J = 16.
 std::optional<ModelFamily> family_of_tree(std::span<const int> parents);
 
+// SMPL-X v1.0's shapedirs columns: 10 shape, then 10 expression (v1.1 has 300 + 100).
+inline constexpr int kSmplxV10ShapeColumns = 20;
+
+// E, the expression components among a model's K shapedirs columns, split as smplx splits them:
+// an SMPL-X file of more than 300 columns has 300 shape ones, then K − 300 expression (v1.1: 400);
+// v1.0's 20 are 10 + 10. 0 for every other family and K.
+int expression_count_of(std::optional<ModelFamily> family, int shape_columns);
+
 }  // namespace smplsynth::body

@@ -3,10 +3,12 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/matrix.hpp"
 
 namespace smplsynth::body {
@@ -17,6 +19,8 @@ std::span<const int> smpl_parents();
 inline constexpr int kSmplJointCount = 24;
 // A pose: 3 axis-angle components per joint, joint-major (root first), radians.
 inline constexpr int kSmplPoseSize = 3 * kSmplJointCount;
+// A hand's pose in SMPL+H, SMPL-X and MANO: its 15 joints' axis-angles, joint-major, radians.
+inline constexpr int kHandPoseSize = 45;
 
 // The arrays of a model in SMPL's layout, float32. Symbols: V vertices, F faces, J joints (root
 // included), K shape components (betas), P = 9(J−1) pose-blend features.
@@ -31,6 +35,16 @@ struct ModelArrays {
   std::vector<int> parents;       // J; parents[0] = −1, parents[j] < j
   FaceMatrix faces;               // F×3, 0-based vertex indices, counter-clockwise = outward
   std::vector<std::string> joint_names;  // J
+  // Hand pose PCA, as smplx reads it: SMPL+H's merged pkl and SMPL-X name each hand's
+  // (hands_componentsl/r, hands_meanl/r); MANO has one hand's (hands_components, hands_mean),
+  // kept here as the right hand's. Empty (0×0, 0) when the file has none.
+  RowMatrixXf hands_components_left;   // 45×45, radians: row i = component i (45 = kHandPoseSize)
+  RowMatrixXf hands_components_right;  // 45×45
+  Eigen::VectorXf hands_mean_left;     // 45, radians: the mean (relaxed) hand pose
+  Eigen::VectorXf hands_mean_right;    // 45
+  // E: the last E of shapedirs' K columns are expression components, the first K − E shape
+  // (SMPL-X v1.1: 100 of 400, from column 300; v1.0: 10 of 20, from column 10); 0 otherwise.
+  int expression_count = 0;
 };
 
 namespace detail {
@@ -41,8 +55,9 @@ struct ModelData;
 // copy: copies share the immutable data.
 class Model {
  public:
-  // Checks the arrays against each other: consistent V, J, K, P; finite values; weights rows
-  // summing to 1 (±1e-3); parents[0] = −1 and parents[j] < j; face indices in [0, V).
+  // Checks the arrays against each other: consistent V, J, K, P, E ≤ K; hand PCA 45×45 and 45
+  // or empty; finite values; weights rows summing to 1 (±1e-3); parents[0] = −1 and
+  // parents[j] < j; face indices in [0, V).
   // Failures throw Error naming `source` and the array, in SMPL's file layout:
   //   "model.pkl: posedirs: expected (6890,3,207), got (6890,3,200)".
   Model(ModelArrays arrays, std::string source);
@@ -54,7 +69,9 @@ class Model {
   int vertex_count() const;  // V
   int face_count() const;    // F
   int joint_count() const;   // J
-  int shape_count() const;   // K: the most betas this model uses
+  int shape_count() const;   // K: the most betas this model uses (expression included)
+  // The published layout whose kinematic tree (parents) this model has; nullopt for a custom one.
+  std::optional<ModelFamily> family() const;
   // False when posedirs is absent or all zero: the forward pass then skips the pose blend.
   bool has_pose_blend() const;
 
