@@ -131,7 +131,7 @@ smplsynth_module(io BELOW core
 smplsynth_module(body BELOW io core
   SOURCES src/body/blend_basis.cpp src/body/bone_heat.cpp src/body/checked_mesh.cpp
           src/body/default_body.cpp src/body/family.cpp src/body/fit_jacobian.cpp src/body/fit_model.cpp
-          src/body/forward.cpp src/body/linear_blend_skinning.cpp src/body/mesh_topology.cpp
+          src/body/forward.cpp src/body/full_pose.cpp src/body/linear_blend_skinning.cpp src/body/mesh_topology.cpp
           src/body/model.cpp src/body/model_file.cpp src/body/model_topology.cpp
           src/body/random_model.cpp src/body/reference_forward.cpp src/body/regress_joints.cpp
           src/body/rotation.cpp
