@@ -7,7 +7,8 @@ target_include_directories(smplsynth_npt_table5 PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
-  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp)
+  support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp
+  support/official_model_files.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
@@ -100,6 +101,7 @@ add_executable(smplsynth_tests
   unit/io/report_html_test.cpp
   unit/body/fit_model_test.cpp
   unit/body/family_test.cpp
+  unit/body/family_files_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

@@ -68,4 +68,35 @@ inline const std::string kTuple1 = byte(0x85), kTuple2 = byte(0x86), kTuple3 = b
 inline const std::string kNewTrue = byte(0x88), kNewFalse = byte(0x89), kNewObj = byte(0x81);
 inline const std::string kStackGlobal = byte(0x93);
 
+// numpy.dtype(code, 0, 1) with state (3, order, None, None, None, -1, -1, 0), as numpy writes it.
+inline std::string dtype(std::string_view code, std::string_view order = "<") {
+  return global("numpy", "dtype") + short_binstring(code) + binint1(0) + binint1(1) + kTuple3 +
+         "R" + "(" + binint1(3) + short_binstring(order) + "NNN" + binint(-1) + binint(-1) +
+         binint1(0) + "tb";
+}
+
+// An ndarray: _reconstruct(ndarray, (0,), 'b') then BUILD (1, shape, dtype, is_fortran, data).
+// `shape` is the pickled shape tuple.
+inline std::string ndarray_ops(std::string_view shape, const std::string& dtype_ops, bool fortran,
+                               std::string_view data) {
+  return global("numpy.core.multiarray", "_reconstruct") + global("numpy", "ndarray") + binint1(0) +
+         kTuple1 + short_binstring("b") + kTuple3 + "R" + "(" + binint1(1) + std::string(shape) +
+         dtype_ops + (fortran ? kNewTrue : kNewFalse) + binstring(data) + "tb";
+}
+
+// scipy.sparse.csc.csc_matrix (cls "csc") or ._csr.csr_matrix ("csr") via NEWOBJ with state
+// {_shape, format, maxprint, data, indices, indptr}; an empty entry is left out.
+inline std::string sparse_ops(std::string_view cls, const std::string& shape_entry,
+                              const std::string& data, const std::string& indices,
+                              const std::string& indptr) {
+  std::string ops = global("scipy.sparse.csc", "csc_matrix");
+  if (cls == "csr") ops = global("scipy.sparse._csr", "csr_matrix");
+  ops += binint1(0) + kTuple1 + kNewObj + "}" + "(" + shape_entry + short_binstring("format") +
+         short_binstring(std::string(cls)) + short_binstring("maxprint") + binint1(50);
+  if (!data.empty()) ops += short_binstring("data") + data;
+  if (!indices.empty()) ops += short_binstring("indices") + indices;
+  if (!indptr.empty()) ops += short_binstring("indptr") + indptr;
+  return ops + "ub";
+}
+
 }  // namespace smplsynth::testing::pickle_bytes

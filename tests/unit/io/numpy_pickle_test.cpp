@@ -207,22 +207,6 @@ std::string raw(std::initializer_list<T> values) {
   return out;
 }
 
-// numpy.dtype(code, 0, 1) with state (3, order, None, None, None, -1, -1, 0), as numpy writes it.
-std::string dtype(std::string_view code, std::string_view order = "<") {
-  return global("numpy", "dtype") + short_binstring(code) + binint1(0) + binint1(1) + kTuple3 +
-         "R" + "(" + binint1(3) + short_binstring(order) + "NNN" + binint(-1) + binint(-1) +
-         binint1(0) + "tb";
-}
-
-// An ndarray: _reconstruct(ndarray, (0,), 'b') then BUILD (1, shape, dtype, is_fortran, data).
-// `shape` is the pickled shape tuple; `state` replaces the whole state when given.
-std::string ndarray_ops(std::string_view shape, const std::string& dtype_ops, bool fortran,
-                        std::string_view data) {
-  return global("numpy.core.multiarray", "_reconstruct") + global("numpy", "ndarray") + binint1(0) +
-         kTuple1 + short_binstring("b") + kTuple3 + "R" + "(" + binint1(1) + std::string(shape) +
-         dtype_ops + (fortran ? kNewTrue : kNewFalse) + binstring(data) + "tb";
-}
-
 // A chumpy Ch whose state dict maps 'x' to the objects `x_ops` pushes.
 std::string ch_ops(const std::string& x_ops) {
   return global("chumpy.ch", "Ch") + ")" + kNewObj + "}" + short_binstring("x") + x_ops + "sb";
@@ -414,20 +398,6 @@ TEST(NumpyPickleHandMade, NonArraysAreNullopt) {
   EXPECT_EQ(decode(global("chumpy.ch_ops", "add") + ")" + kNewObj), std::nullopt);
   const PickleGraph graph = load(binint1(5));
   EXPECT_EQ(decode_sparse(graph, graph.root(), "x"), std::nullopt);
-}
-
-// scipy.sparse.csc.csc_matrix via NEWOBJ with state {_shape, data, indices, indptr, ...}.
-std::string sparse_ops(std::string_view cls, const std::string& shape_entry,
-                       const std::string& data, const std::string& indices,
-                       const std::string& indptr) {
-  std::string ops = global("scipy.sparse.csc", "csc_matrix");
-  if (cls == "csr") ops = global("scipy.sparse._csr", "csr_matrix");
-  ops += binint1(0) + kTuple1 + kNewObj + "}" + "(" + shape_entry + short_binstring("format") +
-         short_binstring(std::string(cls)) + short_binstring("maxprint") + binint1(50);
-  if (!data.empty()) ops += short_binstring("data") + data;
-  if (!indices.empty()) ops += short_binstring("indices") + indices;
-  if (!indptr.empty()) ops += short_binstring("indptr") + indptr;
-  return ops + "ub";
 }
 
 TEST(NumpyPickleHandMade, SparseMatrices) {
