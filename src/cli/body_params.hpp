@@ -1,5 +1,8 @@
 // The parameter file of `forward`, `render --params` and `export --params`: an npz with betas
-// (B,K), pose (B,72) axis-angle radians and optional transl (B,3), float32 or float64.
+// (B,K) and pose (B,3J) axis-angle radians (every joint, root first), or smplx's named arguments
+// instead (body/full_pose.hpp: global_orient, body_pose, left_hand_pose, ..., betas, expression,
+// with its hand options use_pca, num_pca_comps, flat_hand_mean as 0-d scalars of the file); and
+// an optional transl (B,3); float32 or float64.
 #pragma once
 
 #include <string>
@@ -14,8 +17,9 @@ struct BodyParams {
   RowMatrixXf transl;  // B×3, metres (zeros when the file has none)
 };
 
-// Reads `path` for `model`. Error naming the file and key for a missing key, a dtype other than
-// float32/float64, a shape other than the above, or more betas than the model has.
+// Reads `path` for `model`. Error naming the file and key for a missing key, pose given with
+// smplx's arguments, a dtype other than float32/float64, a shape other than the above, or more
+// betas than the model has.
 BodyParams read_body_params(const std::string& path, const body::Model& model);
 
 // The B bodies' vertices (each V×3, metres) posed by the forward pass, in the file's order.

@@ -66,9 +66,15 @@ void setup_forward(CLI::App& app, Output& output) {
                       "SMPL model file (.pkl or .npz); default: the built-in default body");
   command
       ->add_option("--params", options->params,
-                   "npz with betas (B,K), pose (B,72) axis-angle radians, optional transl (B,3)")
+                   "npz with betas (B,K) and pose (B,3J) axis-angle radians, every joint root "
+                   "first; or smplx's arguments instead of pose: global_orient (B,3), body_pose, "
+                   "left_hand_pose, right_hand_pose, jaw_pose, leye_pose, reye_pose, hand_pose, "
+                   "expression (the model's family's; docs/model-files.md), with smplx's hand "
+                   "options as 0-d scalars: use_pca (default 1: hands are PCA coefficients), "
+                   "num_pca_comps (6), flat_hand_mean (0: the hand mean is added); optional transl "
+                   "(B,3) metres")
       ->required();
-  command->add_option("--out", options->out, "output npz: vertices (B,V,3), joints (B,24,3), faces")
+  command->add_option("--out", options->out, "output npz: vertices (B,V,3), joints (B,J,3), faces")
       ->required();
   add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");

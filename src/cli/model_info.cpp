@@ -2,10 +2,13 @@
 #include <algorithm>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
+#include <string>
 
 #include "commands.hpp"
 #include "smplsynth/body/default_body.hpp"
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/sha256.hpp"
 
@@ -18,6 +21,31 @@ struct ModelInfoOptions {
 
 void print_vector(std::ostream& out, const Eigen::RowVector3f& v) {
   out << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+}
+
+std::string family_line(const body::Model& model) {
+  const std::optional<body::ModelFamily> family = model.family();
+  if (!family) return "custom (a kinematic tree of none of SMPL, SMPL+H, SMPL-X, MANO, SMAL)";
+  return std::string(body::family_layout(*family).title) + " (" +
+         std::string(body::to_string(*family)) + ")";
+}
+
+std::string expression_line(const body::Model& model) {
+  const int E = model.arrays().expression_count, K = model.shape_count();
+  if (E == 0) return "none";
+  return std::to_string(E) + " of the " + std::to_string(K) + " components (columns " +
+         std::to_string(K - E) + ".." + std::to_string(K - 1) + ")";
+}
+
+std::string hands_line(const body::ModelArrays& a) {
+  const bool left = a.hands_components_left.size() != 0,
+             right = a.hands_components_right.size() != 0;
+  const bool means = a.hands_mean_left.size() != 0 || a.hands_mean_right.size() != 0;
+  if (!left && !right) return "absent";
+  return std::string(left && right ? "left and right"
+                     : left        ? "left"
+                                   : "one hand") +
+         ": 45 components" + (means ? " and a mean pose" : "");
 }
 
 void run_model_info(const ModelInfoOptions& options, Output& output) {
@@ -34,7 +62,10 @@ void run_model_info(const ModelInfoOptions& options, Output& output) {
   out << "vertices:    " << model.vertex_count() << "\n";
   out << "faces:       " << model.face_count() << "\n";
   out << "joints:      " << model.joint_count() << "\n";
+  out << "family:      " << family_line(model) << "\n";
   out << "betas:       " << model.shape_count() << " shape components\n";
+  out << "expression:  " << expression_line(model) << "\n";
+  out << "hand PCA:    " << hands_line(a) << "\n";
   out << "posedirs:    "
       << (a.posedirs.cols() == 0 ? "absent (no pose correctives)"
           : model.has_pose_blend()
@@ -63,7 +94,7 @@ void run_model_info(const ModelInfoOptions& options, Output& output) {
 void setup_model_info(CLI::App& model, Output& output) {
   auto options = std::make_shared<ModelInfoOptions>();
   CLI::App* command =
-      model.add_subcommand("info", "Print a model file's sizes, skeleton and SHA-256");
+      model.add_subcommand("info", "Print a model file's sizes, family, skeleton and SHA-256");
   command->add_option("file", options->file,
                       "SMPL model file (.pkl or .npz); the built-in default body when absent");
   command->callback([options, &output] { run_model_info(*options, output); });
