@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <mutex>
 #include <optional>
 
@@ -10,6 +11,7 @@
 #include "errors.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
+#include "smplsynth/body/full_pose.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
 
@@ -31,9 +33,17 @@ body::Model load_body_model(const std::optional<std::filesystem::path>& model) {
   });
 }
 
-// The batch: B from the first argument given (its first dimension; 1 when none is, smplx's
-// default), and the shape every argument's first dimension must have: "B" for that argument, "B=4"
-// for the others.
+// Body.forward's arguments in the order B is looked for: the first given sets it (1 when none
+// is, smplx's default).
+std::vector<std::string_view> argument_order() {
+  std::vector<std::string_view> names{"betas", "body_pose", "global_orient", "transl"};
+  for (const std::string_view name : body::smplx_argument_names())
+    if (std::ranges::find(names, name) == names.end()) names.push_back(name);
+  return names;
+}
+
+// The batch: B from the first argument given, and the shape every argument's first dimension
+// must have: "B" for that argument, "B=4" for the others.
 struct Batch {
   py::ssize_t size = 1;
   std::string_view source;  // the argument B was taken from
@@ -44,23 +54,48 @@ struct Batch {
   }
 };
 
-Batch batch_of(std::initializer_list<std::pair<std::string_view, py::handle>> arguments) {
-  for (const auto& [name, value] : arguments)
-    if (!value.is_none()) {
-      const py::array array = float_array(value, name);
-      const py::ssize_t B = array.ndim() > 0 ? array.shape(0) : 1;
-      return {B, name, "B=" + std::to_string(B)};
-    }
-  return {1, "", "B=1"};
+using Given = std::vector<std::pair<std::string_view, py::object>>;
+
+Batch batch_of(const Given& arguments) {
+  if (arguments.empty()) return {1, "", "B=1"};
+  const auto& [name, value] = arguments.front();
+  const py::array array = float_array(value, name);
+  const py::ssize_t B = array.ndim() > 0 ? array.shape(0) : 1;
+  return {B, name, "B=" + std::to_string(B)};
 }
 
-// The command's pose of bodies: the global orientation in columns 0..2, then the body joints' (an
-// argument of 0 columns: zeros).
-void join_pose(const Eigen::Ref<const RowMatrixXf>& global_orient,
-               const Eigen::Ref<const RowMatrixXf>& body_pose, int J, RowMatrixXf& pose) {
-  pose.setZero(global_orient.rows(), 3 * J);
-  if (global_orient.cols() > 0) pose.leftCols(3) = global_orient;
-  if (body_pose.cols() > 0) pose.rightCols(3 * (J - 1)) = body_pose;
+// The keyword arguments: the arrays given (None is left out) in argument_order, and smplx's hand
+// options. An unknown keyword is a TypeError, as for any Python function.
+struct ForwardCall {
+  Given arrays;
+  body::HandPoseOptions hands;
+};
+
+ForwardCall forward_call(const py::kwargs& kwargs) {
+  const std::vector<std::string_view> order = argument_order();
+  ForwardCall call;
+  for (const auto& [key, value] : kwargs) {
+    const std::string name = py::cast<std::string>(key);
+    if (name == "use_pca")
+      call.hands.use_pca = py::cast<bool>(value);
+    else if (name == "num_pca_comps")
+      call.hands.num_pca_comps = py::cast<int>(value);
+    else if (name == "flat_hand_mean")
+      call.hands.flat_hand_mean = py::cast<bool>(value);
+    else if (std::ranges::find(order, name) == order.end())
+      throw py::type_error("forward() got an unexpected keyword argument '" + name + "'");
+  }
+  for (const std::string_view name : order) {
+    const py::str key{std::string(name)};
+    if (kwargs.contains(key) && !kwargs[key].is_none()) call.arrays.emplace_back(name, kwargs[key]);
+  }
+  return call;
+}
+
+// The array's rows, copied; a (B,0) array without a loop over its B rows (B may be any size).
+RowMatrixXf copied_rows(const FloatArray& array) {
+  const Eigen::Map<const RowMatrixXf> rows = as_rows(array);
+  return rows.cols() == 0 ? RowMatrixXf(rows.rows(), 0) : RowMatrixXf(rows);
 }
 
 class PyBody {
@@ -69,29 +104,31 @@ class PyBody {
       : model_(load_body_model(model)), pass_(model_) {}
 
   // See the docstring in bind_body.
-  BodyOutput forward(const py::object& betas, const py::object& body_pose,
-                     const py::object& global_orient, const py::object& transl) {
-    const Batch batch = batch_of({{"betas", betas},
-                                  {"body_pose", body_pose},
-                                  {"global_orient", global_orient},
-                                  {"transl", transl}});
+  BodyOutput forward(const py::kwargs& kwargs) {
+    const ForwardCall call = forward_call(kwargs);
+    const Batch batch = batch_of(call.arrays);
     const py::ssize_t B = batch.size, J = model_.joint_count();
-    // 1. The arguments, checked, as B rows (float32 C-order ones in place); one left out has no
-    // columns (zeros).
-    const auto argument = [&](const py::object& value, std::string_view name, Dim columns) {
-      if (value.is_none()) return FloatArray(std::vector<py::ssize_t>{B, 0});
-      return checked_floats(value, name, {batch.rows(name), columns});
-    };
-    const FloatArray shape_coefficients = argument(betas, "betas", {-1, "K"});
-    if (shape_coefficients.shape(1) > model_.shape_count())
-      fail("betas", "expected shape (B, K) with K at most " + std::to_string(model_.shape_count()) +
-                        " (the model's), got " + shape_string(shape_coefficients));
-    const FloatArray orientation = argument(global_orient, "global_orient", {3, ""});
-    const FloatArray joint_rotations = argument(body_pose, "body_pose", {3 * (J - 1), ""});
-    const FloatArray translation = argument(transl, "transl", {3, ""});
-    // 2. The forward pass, without the GIL and in blocks (Ctrl-C between them).
-    auto [owner, bodies] = own(pose_bodies(as_rows(shape_coefficients), as_rows(orientation),
-                                           as_rows(joint_rotations), as_rows(translation)));
+    // 1. The arguments, checked; the pose parts' columns are the model's family's.
+    const int shape_components = model_.shape_count() - model_.arrays().expression_count;
+    body::PoseArguments arguments;
+    std::optional<FloatArray> translation;
+    for (const auto& [name, value] : call.arrays) {
+      FloatArray array = checked_floats(value, name, {batch.rows(name), columns(name, call)});
+      if (name == "betas" && array.shape(1) > shape_components)
+        fail("betas", "expected shape (B, K) with K at most " + std::to_string(shape_components) +
+                          " (the model's), got " + shape_string(array));
+      if (name == "transl")
+        translation = std::move(array);
+      else
+        arguments.emplace(name, copied_rows(array));
+    }
+    // 2. smplx's full pose and the forward pass, without the GIL (Ctrl-C between blocks).
+    const std::string doing = "posing " + std::to_string(B) + " bodies";
+    const auto [full, transl] = run_released("Body.forward", doing, [&] {
+      return std::pair{body::full_pose(model_, arguments, call.hands),
+                       translation ? RowMatrixXf(as_rows(*translation)) : RowMatrixXf::Zero(B, 3)};
+    });
+    auto [owner, bodies] = own(pose_bodies(full.betas, full.pose, transl, doing));
     // 3. Its buffers as the arrays' memory.
     return {array_over(bodies->vertices.data(), {B, model_.vertex_count(), 3}, owner),
             array_over(bodies->joints.data(), {B, J, 3}, owner)};
@@ -100,31 +137,36 @@ class PyBody {
   const body::Model& model() const { return model_; }
 
  private:
-  // The vertices and joints of the B bodies (arguments as rows; 0 columns: zeros), written a
-  // block of bodies at a time; one block at a time across callers, since the pass keeps scratch
-  // (a body's bits do not depend on its block).
-  body::BodyBatch pose_bodies(const Eigen::Ref<const RowMatrixXf>& betas,
-                              const Eigen::Ref<const RowMatrixXf>& global_orient,
-                              const Eigen::Ref<const RowMatrixXf>& body_pose,
-                              const Eigen::Ref<const RowMatrixXf>& transl) {
-    const std::int64_t B = betas.rows();
+  // The columns argument `name` takes: a pose part's (its family's), transl 3, others any.
+  Dim columns(std::string_view name, const ForwardCall& call) const {
+    if (name == "transl") return {3, ""};
+    if (name == "betas") return {-1, "K"};
+    for (const body::PosePart& part : body::pose_parts(model_.family(), model_.joint_count()))
+      if (part.name == name) return {body::part_columns(part, model_.family(), call.hands), ""};
+    return {-1, "n"};  // expression, or an argument of another family: full_pose says which
+  }
+
+  // The vertices and joints of the B bodies, written a block of bodies at a time; one block at a
+  // time across callers, since the pass keeps scratch (a body's bits do not depend on its block).
+  body::BodyBatch pose_bodies(const RowMatrixXf& betas, const RowMatrixXf& pose,
+                              const RowMatrixXf& transl, const std::string& doing) {
+    const std::int64_t B = pose.rows();
     const int J = model_.joint_count();
-    const std::string doing = "posing " + std::to_string(B) + " bodies";
     body::BodyBatch out;
     run_released("Body.forward", doing, [&] {
       out.vertices.resize(B, 3 * model_.vertex_count());
       out.joints.resize(B, 3 * J);
     });
-    RowMatrixXf pose, transforms;  // of one block
-    run_in_blocks(
-        "Body.forward", doing, B, kBodiesPerBlock, [&](std::int64_t first, std::int64_t n) {
-          join_pose(global_orient.middleRows(first, n), body_pose.middleRows(first, n), J, pose);
-          transforms.resize(n, 16 * J);
-          const std::lock_guard lock(mutex_);
-          pass_.run(betas.middleRows(first, n), pose, transl.middleRows(first, n),
-                    body::BodyRows{out.vertices.middleRows(first, n),
-                                   out.joints.middleRows(first, n), transforms});
-        });
+    RowMatrixXf transforms;  // of one block
+    run_in_blocks("Body.forward", doing, B, kBodiesPerBlock,
+                  [&](std::int64_t first, std::int64_t n) {
+                    transforms.resize(n, 16 * J);
+                    const std::lock_guard lock(mutex_);
+                    pass_.run(betas.middleRows(first, n), pose.middleRows(first, n),
+                              transl.middleRows(first, n),
+                              body::BodyRows{out.vertices.middleRows(first, n),
+                                             out.joints.middleRows(first, n), transforms});
+                  });
     return out;
   }
 
@@ -159,19 +201,26 @@ void bind_body(py::module_& m) {
 Body(model=None): None is the built-in default body (docs/default-body.md); a path is a model
 file as the command reads it (.pkl or .npz, docs/model-files.md). Errors name the file and key.)")
       .def(py::init<const std::optional<std::filesystem::path>&>(), py::arg("model") = py::none())
-      .def("forward", &PyBody::forward, py::kw_only(), py::arg("betas") = py::none(),
-           py::arg("body_pose") = py::none(), py::arg("global_orient") = py::none(),
-           py::arg("transl") = py::none(),
-           R"(The forward pass of B bodies (smplx's argument names; each may be omitted: zeros).
+      .def("forward", &PyBody::forward,
+           R"(forward(**kwargs): the forward pass of B bodies, with smplx's keyword arguments
+(each may be omitted: zeros); those of the model's family (docs/model-files.md):
 
-betas          (B, K') shape coefficients, K' <= num_betas (the rest are 0)
-body_pose      (B, 3(J-1)) axis-angle radians of joints 1..J-1, joint-major (69 for SMPL)
-global_orient  (B, 3) axis-angle radians of the root (joint 0)
-transl         (B, 3) metres
-Any float dtype, C or Fortran order, or anything with __array__ (torch CPU tensors); float32
-C-order betas and transl are read in place. B comes from the first argument given (1 if none).
-Returns BodyOutput: vertices (B, V, 3) and joints (B, J, 3), float32 metres. Wrong shapes and
-non-finite values raise smplsynth.Error (a ValueError) naming the argument.)")
+betas            (B, K') shape coefficients, K' <= num_betas (SMPL-X: of the shape part)
+global_orient    (B, 3) axis-angle radians of the root (joint 0)
+body_pose        (B, 3(J-1)) axis-angle radians of joints 1..J-1 (SMPL 69, SMAL 96);
+                 SMPL+H and SMPL-X (B, 63): the 21 body joints
+left_hand_pose, right_hand_pose   SMPL+H, SMPL-X: (B, num_pca_comps) PCA coefficients with
+                 use_pca, else (B, 45) axis-angle radians
+hand_pose        MANO: as a hand above
+jaw_pose, leye_pose, reye_pose    SMPL-X: (B, 3)
+expression       SMPL-X: (B, E') expression coefficients, E' <= the model's (100 or 10)
+transl           (B, 3) metres
+use_pca=True, num_pca_comps=6, flat_hand_mean=False   smplx's hand options and defaults:
+                 flat_hand_mean False adds the model's hands_mean to the hand poses
+Any float dtype, C or Fortran order, or anything with __array__ (torch CPU tensors). B comes
+from the first array given (1 if none). Returns BodyOutput: vertices (B, V, 3) and joints
+(B, J, 3), float32 metres. Wrong shapes and non-finite values raise smplsynth.Error (a
+ValueError) naming the argument; an unknown keyword is a TypeError.)")
       .def_property_readonly(
           "faces", [](const PyBody& b) { return faces_of(b.model()); },
           "(F, 3) int32, 0-based vertex indices, counter-clockwise seen from outside")
@@ -180,10 +229,25 @@ non-finite values raise smplsynth.Error (a ValueError) naming the argument.)")
           "(J,) int64: each joint's parent, -1 for the root")
       .def_property_readonly(
           "joint_names", [](const PyBody& b) { return b.model().arrays().joint_names; },
-          "J names, SMPL's order")
+          "J names, the model's order")
       .def_property_readonly(
-          "num_betas", [](const PyBody& b) { return b.model().shape_count(); },
-          "K: the most shape coefficients the model uses")
+          "num_betas",
+          [](const PyBody& b) {
+            return b.model().shape_count() - b.model().arrays().expression_count;
+          },
+          "K - E: the most shape coefficients (betas) the model uses")
+      .def_property_readonly(
+          "num_expression_coeffs",
+          [](const PyBody& b) { return b.model().arrays().expression_count; },
+          "E: the model's expression coefficients (SMPL-X: 100, or 10 in v1.0; else 0)")
+      .def_property_readonly(
+          "family",
+          [](const PyBody& b) -> std::optional<std::string> {
+            const auto family = b.model().family();
+            if (!family) return std::nullopt;
+            return std::string(body::to_string(*family));
+          },
+          "'smpl', 'smplh', 'smplx', 'mano' or 'smal': the model's kinematic tree; None: custom")
       .def_property_readonly(
           "vertex_count", [](const PyBody& b) { return b.model().vertex_count(); }, "V")
       .def_property_readonly(

@@ -1,26 +1,28 @@
-"""The independent references the Python tests check smplsynth against: SMPL's forward pass in
-float64 numpy, written from docs/design.md §4 (the reference smplx `lbs`) and sharing no code with
-the C++ one, and an assert_near that names the failing index.
+"""The independent references the Python tests check smplsynth against: the SMPL family's forward
+pass in float64 numpy, for any kinematic tree (SMPL's 24 joints, SMPL-X's 55, ...), written from
+docs/design.md §4 (the reference smplx `lbs`) and sharing no code with the C++ one, and an
+assert_near that names the failing index.
 """
 
 import numpy as np
 
-NUM_JOINTS = 24
+NUM_JOINTS = 24  # SMPL's
 
 
 def load_model(path):
-    """The SMPL arrays of an npz as float64, parents (24,) with -1 at the root, faces (F, 3) int64."""
+    """The model arrays of an npz as float64, parents (J,) with -1 at the root, faces (F, 3) int64."""
     z = np.load(path)
     needed = ("v_template", "shapedirs", "posedirs", "J_regressor", "weights", "kintree_table", "f")
     missing = [k for k in needed if k not in z.files]
     if missing:
         raise ValueError(f"{path}: missing SMPL arrays {missing} (has {z.files})")
     model = {k: z[k].astype(np.float64) for k in needed[:5]}
-    if model["J_regressor"].shape != (NUM_JOINTS, model["v_template"].shape[0]):
-        raise ValueError(f"{path}: J_regressor must be a dense (24, V) array, got {model['J_regressor'].shape}")
     kintree = z["kintree_table"].astype(np.int64)
-    if not (kintree[1] == np.arange(NUM_JOINTS)).all():
-        raise ValueError(f"{path}: kintree_table row 1 must be 0..23")
+    J = kintree.shape[1]
+    if model["J_regressor"].shape != (J, model["v_template"].shape[0]):
+        raise ValueError(f"{path}: J_regressor must be a dense (J, V) array, got {model['J_regressor'].shape}")
+    if not (kintree[1] == np.arange(J)).all():
+        raise ValueError(f"{path}: kintree_table row 1 must be 0..J-1")
     model["parents"] = np.where(kintree[0] == 2**32 - 1, -1, kintree[0])  # uint32 -1 at the root
     model["faces"] = z["f"].astype(np.int64)
     return model
@@ -41,16 +43,17 @@ def rodrigues(axis_angle):
 
 
 def lbs(model, betas, pose):
-    """betas (K,), pose (72,) radians -> vertices (V, 3), posed joints (24, 3), metres."""
+    """betas (K,), pose (3J,) radians -> vertices (V, 3), posed joints (J, 3), metres."""
     betas, pose = np.asarray(betas, np.float64), np.asarray(pose, np.float64)
-    # 1. shape blend: (V, 3, K) · (K,) -> (V, 3); rest joints (24, V) · (V, 3)
+    J = len(model["parents"])
+    # 1. shape blend: (V, 3, K) · (K,) -> (V, 3); rest joints (J, V) · (V, 3)
     v_shaped = model["v_template"] + model["shapedirs"] @ betas
     joints = model["J_regressor"] @ v_shaped
-    # 2. rotations and pose blend: feature = (R_1..R_23 - I), joint-major, row-major (207,)
-    rot = rodrigues(pose.reshape(NUM_JOINTS, 3))
+    # 2. rotations and pose blend: feature = (R_1..R_{J-1} - I), joint-major, row-major (9(J-1),)
+    rot = rodrigues(pose.reshape(J, 3))
     v_posed = v_shaped + model["posedirs"] @ (rot[1:] - np.eye(3)).reshape(-1)
     # 3. kinematic chain: G_j = G_parent · [R_j | J_j - J_parent]
-    chain = np.zeros((NUM_JOINTS, 4, 4))
+    chain = np.zeros((J, 4, 4))
     for j, parent in enumerate(model["parents"]):
         local = np.eye(4)
         local[:3, :3] = rot[j]
