@@ -8,7 +8,8 @@ target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
   support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp
-  support/model_checks.cpp)
+  support/model_checks.cpp
+  support/official_model_files.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
@@ -104,6 +105,8 @@ add_executable(smplsynth_tests
   unit/ranges/family_tables_test.cpp
   unit/ranges/motion_file_test.cpp
   unit/body/default_animal_test.cpp
+  unit/body/family_files_test.cpp
+  cli/family_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

@@ -49,4 +49,12 @@ std::optional<ModelFamily> family_of_tree(std::span<const int> parents);
 // range table may use.
 std::span<const std::string> family_joint_names();
 
+// SMPL-X v1.0's shapedirs columns: 10 shape, then 10 expression (v1.1 has 300 + 100).
+inline constexpr int kSmplxV10ShapeColumns = 20;
+
+// E, the expression components among a model's K shapedirs columns, split as smplx splits them:
+// an SMPL-X file of more than 300 columns has 300 shape ones, then K − 300 expression (v1.1: 400);
+// v1.0's 20 are 10 + 10. 0 for every other family and K.
+int expression_count_of(std::optional<ModelFamily> family, int shape_columns);
+
 }  // namespace smplsynth::body
