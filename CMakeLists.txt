@@ -207,7 +207,7 @@ add_library(smplsynth_cli STATIC
   src/cli/model_info.cpp
   src/cli/mesh_inputs.cpp
   src/cli/plan_flags.cpp
-  src/cli/model_synth.cpp
+  src/cli/model_random.cpp src/cli/model_synth.cpp
   src/cli/ranges_clamp.cpp
   src/cli/ranges_for_model.cpp
   src/cli/ranges_diff.cpp

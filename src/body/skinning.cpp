@@ -46,12 +46,16 @@ constexpr ShuffleMasks make_masks() {
 }
 constexpr ShuffleMasks kMasks = make_masks();
 
-// Blocks [first_block, last_block) of 16 vertices. The delta table has ≤ 32 columns, so a lane's
-// entry D_i(j) is one two-source shuffle of the table's row i (vpermt2ps on AVX-512).
-SMPLSYNTH_KERNEL_CLONES
-void skin_blocks(int first_block, int last_block, int slots, const std::int32_t* block_joint,
-                 const float* block_weight, const float* delta, int delta_stride,
-                 const float* posed, const float* transl, float* out) {
+// Blocks [first_block, last_block) of 16 vertices. The delta table has 32·kTables columns (≤ 32
+// joints: one table, SMPL; ≤ 64: two, SMPL+H, SMPL-X, SMAL), so a lane's entry D_i(j) is one
+// two-source shuffle of the table's row i (vpermt2ps on AVX-512), and with two tables the joint's
+// bit 5 picks which (the shuffle reads its index modulo 32).
+template <int kTables>
+[[gnu::always_inline]] inline void skin_blocks(int first_block, int last_block, int slots,
+                                               const std::int32_t* block_joint,
+                                               const float* block_weight, const float* delta,
+                                               int delta_stride, const float* posed,
+                                               const float* transl, float* out) {
   Ints gather_ab[3], gather_c[3], pack_xy[3], pack_z[3];
   for (int axis = 0; axis < 3; ++axis) {
     gather_ab[axis] = load(kMasks.gather_ab[axis].data());
@@ -59,11 +63,12 @@ void skin_blocks(int first_block, int last_block, int slots, const std::int32_t*
     pack_xy[axis] = load(kMasks.pack_xy[axis].data());
     pack_z[axis] = load(kMasks.pack_z[axis].data());
   }
-  Floats table_low[kEntries], table_high[kEntries];
-  for (int i = 0; i < kEntries; ++i) {
-    table_low[i] = load(delta + i * delta_stride);
-    table_high[i] = load(delta + i * delta_stride + kLanes);
-  }
+  Floats table_low[kTables][kEntries], table_high[kTables][kEntries];
+  for (int h = 0; h < kTables; ++h)
+    for (int i = 0; i < kEntries; ++i) {
+      table_low[h][i] = load(delta + i * delta_stride + 2 * kLanes * h);
+      table_high[h][i] = load(delta + i * delta_stride + 2 * kLanes * h + kLanes);
+    }
   const Floats tx = splat(transl[0]), ty = splat(transl[1]), tz = splat(transl[2]);
   for (int block = first_block; block < last_block; ++block) {
     // 1. T = Σ_s w_s (A_{j_s} − I), entry by entry, for 16 vertices at once.
@@ -72,8 +77,15 @@ void skin_blocks(int first_block, int last_block, int slots, const std::int32_t*
       const std::size_t at = (static_cast<std::size_t>(block) * slots + s) * kLanes;
       const Ints joint = load(block_joint + at);
       const Floats weight = load(block_weight + at);
-      for (int i = 0; i < kEntries; ++i)
-        t[i] += weight * shuffle(table_low[i], table_high[i], joint);
+      if constexpr (kTables == 1) {
+        for (int i = 0; i < kEntries; ++i)
+          t[i] += weight * shuffle(table_low[0][i], table_high[0][i], joint);
+      } else {
+        const Ints in_first = joint < 2 * kLanes;  // all ones where the joint is below 32
+        for (int i = 0; i < kEntries; ++i)
+          t[i] += weight * (in_first ? shuffle(table_low[0][i], table_high[0][i], joint)
+                                     : shuffle(table_low[1][i], table_high[1][i], joint));
+      }
     }
     // 2. The block's positions as x, y, z vectors.
     const float* p = posed + static_cast<std::size_t>(block) * 3 * kLanes;
@@ -96,7 +108,20 @@ void skin_blocks(int first_block, int last_block, int slots, const std::int32_t*
   }
 }
 
-// One vertex at a time: the tail that does not fill a block, and models with more than 32
+// skin_blocks with one table (≤ 32 joints) or two (≤ 64), in the kernels' per-ISA clones.
+SMPLSYNTH_KERNEL_CLONES
+void skin_blocks_of(int tables, int first_block, int last_block, int slots,
+                    const std::int32_t* block_joint, const float* block_weight, const float* delta,
+                    int delta_stride, const float* posed, const float* transl, float* out) {
+  if (tables == 1)
+    skin_blocks<1>(first_block, last_block, slots, block_joint, block_weight, delta, delta_stride,
+                   posed, transl, out);
+  else
+    skin_blocks<2>(first_block, last_block, slots, block_joint, block_weight, delta, delta_stride,
+                   posed, transl, out);
+}
+
+// One vertex at a time: the tail that does not fill a block, and models with more than 64
 // joints. Same formula as skin_blocks.
 void skin_vertices(int first, int last, int slots, const std::int32_t* slot_joint,
                    const float* slot_weight, const float* delta, int delta_stride,
@@ -122,8 +147,9 @@ void skin_vertices(int first, int last, int slots, const std::int32_t* slot_join
 SkinningWeights::SkinningWeights(const SparseRowMatrixXf& weights)
     : vertices_(static_cast<int>(weights.rows())) {
   const int J = static_cast<int>(weights.cols());
-  delta_stride_ = std::max(2 * kLanes, simd::padded(J));
-  vectorised_ = J <= 2 * kLanes;
+  // One or two tables of 32 columns for the vector blocks; beyond 64 joints, whole vectors.
+  tables_ = J <= 2 * kLanes ? 1 : J <= 4 * kLanes ? 2 : 0;
+  delta_stride_ = tables_ > 0 ? 2 * kLanes * tables_ : simd::padded(J);
   slots_ = 1;
   for (int v = 0; v < vertices_; ++v)
     slots_ = std::max(
@@ -152,11 +178,11 @@ SkinningWeights::SkinningWeights(const SparseRowMatrixXf& weights)
 void SkinningWeights::skin(int first, int last, const float* delta, const float* posed,
                            const float* transl, float* out) const {
   int v = first;
-  if (vectorised_) {
+  if (tables_ > 0) {
     const int last_block = last / kLanes;
     if (first / kLanes < last_block) {
-      skin_blocks(first / kLanes, last_block, slots_, block_joint_.data(), block_weight_.data(),
-                  delta, delta_stride_, posed, transl, out);
+      skin_blocks_of(tables_, first / kLanes, last_block, slots_, block_joint_.data(),
+                     block_weight_.data(), delta, delta_stride_, posed, transl, out);
       v = last_block * kLanes;
     }
   }

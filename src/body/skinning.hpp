@@ -21,7 +21,8 @@ class SkinningWeights {
   // weights: V×J, rows summing to 1.
   explicit SkinningWeights(const SparseRowMatrixXf& weights);
 
-  // Floats per row of the delta table (≥ J, a multiple of 16, at least 32).
+  // Floats per row of the delta table (≥ J: 32 up to 32 joints, 64 up to 64, else a multiple
+  // of 16).
   int delta_stride() const { return delta_stride_; }
   int slots() const { return slots_; }  // the most nonzero weights of any vertex
 
@@ -35,8 +36,8 @@ class SkinningWeights {
   int vertices_ = 0;
   int slots_ = 0;
   int delta_stride_ = 32;
-  bool vectorised_ = false;  // J ≤ 32: a block's joints index a two-register table
-  // Per vertex (the tail that does not fill a block, and models with J > 32): V×slots.
+  int tables_ = 0;  // 1 (J ≤ 32) or 2 (J ≤ 64): a block's joints index tables of two registers
+  // Per vertex (the tail that does not fill a block, and models with J > 64): V×slots.
   std::vector<std::int32_t> slot_joint_;
   std::vector<float> slot_weight_;
   // Per block of kBlock vertices, slot-major: [block][slot][kBlock].

@@ -106,6 +106,7 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
   setup_model_info(*model, output);
   setup_model_convert(*model, output);
   setup_model_synth(*model, output);
+  setup_model_random(*model, output);
   setup_forward(app, output);
   setup_generate(app, output);
   setup_verify(app, output);

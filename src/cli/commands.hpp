@@ -56,6 +56,7 @@ struct Output {
 void setup_model_info(CLI::App& model, Output& output);         // smplsynth model info
 void setup_model_convert(CLI::App& model, Output& output);      // smplsynth model convert
 void setup_model_synth(CLI::App& model, Output& output);        // smplsynth model synth
+void setup_model_random(CLI::App& model, Output& output);       // smplsynth model random
 void setup_forward(CLI::App& app, Output& output);              // smplsynth forward
 void setup_bench_lbs(CLI::App& bench, Output& output);          // smplsynth bench lbs
 void setup_bench_transfer(CLI::App& bench, Output& output);     // smplsynth bench transfer

@@ -25,6 +25,7 @@
 #include "smplsynth/core/threading.hpp"
 #include "smplsynth/dataset/shard_writer.hpp"
 #include "smplsynth/dataset/triplet.hpp"
+#include "smplsynth/ranges/table.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -127,6 +128,21 @@ void print_summary(const GenerateCliOptions& options, const dataset::Plan& plan,
   }
 }
 
+// The joints each table bounds that the model lacks (SMPL's hand joints on SMPL+H), named once.
+void note_dropped_joints(const dataset::Plan& plan, const body::Model& model, Output& output) {
+  for (const dataset::PoseSource& source : plan.pose_sources) {
+    if (source.motion) continue;
+    const std::vector<std::string> dropped =
+        ranges::resolve_table(source.table, model.arrays().joint_names, model.source()).dropped;
+    if (dropped.empty()) continue;
+    output.err << "note: " << source.name << " bounds joints " << model.source()
+               << " does not have:";
+    for (const std::string& joint : dropped)
+      output.err << " " << joint;
+    output.err << " (left out)\n";
+  }
+}
+
 // --shard-range, checked against the plan; under mpirun the ranks share the shards themselves.
 std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& options,
                                                   const dataset::Plan& plan,
@@ -206,6 +222,7 @@ void run_generate(GenerateCliOptions options, Output& output) {
   const std::filesystem::path model_path = body::model_argument_path(options.model);
   const body::Model model = body::load_model(model_path);
   plan.model_sha256 = sha256_file(model_path);
+  if (!options.quiet && !options.json) note_dropped_joints(plan, model, output);
 
   dataset::GenerateOptions generate;
   generate.out = options.out;

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/body/random_model.hpp"
 #include "smplsynth/core/random.hpp"
@@ -278,6 +279,35 @@ TEST(Forward, BadShapesAreErrors) {
   EXPECT_TRUE(
       throws_error_with([&] { forward_batch(model, p.betas, p.pose, RowMatrixXf::Zero(3, 3)); },
                         {"transl: expected (2,3)"}));
+}
+
+// Trees of 33 and 52 joints take the skinning kernel's two-table path (J ≤ 64): the literal
+// formula, and the same bits for any threads and for a body alone.
+TEST(Forward, TreesOfMoreThan32JointsMatchTheFormulaAndKeepTheirBits) {
+  for (const ModelFamily family : {ModelFamily::kSmal, ModelFamily::kSmplh}) {
+    const Model model = make_random_model({.seed = 3, .family = family});
+    const int V = model.vertex_count();
+    const Params p = random_params(model, 5, 11, model.shape_count());
+    set_thread_count(2);
+    const BodyBatch all = forward_batch(model, p.betas, p.pose, p.transl);
+    set_thread_count(1);
+    const BodyBatch serial = forward_batch(model, p.betas, p.pose, p.transl);
+    set_thread_count(0);
+    EXPECT_EQ(all.vertices, serial.vertices) << to_string(family);
+    for (int b = 0; b < 5; ++b) {
+      const Eigen::MatrixXd expected = reference_vertices(
+          model, p.betas.row(b).transpose().cast<double>(),
+          p.pose.row(b).transpose().cast<double>(), p.transl.row(b).transpose().cast<double>());
+      EXPECT_LT((vertices_of(all, b, V).cast<double>() - expected).cwiseAbs().maxCoeff(), 2e-5)
+          << to_string(family) << " " << b;
+      const Body one = forward_body(model, p.betas.row(b).transpose(), p.pose.row(b).transpose(),
+                                    p.transl.row(b).transpose());
+      EXPECT_EQ(
+          RowMatrixXf(Eigen::Map<const RowMatrixXf>(one.vertices.data(), 1, one.vertices.size())),
+          RowMatrixXf(all.vertices.row(b)))
+          << to_string(family) << " " << b;
+    }
+  }
 }
 
 }  // namespace
