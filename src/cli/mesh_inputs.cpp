@@ -147,10 +147,11 @@ std::vector<NamedMesh> triplet_meshes(const dataset::DatasetSplit& split, std::i
 
 void add_mesh_input_options(CLI::App& command, MeshInputOptions& options, bool mesh_files) {
   command.add_option("--model", options.model,
-                     "SMPL model file (.pkl or .npz) for --params and body parts; default: the "
-                     "built-in default body");
+                     "model for --params and body parts: an SMPL-family file (.pkl or .npz), "
+                     "default-body (the default) or default-animal");
   command.add_option("--params", options.params,
-                     "npz with betas (B,K), pose (B,72) axis-angle radians, optional transl (B,3)");
+                     "npz with betas (B,K), pose (B,3J) axis-angle radians (or smplx's names), "
+                     "optional transl (B,3)");
   command.add_option("--from", options.from, "a dataset folder made by `smplsynth generate`");
   command.add_option("--split", options.split, "with --from: the split (train, test-seen, ...)");
   command.add_option("--index", options.index, "with --from: the sample's row in the split")

@@ -67,7 +67,8 @@ void setup_ranges_clamp(CLI::App& ranges, Output& output) {
       "clamp", "Clamp the poses of an npz (pose (B,3J) axis-angle radians) into a table");
   command->add_option("--ranges", options->ranges, "pose-range table: a TOML file or a shipped table's name (npt-code, ...)")->required();
   command->add_option("--model", options->model,
-                      "model whose joints the poses are: a file, default-body (SMPL's 24 joints) or default-animal");
+                      "model whose joints the poses are: a file, default-body (SMPL's 24 joints) "
+                      "or default-animal");
   command->add_option("--in", options->in, "input npz with pose (B,3J) float32 or float64")
       ->required();
   command

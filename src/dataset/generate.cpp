@@ -246,7 +246,7 @@ GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
 
   const ObjTreeResult tree =
       write_obj_tree(plan, model, dir, options.resume, options.stop, options.progress);
-  GenerateResult result{tree.total, tree.written, tree.kept, tree.bytes, tree.interrupted};
+  GenerateResult result{tree.total, tree.written, tree.kept, tree.bytes, tree.interrupted, {}};
   if (tree.interrupted) return result;
   manifest.files = tree.total;
   manifest.complete = true;

@@ -37,7 +37,9 @@ std::string number_text(double v) {
 // A bound as the file wrote it, in the file's units.
 std::string bound_text(Bound b, double scale) {
   if (b.fixed()) return number_text(b.lo / scale);
-  return "[" + number_text(b.lo / scale) + ", " + number_text(b.hi / scale) + "]";
+  std::string text = "[";  // appended piecewise: GCC 12 warns falsely on "[" + ... (-Wrestrict)
+  text.append(number_text(b.lo / scale)).append(", ").append(number_text(b.hi / scale));
+  return text.append("]");
 }
 
 std::string_view type_name(const toml::node& node) {
