@@ -29,7 +29,7 @@ constexpr std::int64_t kBodiesPerBlock = 256;
 
 body::Model load_body_model(const std::optional<std::filesystem::path>& model) {
   return run_released("Body", "loading the model", [&] {
-    return model ? body::load_model(*model) : body::load_default_model();
+    return body::load_model_argument(model ? model->string() : "");
   });
 }
 

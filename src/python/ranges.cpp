@@ -38,7 +38,7 @@ py::dict report_of(const ranges::Validation& validation, bool strict) {
 ranges::RangeTable load_range_table(const std::filesystem::path& table,
                                     const std::optional<std::filesystem::path>& model) {
   return run_released("RangeTable", "reading the table", [&] {
-    const body::Model posed = model ? body::load_model(*model) : body::load_default_model();
+    const body::Model posed = body::load_model_argument(model ? model->string() : "");
     return ranges::resolve_table(ranges::load_table(table), posed.arrays().joint_names,
                                  posed.source())
         .table;

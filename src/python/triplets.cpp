@@ -86,7 +86,7 @@ class PyTriplets {
   PyTriplets(const TripletsOptions& options, const std::string& split) {
     run_released("Triplets", "making the plan", [&] {
       const std::filesystem::path model_path =
-          options.model ? *options.model : body::default_model_path();
+          body::model_argument_path(options.model ? options.model->string() : "");
       model_ = std::make_unique<body::Model>(body::load_model(model_path));
       plan_ = plan_of(options, model_path);
       split_ = &plan_.split(split);

@@ -97,3 +97,24 @@ def test_tables_the_command_refuses_raise_its_message(tmp_path):
             smplsynth.RangeTable(argument)
         assert str(raised.value) == message
     assert "did you mean" in str(pytest.raises(ValueError, smplsynth.RangeTable, "npt-cod").value)
+
+
+def test_a_table_for_the_default_animal_draws_its_33_joints_as_the_command_does(tmp_path):
+    table = smplsynth.RangeTable("smal", model="default-animal")
+    assert len(table.joints) == 33 and table.joints[25] == "Tail1"
+    assert table.bounds.shape == (33, 3, 2)
+    betas, pose = table.sample(5, seed=2)
+    assert betas.shape == (5, 41) and pose.shape == (5, 99)
+    lo, hi = table.bounds[..., 0].reshape(-1), table.bounds[..., 1].reshape(-1)
+    assert np.all(pose >= lo.astype(np.float32) - 1e-7) and np.all(pose <= hi.astype(np.float32) + 1e-7)
+    out = tmp_path / "s.npz"
+    run_cli("ranges", "sample", "--ranges", "smal", "--model", "default-animal", "--count", "5",
+            "--seed", "2", "--out", str(out), "--quiet")
+    with np.load(out) as drawn:
+        np.testing.assert_array_equal(drawn["pose"], pose)
+    posed = smplsynth.Body("default-animal").forward(betas=betas, global_orient=pose[:, :3],
+                                                     body_pose=pose[:, 3:])
+    assert posed.vertices.shape == (5, 3889, 3)
+    # The human's table on the animal shares only SMAL's spine names: refused.
+    with pytest.raises(smplsynth.Error, match="written for another skeleton"):
+        smplsynth.RangeTable("npt-code", model="default-animal")
