@@ -118,8 +118,8 @@ std::optional<AnimalIdentities> load_animal_identities(const std::filesystem::pa
 std::filesystem::path default_animal_path() {
   return find_data_path("share/smplsynth/default_animal.npz", "SMPLSYNTH_DEFAULT_ANIMAL",
                         "default animal model file",
-                        "build it with `smplsynth model synth --animal` and set "
-                        "SMPLSYNTH_DEFAULT_ANIMAL to the file it writes, or pass a model file");
+                        "build it with `smplsynth model synth` (the animal) and set "
+                        "SMPLSYNTH_DEFAULT_ANIMAL to the file it writes, or pass `model`");
 }
 
 Model load_default_animal() {
