@@ -273,11 +273,14 @@ void setup_generate(CLI::App& app, Output& output) {
   command->add_option("--preset", options->preset,
                       "npt: the NPT protocol (30 identities × 800 poses; train, test-seen and "
                       "test-unseen splits); npt-released: the same bodies drawn by the NPT "
-                      "authors' own generator, bit for bit (docs/protocols.md)")
+                      "authors' own generator, bit for bit; smal: the animal benchmark (the "
+                      "model's 41 toys × 600 poses of the smal table, 3D-CoreNet's splits and "
+                      "test list; --model default-animal) (docs/protocols.md)")
       ->check(one_of(dataset::kPresetNames));
   command->add_option("--protocol", options->protocol,
                       "the splits of a paper on NPT's data: npt, 3d-corenet, mapconnet, "
-                      "x-dualnet or ff-ptnet (implies --preset npt when none is given)");
+                      "x-dualnet or ff-ptnet (implies --preset npt when none is given); on the "
+                      "animals: 3d-corenet-smal (implies --preset smal)");
   // Counts are usage: a count below 1 is refused here (exit 2), not read as "the default".
   command->add_option("--identities", options->identities, "identities (default 16; npt: 30)")
       ->check(positive_count());

@@ -2,11 +2,11 @@
 #include <charconv>
 
 #include "plan_check.hpp"
+#include "smplsynth/body/model.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/dataset/protocol.hpp"
 #include "smplsynth/io/file.hpp"
-#include "smplsynth/body/model.hpp"
 #include "smplsynth/ranges/motion_file.hpp"
 #include "smplsynth/ranges/shipped.hpp"
 #include "smplsynth/ranges/table_file.hpp"
@@ -74,8 +74,10 @@ void require_positive(std::int64_t value, std::string_view field) {
 Plan plan_settings(const PlanRequest& request) {
   Plan plan;
   plan.seed = request.seed;
-  plan.preset = request.preset == Preset::kNone && !request.protocol.empty() ? Preset::kNpt
-                                                                              : request.preset;
+  // A protocol without a preset implies the preset whose bodies it splits.
+  plan.preset = request.preset == Preset::kNone && !request.protocol.empty()
+                    ? find_protocol(request.protocol).bodies
+                    : request.preset;
   plan.streams = plan.preset == Preset::kNptReleased ? Streams::kNptReleased : Streams::kCounter;
   plan.layout = request.layout;
   plan.obj_names = request.obj_names;
@@ -99,12 +101,16 @@ Plan plan_settings(const PlanRequest& request) {
 std::vector<std::string> table_arguments(const Plan& plan, const PlanRequest& request) {
   if (plan.preset != Preset::kNone) {
     // The protocol fixes the bodies; only the train triplet count may change.
+    const bool animals = plan.preset == Preset::kSmal;
     if (!request.ranges.empty() || !request.poses_from.empty() || request.identities >= 0 ||
         request.poses >= 0)
       throw RequestError("preset", std::string(name_of(kPresetNames, plan.preset)) +
-                                       " fixes the ranges, identities and poses (30 "
-                                       "identities, 800 poses from npt-code:400 and "
-                                       "npt-code-straight:400); leave them out");
+                                       " fixes the ranges, identities and poses (" +
+                                       (animals ? "the model's 41 toys, 600 poses from smal"
+                                                : "30 identities, 800 poses from npt-code:400 "
+                                                  "and npt-code-straight:400") +
+                                       "); leave them out");
+    if (animals) return {"smal:" + std::to_string(kSmalPoses)};
     return {"npt-code:400", "npt-code-straight:400"};
   }
   if (request.ranges.empty() && !request.poses_from.empty()) return {};  // motion only
@@ -181,15 +187,31 @@ void add_pose_sources(Plan& plan, const std::vector<std::string>& ranges,
 // plan.identities and plan.splits: the preset's protocol, or one train split of everything.
 void add_splits(Plan& plan, const PlanRequest& request) {
   const bool npt = plan.preset != Preset::kNone;
-  plan.identities =
-      request.identities >= 0 ? request.identities : (npt ? kNptIdentities : kDefaultIdentities);
+  const bool animals = plan.preset == Preset::kSmal;
+  plan.identities = request.identities >= 0 ? request.identities
+                    : animals               ? kSmalIdentities
+                    : npt                   ? kNptIdentities
+                                            : kDefaultIdentities;
   require_positive(plan.identities, "identities");
-  const std::int64_t train =
-      request.triplets >= 0 ? request.triplets : (npt ? kNptTrainTriplets : kDefaultTrainTriplets);
+  const std::int64_t train = request.triplets >= 0 ? request.triplets
+                             : animals             ? kSmalTrainTriplets
+                             : npt                 ? kNptTrainTriplets
+                                                   : kDefaultTrainTriplets;
   require_positive(train, "triplets");
   if (npt) {
-    plan.protocol = request.protocol.empty() ? "npt" : request.protocol;
-    plan.splits = protocol_splits(find_protocol(plan.protocol), train);
+    plan.protocol = !request.protocol.empty() ? request.protocol
+                    : animals                 ? "3d-corenet-smal"
+                                              : "npt";
+    const Protocol& protocol = find_protocol(plan.protocol);
+    const Preset bodies = plan.preset == Preset::kNptReleased ? Preset::kNpt : plan.preset;
+    if (protocol.bodies != bodies)
+      throw RequestError("protocol", "'" + plan.protocol + "' splits the " +
+                                         (protocol.bodies == Preset::kSmal ? "animals" : "humans") +
+                                         " of preset " +
+                                         std::string(name_of(kPresetNames, protocol.bodies)) +
+                                         ", not those of " +
+                                         std::string(name_of(kPresetNames, plan.preset)));
+    plan.splits = protocol_splits(protocol, train);
   } else {
     plan.splits = {{"train",
                     IdSet::interval(0, plan.identities),

@@ -26,10 +26,33 @@ IdSet outside_200_599() {
   return set;
 }
 
+// Increasing ids as the fewest ranges (consecutive ids in one).
+IdSet of_ids(std::initializer_list<std::int64_t> members) {
+  IdSet set;
+  for (const std::int64_t id : members) {
+    if (!set.ranges.empty() && set.ranges.back().last == id)
+      ++set.ranges.back().last;
+    else
+      set.ranges.push_back({id, id + 1});
+  }
+  return set;
+}
+
+// 3D-CoreNet's id_num (data/animal_data.py): the toys it trains on.
+IdSet smal_train_toys() {
+  return of_ids({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 21, 23, 24, 26, 27, 28, 29,
+                 30, 31, 34, 35, 38, 39});
+}
+// The other 12, those of its animal_test_list.
+IdSet smal_test_toys() {
+  return of_ids({16, 17, 18, 19, 20, 22, 25, 32, 33, 36, 37, 40});
+}
+
 // Read from each paper's repository (docs/protocols.md gives the files and lines).
 const std::vector<Protocol>& all_protocols() {
   static const std::vector<Protocol> kProtocols{
       {"npt",
+       Preset::kNpt,
        "NPT (Wang et al., CVPR 2020)",
        "jiashunwang/Neural-Pose-Transfer@bd62eef7bad6752ae6cab7fa40bc1935e4dfeec6",
        ids(0, 15),
@@ -38,6 +61,7 @@ const std::vector<Protocol>& all_protocols() {
         {"test-unseen", ids(16, 29), outside_200_599(), kNptTestTriplets, ""}},
        PmdConvention::kBoundingBoxCentred},
       {"3d-corenet",
+       Preset::kNpt,
        "3D-CoreNet (Song et al., NeurIPS 2021)",
        "ChaoyueSong/3d-corenet@f45a49cef5786c74f191f1bc93a18f0f8163e0b6",
        ids(0, 14),
@@ -45,6 +69,7 @@ const std::vector<Protocol>& all_protocols() {
        {{"test", ids(16, 29), ids(600, 799), 0, "3d-corenet-human_test_list"}},
        PmdConvention::kBoundingBoxCentred},
       {"mapconnet",
+       Preset::kNpt,
        "MAPConNet (Sun et al., ICCV 2023)",
        "justin941208/MAPConNet@f8e1dd5c516c4c0076f68a3950f6f9cab08622e1",
        ids(0, 15),
@@ -52,6 +77,7 @@ const std::vector<Protocol>& all_protocols() {
        {{"test", ids(16, 29), ids(600, 799), 0, "3d-corenet-human_test_list"}},
        PmdConvention::kBoundingBoxCentred},
       {"x-dualnet",
+       Preset::kNpt,
        "X-DualNet (Song et al., TPAMI 2023)",
        "ChaoyueSong/X-DualNet@9717a7364d2abf3433bba8c35a3fc59498c18d34",
        ids(0, 14),
@@ -59,12 +85,23 @@ const std::vector<Protocol>& all_protocols() {
        {{"test", ids(21, 29), ids(0, 199), 0, "x-dualnet-human_test_list"}},
        PmdConvention::kBoundingBoxCentred},
       {"ff-ptnet",
+       Preset::kNpt,
        "FF-PTNet (arXiv 2305.14951)",
        "YikiDragon/FF-PTNet@340f13e5d5d55a0d729eae54b13a39ef8a454485",
        ids(0, 15),
        ids(0, 399),
        {{"test", ids(16, 29), ids(400, 799), 400, ""}},
        PmdConvention::kScaleNormalised},
+      // SMAL animals: the 29 train toys of data/animal_data.py × poses 0-399, and the published
+      // list over the other 12 toys and poses 400-599 (the same list in MAPConNet and X-DualNet).
+      {"3d-corenet-smal",
+       Preset::kSmal,
+       "3D-CoreNet (Song et al., NeurIPS 2021), SMAL animals",
+       "ChaoyueSong/3d-corenet@a09d163f86f9bac325b6b0c51df5a5f0ed4ca0b3",
+       smal_train_toys(),
+       ids(0, 399),
+       {{"test", smal_test_toys(), ids(400, 599), 0, "3d-corenet-animal_test_list"}},
+       PmdConvention::kBoundingBoxCentred},
   };
   return kProtocols;
 }
@@ -96,11 +133,13 @@ std::vector<std::string> list_lines(std::string_view text) {
 TripletDraw parse_triplet_line(const std::string& line, const std::string& where) {
   static const std::regex kLine(
       R"(id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj id(\d{1,9})_(\d{1,9})\.obj)");
+  static const std::regex kAnimalLine(
+      R"(toy_(\d{1,9})_(\d{1,9})\.ply toy_(\d{1,9})_(\d{1,9})\.ply toy_(\d{1,9})_(\d{1,9})\.ply)");
   std::smatch m;
-  if (!std::regex_match(line, m, kLine))
+  if (!std::regex_match(line, m, kLine) && !std::regex_match(line, m, kAnimalLine))
     fail(where,
-         "expected \"id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj\" (identity, pose, "
-         "ground truth), got \"" +
+         "expected \"id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj\" or \"toy_{a}_{p}.ply "
+         "toy_{b}_{q}.ply toy_{a}_{q}.ply\" (identity, pose, ground truth), got \"" +
              printable(line) + "\"");
   const TripletDraw t{number(m[1]), number(m[2]), number(m[3]), number(m[4])};
   if (number(m[5]) != t.identity || number(m[6]) != t.pose)

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
 #include "smplsynth/core/error.hpp"
@@ -66,6 +67,22 @@ RowMatrixXf motion_poses(const PoseSource& source, const body::Model& model) {
   return std::move(read.poses);
 }
 
+// The smal preset's identities: the model's toys (toys_betas, identities×K'), as SMAL's data file
+// holds them and the default animal carries them.
+RowMatrixXf model_toys(const Plan& plan, const body::Model& model) {
+  const std::optional<body::AnimalIdentities> toys = body::load_animal_identities(model.source());
+  if (!toys)
+    fail(model.source(), "the smal preset's identities are the model's toys (toys_betas, " +
+                             std::to_string(plan.identities) +
+                             " of them): the default animal has them (`model` default-animal)");
+  if (toys->toys_betas.rows() < plan.identities || toys->toys_betas.cols() > model.shape_count())
+    fail(model.source(), "toys_betas: expected at least " + std::to_string(plan.identities) +
+                             " toys of at most " + std::to_string(model.shape_count()) +
+                             " betas, got (" + std::to_string(toys->toys_betas.rows()) + "," +
+                             std::to_string(toys->toys_betas.cols()) + ")");
+  return toys->toys_betas.topRows(plan.identities).cast<float>();
+}
+
 }  // namespace
 
 SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
@@ -93,11 +110,16 @@ SampleMaker::SampleMaker(const Plan& plan, const body::Model& model)
     draw_released(model);
     return;
   }
-  const ranges::Sampler betas_sampler(betas_table);
-  s.betas.resize(plan.identities, s.K);
-  for (std::int64_t i = 0; i < plan.identities; ++i)
-    betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
-                        std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.K)));
+  if (plan.preset == Preset::kSmal) {
+    s.betas = model_toys(plan, model);
+    s.K = static_cast<int>(s.betas.cols());
+  } else {
+    const ranges::Sampler betas_sampler(betas_table);
+    s.betas.resize(plan.identities, s.K);
+    for (std::int64_t i = 0; i < plan.identities; ++i)
+      betas_sampler.betas(plan.seed, 0, static_cast<std::uint64_t>(i),
+                          std::span<float>(s.betas.row(i).data(), static_cast<std::size_t>(s.K)));
+  }
   s.poses.resize(plan.poses, s.P);
   for (std::size_t k = 0; k < plan.pose_sources.size(); ++k) {
     const PoseSource& source = plan.pose_sources[k];

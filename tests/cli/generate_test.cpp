@@ -302,7 +302,7 @@ TEST(Generate, BadArgumentsGiveClearErrors) {
   };
   const std::string out = (dir / "d").string();
   EXPECT_NE(error_of({"generate", "--out", out, "--preset", "nptt"})
-                .find("--preset: unknown value 'nptt'; expected npt or npt-released"),
+                .find("--preset: unknown value 'nptt'; expected npt, npt-released or smal"),
             std::string::npos);
   EXPECT_NE(error_of({"generate", "--out", out, "--shard-size", "0"})
                 .find("--shard-size: must be a positive integer, got 0"),
@@ -480,6 +480,31 @@ TEST(Generate, RejectIntersectingDrawsAgainTheSameWayForAnyThreads) {
     EXPECT_FALSE(test.intersects(body.vertices)) << n;
   }
   run_ok({"verify", (dir / "one").string(), "--model", "default-animal"});
+}
+
+TEST(Generate, ThePresetSmalMakesTheAnimalBenchmarkFromTheDefaultAnimalsToys) {
+  ScratchDir dir;
+  run_ok({"generate", "--preset", "smal", "--model", "default-animal", "--triplets", "6",
+          "--out", (dir / "d").string(), "--quiet"});
+  const dataset::Manifest manifest = dataset::read_manifest(dir / "d/manifest.json");
+  std::map<std::string, std::int64_t> samples;
+  for (const dataset::ShardRecord& record : manifest.shards) samples[record.split] += record.num_samples;
+  EXPECT_EQ(samples["train"], 6);
+  EXPECT_EQ(samples["test"], 400);
+  // Identity i's betas are the animal's toy i.
+  const body::AnimalIdentities toys = *body::load_animal_identities(body::default_animal_path());
+  std::map<std::string, std::vector<std::byte>> arrays = split_arrays(dir / "d", "test");
+  const auto* index = reinterpret_cast<const std::int32_t*>(arrays["identity/index"].data());
+  const auto* betas = reinterpret_cast<const float*>(arrays["identity/betas"].data());
+  for (int n = 0; n < 400; n += 37) {
+    const int toy = index[2 * n];
+    for (int k = 0; k < 41; ++k) EXPECT_EQ(betas[41 * n + k], toys.toys_betas(toy, k)) << n;
+  }
+  run_ok({"verify", (dir / "d").string(), "--model", "default-animal", "--sample", "20"});
+  // The human has no toys.
+  EXPECT_TRUE(fails_with(smplsynth({"generate", "--preset", "smal", "--triplets", "6", "--out",
+                                    (dir / "h").string(), "--quiet"}),
+                         1, {"written for another skeleton"}));
 }
 
 }  // namespace

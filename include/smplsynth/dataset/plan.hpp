@@ -75,9 +75,13 @@ enum class Preset {
   kNone,         // "": the request's own tables, identities and poses
   kNpt,          // "npt": the NPT protocol (docs/design.md §5): 30 identities × 800 poses
   kNptReleased,  // "npt-released": the same, drawn by the NPT authors' own streams
+  kSmal,         // "smal": the follow-ups' animal benchmark: the model's 41 toys × 600 poses of
+                 // the smal table (3D-CoreNet's SMAL data)
 };
-inline constexpr std::array<NamedValue<Preset>, 3> kPresetNames{
-    {{Preset::kNone, ""}, {Preset::kNpt, "npt"}, {Preset::kNptReleased, "npt-released"}}};
+inline constexpr std::array<NamedValue<Preset>, 4> kPresetNames{{{Preset::kNone, ""},
+                                                                 {Preset::kNpt, "npt"},
+                                                                 {Preset::kNptReleased, "npt-released"},
+                                                                 {Preset::kSmal, "smal"}}};
 
 // How the npt-obj layout names its files.
 enum class ObjNames {
@@ -164,6 +168,11 @@ Plan make_plan(const PlanRequest& request);
 inline constexpr std::int64_t kNptTrainTriplets = 4000;
 inline constexpr std::int64_t kNptTestTriplets = 72;
 inline constexpr std::int64_t kNptIdentities = 30;
+// The animal benchmark (3D-CoreNet's SMAL data): SMAL's 41 toys × 600 poses, and the 11,600 train
+// entries its loader makes (data/animal_data.py).
+inline constexpr std::int64_t kSmalIdentities = 41;
+inline constexpr std::int64_t kSmalPoses = 600;
+inline constexpr std::int64_t kSmalTrainTriplets = 11600;
 // What a request without a preset gets for a count it leaves out (-1).
 inline constexpr std::int64_t kDefaultIdentities = 16;
 inline constexpr std::int64_t kDefaultPoses = 400;  // when a table leaves out its COUNT

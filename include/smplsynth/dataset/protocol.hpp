@@ -28,6 +28,7 @@ struct ProtocolTest {
 
 struct Protocol {
   std::string name;    // "3d-corenet"
+  Preset bodies;       // the preset whose bodies it splits: kNpt (humans) or kSmal (animals)
   std::string paper;   // "3D-CoreNet (Song et al., ACM MM 2021)"
   std::string source;  // the repository and commit the facts were read from
   IdSet train_identities, train_poses;
@@ -35,7 +36,7 @@ struct Protocol {
   PmdConvention pmd = PmdConvention::kBoundingBoxCentred;
 };
 
-// npt, 3d-corenet, mapconnet, x-dualnet, ff-ptnet.
+// npt, 3d-corenet, mapconnet, x-dualnet, ff-ptnet (humans); 3d-corenet-smal (animals).
 std::span<const Protocol> protocols();
 // The protocol `name`; RequestError("protocol", ...) naming the known ones (and the closest).
 const Protocol& find_protocol(std::string_view name);
@@ -43,7 +44,7 @@ const Protocol& find_protocol(std::string_view name);
 // The folder of the published lists: $SMPLSYNTH_PROTOCOLS_DIR, else share/smplsynth/protocols.
 std::filesystem::path protocol_lists_dir();
 // The triplets of a published list: lines "id{a}_{p}.obj id{b}_{q}.obj id{a}_{q}.obj" (identity
-// mesh, pose mesh, ground truth), LF or CRLF, blank lines allowed only at the end. Error naming
+// mesh, pose mesh, ground truth), or "toy_{a}_{p}.ply toy_{b}_{q}.ply toy_{a}_{q}.ply" (animals), LF or CRLF, blank lines allowed only at the end. Error naming
 // the file and line on anything else (the line quoted with its control bytes escaped) and on a
 // triplet listed twice (naming both lines).
 std::vector<TripletDraw> read_triplet_list(const std::filesystem::path& path);

@@ -136,7 +136,7 @@ TEST(DatasetPlan, IntegerFieldsThatAreNotIntegersAreErrors) {
 
 TEST(DatasetPlan, BadRequestsNameTheField) {
   EXPECT_TRUE(throws_error_with([] { parse_named(kPresetNames, "nptt", "preset"); },
-                                {"preset: unknown value 'nptt'; expected npt or npt-released; "
+                                {"preset: unknown value 'nptt'; expected npt, npt-released or smal; "
                                  "did you mean 'npt'?"}));
   PlanRequest zero;
   zero.shard_size = 0;

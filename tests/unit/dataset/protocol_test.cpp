@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
 #include <set>
 
@@ -158,6 +159,35 @@ TEST(Protocols, ATripletListedTwiceNamesBothLines) {
   EXPECT_TRUE(testing::throws_error_with(
       [&] { read_triplet_list(dir / "list"); },
       {"list:3: repeats line 1 (\"id1_2.obj id3_4.obj id1_4.obj\")", "each triplet once"}));
+}
+
+TEST(Protocols, TheAnimalBenchmarkIs3dCorenetsToysAndItsPublishedList) {
+  const Plan plan = protocol_plan("", Preset::kSmal);
+  EXPECT_EQ(plan.protocol, "3d-corenet-smal");
+  EXPECT_EQ(plan.identities, 41);
+  EXPECT_EQ(plan.poses, 600);
+  // data/animal_data.py's id_num, typed from its source; its 11,600 train entries.
+  EXPECT_EQ(plan.split("train").identities.to_string(), "0-15,21,23-24,26-31,34-35,38-39");
+  EXPECT_EQ(plan.split("train").poses.to_string(), "0-399");
+  EXPECT_EQ(plan.split("train").triplets, 11600);
+  const SplitPlan& test = plan.split("test");
+  EXPECT_EQ(test.triplets, 400);
+  // The list's first line, read independently: "toy_40_540.ply toy_20_503.ply toy_40_503.ply".
+  const TripletDraw first = draw_triplet(plan, test, 0);
+  EXPECT_EQ((std::array<std::int64_t, 4>{first.identity, first.identity_pose, first.pose_identity,
+                                         first.pose}),
+            (std::array<std::int64_t, 4>{40, 540, 20, 503}));
+  const Coverage c = coverage_of(plan, test);
+  EXPECT_EQ(c.identities,
+            (std::set<std::int64_t>{16, 17, 18, 19, 20, 22, 25, 32, 33, 36, 37, 40}));
+  EXPECT_GE(*c.poses.begin(), 400);
+  EXPECT_LE(*c.poses.rbegin(), 599);
+  // The protocol alone implies the preset; a human protocol on the animals is refused.
+  EXPECT_EQ(protocol_plan("3d-corenet-smal").preset, Preset::kSmal);
+  EXPECT_TRUE(testing::throws_error_with([] { protocol_plan("3d-corenet", Preset::kSmal); },
+                                         {"protocol", "'3d-corenet' splits the humans"}));
+  const Plan back = plan_from_json(plan_json(plan), "manifest.json");
+  EXPECT_EQ(plan_json(back), plan_json(plan));
 }
 
 }  // namespace
