@@ -155,7 +155,7 @@ set_tests_properties(gpu_path_py PROPERTIES TIMEOUT 300 COST 900)
 # of the same build tree; absent where the module is not built (sanitizer builds: CMakeLists.txt).
 if(SMPLSYNTH_PYTHON)
   add_test(NAME python_module
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -rfE -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python/module)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300 COST 300 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SMPLSYNTH_BINARY=$<TARGET_FILE:smplsynth-cli>;PYTHONDONTWRITEBYTECODE=1")

@@ -82,6 +82,26 @@ print_stages() {
   [ ${#STAGES[@]} -eq 0 ] && return 0
   log "stage times (wall clock; docs/building.md)"
   printf '  %s\n' "${STAGES[@]}" >&2
+  [ -z "$FAILURES" ] || printf '%s' "$FAILURES" >&2
+}
+
+# run_ctest PRESET: ctest on the preset's build. When tests fail, the last lines of each failed
+# test's output are kept for the end of the log (print_stages), where a CI summary that shows only
+# the tail still names what failed and why.
+FAILURES=""
+run_ctest() {
+  local preset=$1 dir=build/$1/Testing/Temporary
+  ctest --preset "$preset" -j "$JOBS" && return 0
+  local name
+  while IFS=: read -r _ name; do
+    FAILURES+="$(printf '\033[1m==> failed (%s): %s, its last lines\033[0m' "$preset" "$name")"$'\n'
+    FAILURES+="$(awk -v test="$name" '
+      /^[0-9]+\/[0-9]+ Test: / && substr($0, index($0, "Test: ") + 6) == test { inside = 1 }
+      inside && /^Output:/ { getline; output = 1; next }
+      output && /^<end of output>/ { exit }
+      output { print }' "$dir/LastTest.log" | grep -v '^ *$' | tail -n 8)"$'\n'
+  done < "$dir/LastTestsFailed.log"
+  return 1
 }
 
 run_demo() {
@@ -136,14 +156,14 @@ run_tests() {
   trap print_stages EXIT
   stage "build: release + MPI (ci)" build_preset ci
   log "tests (release + MPI: every test, generate under mpirun too)"
-  stage "tests: release + MPI" ctest --preset ci -j "$JOBS"
+  stage "tests: release + MPI" run_ctest ci
   # The sanitizer build takes the default body and animal the ci build made (CMakeLists.txt says
   # why).
   stage "build: ASan + UBSan (asan)" build_preset asan asan \
     -DSMPLSYNTH_DEFAULT_BODY_FROM="$PWD/build/ci/share/smplsynth/default_body.npz" \
     -DSMPLSYNTH_DEFAULT_ANIMAL_FROM="$PWD/build/ci/share/smplsynth/default_animal.npz"
   log "tests (AddressSanitizer + UBSan; the fuzz corpora replayed)"
-  stage "tests: ASan + UBSan, fuzz corpora replayed" ctest --preset asan -j "$JOBS"
+  stage "tests: ASan + UBSan, fuzz corpora replayed" run_ctest asan
 }
 
 run_bench() {

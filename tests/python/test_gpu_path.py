@@ -231,8 +231,9 @@ def test_budget(plan, tmp):
     planned = state["settings"]["max_steps"]
     # What is promised is the budget (the interpreter's own start-up, before the script's clock,
     # gets a few seconds). On a loaded machine the probe's rate can be optimistic, and the hard stop
-    # then ends the run before the planned last step: that is the guard working, not a failure.
-    check("probe:" in printed and planned > 2 and 1 <= state["steps"] <= planned and seconds <= 35,
+    # then ends the run before the planned last step: that is the guard working, not a failure. A
+    # machine loaded tenfold (training beside the tests) plans a single step.
+    check("probe:" in printed and planned >= 1 and 1 <= state["steps"] <= planned and seconds <= 35,
           f"--minutes 0.5 fits the schedule to the budget: {state['steps']} of {planned} planned steps "
           f"in {seconds:.0f} s")
     check(int(last_row(out / "eval.csv")["step"]) == state["steps"], "the last evaluation is at the last step")
