@@ -9,7 +9,7 @@ target_link_libraries(smplsynth_npt_table5 PUBLIC smplsynth)
 add_library(smplsynth_test_support STATIC support/test_data.cpp support/test_meshes.cpp support/tiny_datasets.cpp
   support/weights_files.cpp support/hostile_hdf5.cpp support/gltf_reader.cpp
   support/model_checks.cpp
-  support/official_model_files.cpp)
+  support/official_model_files.cpp support/png_reader.cpp)
 # The tests may look inside a module: its private headers are found from src/.
 target_include_directories(smplsynth_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/src)
@@ -19,6 +19,8 @@ target_link_libraries(smplsynth_test_support PUBLIC smplsynth smplsynth_npt_tabl
                       nlohmann_json::nlohmann_json)
 # hostile_hdf5.cpp makes what io::hdf5 never writes (external links and storage), with HDF5 itself.
 target_link_libraries(smplsynth_test_support PRIVATE PkgConfig::HDF5)
+# png_reader.cpp reads pictures back with libpng's own reader, not the one smplsynth writes with.
+target_link_libraries(smplsynth_test_support PRIVATE PNG::PNG)
 
 add_executable(smplsynth_tests
   unit/core/suggest_test.cpp
@@ -107,6 +109,7 @@ add_executable(smplsynth_tests
   unit/body/default_animal_test.cpp
   unit/body/family_files_test.cpp
   cli/family_cli_test.cpp
+  unit/render/image_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

@@ -13,25 +13,22 @@
 namespace smplsynth::render {
 namespace {
 
-constexpr std::uint8_t kSeparator = 200;
-
 // Copies a cell's H×W×3 picture into the sheet at (column, row) of cells.
-void place(std::vector<std::uint8_t>& sheet, int sheet_width, const std::vector<std::uint8_t>& cell,
-           int cell_width, int cell_height, int column, int row) {
+void place(RgbImage& sheet, const std::vector<std::uint8_t>& cell, int cell_width, int cell_height,
+           int column, int row) {
   for (int y = 0; y < cell_height; ++y) {
     const auto from = cell.begin() + 3 * y * cell_width;
     const auto to =
-        sheet.begin() + 3 * ((row * cell_height + y) * sheet_width + column * cell_width);
+        sheet.rgb.begin() + 3 * ((row * cell_height + y) * sheet.width + column * cell_width);
     std::copy(from, from + 3 * cell_width, to);
   }
 }
 
-void draw_separators(std::vector<std::uint8_t>& sheet, int width, int height, int cell_width,
-                     int cell_height) {
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if ((x > 0 && x % cell_width == 0) || (y > 0 && y % cell_height == 0))
-        std::fill_n(sheet.begin() + 3 * (y * width + x), 3, kSeparator);
+void draw_separators(RgbImage& sheet, int cell_width, int cell_height) {
+  for (int x = cell_width; x < sheet.width; x += cell_width)
+    fill_box(sheet, x, 0, 1, sheet.height, kSeparatorColour);
+  for (int y = cell_height; y < sheet.height; y += cell_height)
+    fill_box(sheet, 0, y, sheet.width, 1, kSeparatorColour);
 }
 
 void require_cells(const std::filesystem::path& path,
@@ -67,16 +64,16 @@ RowMatrixXf centred_on_box(const RowMatrixXf& mesh) {
   return mesh.rowwise() - centre;
 }
 
-void write_mesh_sheet(const std::filesystem::path& path,
-                      const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
-                      const SheetSize& size) {
+RgbImage draw_mesh_sheet(const std::filesystem::path& path,
+                         const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
+                         const SheetSize& size) {
   std::size_t columns = 0;
   for (const std::vector<SheetCell>& row : rows)
     columns = std::max(columns, row.size());
   require_cells(path, rows, faces, size, columns);
   const int cw = size.cell_width, ch = size.cell_height;
   const int width = cw * static_cast<int>(columns), height = ch * static_cast<int>(rows.size());
-  std::vector<std::uint8_t> sheet(static_cast<std::size_t>(3) * width * height, 255);
+  RgbImage sheet = blank_image(width, height);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     // 1. Centred meshes; 2. one camera per view, framing the row's meshes.
     std::vector<RowMatrixXf> meshes;
@@ -98,11 +95,18 @@ void write_mesh_sheet(const std::filesystem::path& path,
       const std::vector<std::uint8_t> picture =
           cell.colours.size() == 1 ? shade(frame, [&](int, int) { return cell.colours.front(); })
                                    : shade(frame, std::span<const Eigen::Vector3f>(cell.colours));
-      place(sheet, width, picture, cw, ch, static_cast<int>(c), static_cast<int>(r));
+      place(sheet, picture, cw, ch, static_cast<int>(c), static_cast<int>(r));
     }
   }
-  draw_separators(sheet, width, height, cw, ch);
-  write_png(path, width, height, sheet);
+  draw_separators(sheet, cw, ch);
+  return sheet;
+}
+
+void write_mesh_sheet(const std::filesystem::path& path,
+                      const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
+                      const SheetSize& size) {
+  const RgbImage sheet = draw_mesh_sheet(path, rows, faces, size);
+  write_png(path, sheet.width, sheet.height, sheet.rgb);
 }
 
 }  // namespace smplsynth::render

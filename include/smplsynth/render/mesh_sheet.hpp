@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "smplsynth/render/camera.hpp"
+#include "smplsynth/render/image.hpp"
 
 namespace smplsynth::render {
 
@@ -26,15 +27,23 @@ struct SheetSize {
   int cell_height = 256;
 };
 
-// Writes the sheet as an RGB PNG (atomically, png.hpp): rows top to bottom, W = (the longest
-// row's cells) · cell_width. Steps per row: 1. centre every mesh on its bounding box; 2. per view,
-// one camera (fit_camera) framing all the row's meshes seen from it, so that sizes compare within
-// the row; 3. each cell rasterised and shaded (shade.hpp). Cells are separated by 1-pixel grey
-// lines; a short row leaves its last cells white. Throws Error for no rows, a cell whose mesh is
-// not V×3 with V = the first cell's, faces out of range, colours of another count than 1 or F, or
-// a sheet larger than kMaxImageSide.
+// Draws the sheet: rows top to bottom, W = (the longest row's cells) · cell_width. Steps per
+// row: 1. centre every mesh on its bounding box; 2. per view, one camera (fit_camera) framing all
+// the row's meshes seen from it, so that sizes compare within the row; 3. each cell rasterised
+// and shaded (shade.hpp). Cells are separated by 1-pixel grey lines; a short row leaves its last
+// cells white. Throws Error, naming `path` (the file the sheet is for), for no rows, a cell whose
+// mesh is not V×3 with V = the first cell's, faces out of range, colours of another count than 1
+// or F, or a sheet larger than kMaxImageSide.
+RgbImage draw_mesh_sheet(const std::filesystem::path& path,
+                         const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
+                         const SheetSize& size = {});
+
+// Writes draw_mesh_sheet's picture at `path` as an RGB PNG (atomically, png.hpp).
 void write_mesh_sheet(const std::filesystem::path& path,
                       const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
                       const SheetSize& size = {});
+
+// The colour of the lines that separate a sheet's cells: light grey.
+inline const Eigen::Vector3f kSeparatorColour = Eigen::Vector3f::Constant(200.0f / 255.0f);
 
 }  // namespace smplsynth::render

@@ -1,23 +1,23 @@
 // Tests for smplsynth/render/png.hpp. Files are read back with libpng's own reader (the
-// simplified png_image API) and their first bytes checked against the PNG spec: the 8-byte
-// signature, then the IHDR chunk (length 13, "IHDR", width and height big-endian, bit depth 8,
-// colour type 2 = RGB).
+// simplified png_image API, support/png_reader.hpp) and their first bytes checked against the PNG
+// spec: the 8-byte signature, then the IHDR chunk (length 13, "IHDR", width and height big-endian,
+// bit depth 8, colour type 2 = RGB).
 #include "smplsynth/render/png.hpp"
 
 #include <gtest/gtest.h>
-#include <png.h>
 
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "smplsynth/core/error.hpp"
+#include "support/png_reader.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::render {
 namespace {
 
+using smplsynth::testing::read_png;
 using smplsynth::testing::ScratchDir;
 using smplsynth::testing::throws_error_with;
 
@@ -34,26 +34,6 @@ std::vector<std::uint8_t> pattern(int width, int height) {
   return rgb;
 }
 
-struct Decoded {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;
-};
-
-Decoded read_png(const std::filesystem::path& path) {
-  png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
-  EXPECT_TRUE(png_image_begin_read_from_file(&image, path.c_str())) << image.message;
-  image.format = PNG_FORMAT_RGB;
-  Decoded out;
-  out.width = int(image.width);
-  out.height = int(image.height);
-  out.rgb.resize(PNG_IMAGE_SIZE(image));
-  EXPECT_TRUE(png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) << image.message;
-  png_image_free(&image);
-  return out;
-}
-
 std::vector<std::string> entries(const std::filesystem::path& directory) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(directory))
@@ -65,7 +45,7 @@ TEST(WritePng, RoundTripsThroughLibpng) {
   const ScratchDir dir;
   const auto rgb = pattern(5, 3);
   write_png(dir / "picture.png", 5, 3, rgb);
-  const Decoded back = read_png(dir / "picture.png");
+  const RgbImage back = read_png(dir / "picture.png");
   EXPECT_EQ(back.width, 5);
   EXPECT_EQ(back.height, 3);
   EXPECT_EQ(back.rgb, rgb);
