@@ -164,10 +164,10 @@ smplsynth_module(transfer BELOW dataset body io core
   PRIVATE nlohmann_json::nlohmann_json)
 smplsynth_module(render BELOW body io core
   SOURCES src/render/camera.cpp src/render/embree_scene.cpp src/render/error_map.cpp
-          src/render/image.cpp
+          src/render/font_6x13.cpp src/render/image.cpp
           src/render/layout.cpp src/render/mesh_sheet.cpp src/render/pass_file.cpp
           src/render/passes.cpp src/render/png.cpp
-          src/render/rasterizer.cpp src/render/shade.cpp
+          src/render/rasterizer.cpp src/render/shade.cpp src/render/text.cpp
           src/render/transfer_sheet.cpp src/render/vertex_colours.cpp
   PRIVATE PNG::PNG embree)
 set(SMPLSYNTH_MODULES core io body ranges dataset transfer render)

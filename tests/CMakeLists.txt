@@ -109,6 +109,7 @@ add_executable(smplsynth_tests
   unit/body/default_animal_test.cpp
   unit/body/family_files_test.cpp
   cli/family_cli_test.cpp
+  unit/render/text_test.cpp
   unit/render/image_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
