@@ -111,6 +111,7 @@ add_executable(smplsynth_tests
   cli/family_cli_test.cpp
   unit/render/text_test.cpp
   unit/render/image_test.cpp
+  unit/render/transfer_sheet_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -91,6 +92,20 @@ body::Model dataset_model(const CheckCliOptions& options, const dataset::Dataset
   return body::load_model(path);
 }
 
+// A contact-sheet row's label: "test-seen, worst 1: sample 12, identity (3, 17), pose mesh
+// (5, 2), PMD 7.63e-4 m²", the words and figures of check.md's table of worst pairs (which
+// writes that PMD ×10⁴: 7.63).
+std::string sheet_label(const std::string& split, const char* ranking, std::size_t rank,
+                        const transfer::ScoredTriplet& t) {
+  char pmd[32];
+  std::snprintf(pmd, sizeof pmd, "%.2fe-4", t.pmd * 1e4);
+  std::ostringstream label;
+  label << split << ", " << ranking << " " << rank + 1 << ": sample " << t.sample << ", identity ("
+        << t.triplet[0] << ", " << t.triplet[1] << "), pose mesh (" << t.triplet[2] << ", "
+        << t.triplet[3] << "), PMD " << pmd << " m²";
+  return label.str();
+}
+
 // The best and the worst `pairs` triplets of every split, rerun for their meshes.
 void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& network,
                  const std::vector<dataset::DatasetSplit>& splits,
@@ -98,18 +113,25 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
     const transfer::PmdSummary& summary = checks[s].method(transfer::kNetworkMethod).pmd;
-    std::vector<transfer::ScoredTriplet> chosen(
-        summary.best.begin(),
-        summary.best.begin() + std::min<std::ptrdiff_t>(pairs, summary.best.size()));
-    chosen.insert(chosen.end(), summary.worst.begin(),
-                  summary.worst.begin() + std::min<std::ptrdiff_t>(pairs, summary.worst.size()));
-    for (const transfer::ScoredTriplet& t : chosen) {
-      transfer::TripletMeshes m = transfer::transfer_triplet(network, splits[s], t.sample);
-      rows.push_back(
-          {std::move(m.identity), std::move(m.pose), std::move(m.prediction), std::move(m.target)});
-    }
+    for (const auto& [ranking, ranked] :
+         {std::pair{"best", &summary.best}, std::pair{"worst", &summary.worst}})
+      for (std::size_t r = 0; r < std::min<std::size_t>(pairs, ranked->size()); ++r) {
+        const transfer::ScoredTriplet& t = (*ranked)[r];
+        transfer::TripletMeshes m = transfer::transfer_triplet(network, splits[s], t.sample);
+        rows.push_back({std::move(m.identity), std::move(m.pose), std::move(m.prediction),
+                        std::move(m.target), sheet_label(checks[s].split, ranking, r, t)});
+      }
   }
   render::write_transfer_sheet(path, rows, faces_of(splits.front()));
+}
+
+// An error map's title: "test-seen, mean error per vertex: NPT original (weights/x.pt)", the
+// method's label in check.md without its Markdown.
+std::string error_map_title(const transfer::CheckReport& report,
+                            const transfer::SplitCheck& split) {
+  std::string label = transfer::subject_of(report.methods).label;
+  std::erase(label, '`');
+  return split.split + ", mean error per vertex: " + label;
 }
 
 // Per split, the error map as a coloured PLY of the rest mesh and a front/back picture, all on
@@ -133,7 +155,8 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
     colours.colours = render::vertex_error_colours(split.error_map.mean_error, ramp);
     io::export_mesh(dir / files.ply, {a.v_template, a.faces}, colours);
     render::write_error_map_picture(dir / files.png, a.v_template, a.faces,
-                                    split.error_map.mean_error, ramp);
+                                    split.error_map.mean_error, ramp,
+                                    error_map_title(report, split));
     split.error_map.files = files;
   }
 }

@@ -1,13 +1,26 @@
 #include "smplsynth/render/error_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/render/mesh_sheet.hpp"
+#include "smplsynth/render/png.hpp"
 
 namespace smplsynth::render {
+namespace {
+
+// "12.3 mm" for 0.0123 m: the report's precision (check.md).
+std::string millimetres(double metres) {
+  std::array<char, 32> text{};
+  std::snprintf(text.data(), text.size(), "%.1f mm", metres * 1e3);
+  return text.data();
+}
+
+}  // namespace
 
 Eigen::Vector3f error_colour(double value, const ErrorRamp& ramp) {
   const auto t =
@@ -34,9 +47,29 @@ VertexColours vertex_error_colours(const Eigen::VectorXd& values, const ErrorRam
   return colours;
 }
 
+void draw_error_legend(RgbImage& image, int x, int y, int width, const ErrorRamp& ramp) {
+  fill_box(image, x, y, width, kErrorBarHeight, kSeparatorColour);
+  for (int i = 0; i + 2 < width; ++i) {
+    const double t = width > 3 ? static_cast<double>(i) / (width - 3) : 0.0;
+    fill_box(image, x + 1 + i, y + 1, 1, kErrorBarHeight - 2,
+             error_colour(ramp.low + (ramp.high - ramp.low) * t, ramp));
+  }
+  const int labels = y + kErrorBarHeight + 2;
+  draw_text(image, x, labels, millimetres(ramp.low));
+  const std::string high = millimetres(ramp.high);
+  draw_text(image, x + width - text_width(high), labels, high);
+}
+
+RgbImage legend_band(int width, int legend_x, int legend_width, const ErrorRamp& ramp) {
+  RgbImage band = blank_image(width, kLegendBandHeight);
+  draw_error_legend(band, legend_x, kBandTitleTop + kTextHeight + 4, legend_width, ramp);
+  return band;
+}
+
 void write_error_map_picture(const std::filesystem::path& path, const RowMatrixXf& vertices,
                              const FaceMatrix& faces, const Eigen::VectorXd& values,
-                             const ErrorRamp& ramp, int cell_width, int cell_height) {
+                             const ErrorRamp& ramp, std::string_view title, int cell_width,
+                             int cell_height) {
   if (values.size() != vertices.rows())
     fail(path.string(), "expected " + std::to_string(vertices.rows()) + " per-vertex values, got " +
                             std::to_string(values.size()));
@@ -45,8 +78,15 @@ void write_error_map_picture(const std::filesystem::path& path, const RowMatrixX
   if (faces.rows() == 0 || faces.minCoeff() < 0 || faces.maxCoeff() >= vertices.rows())
     fail(path.string(), "faces: expected indices in [0, " + std::to_string(vertices.rows()) + ")");
   const std::vector<Eigen::Vector3f> colours = face_error_colours(values, faces, ramp);
-  write_mesh_sheet(path, {{{vertices, colours, View::kFront}, {vertices, colours, View::kBack}}},
-                   faces, {cell_width, cell_height});
+  RgbImage map =
+      draw_mesh_sheet(path, {{{vertices, colours, View::kFront}, {vertices, colours, View::kBack}}},
+                      faces, {cell_width, cell_height});
+  fill_box(map, 0, 0, map.width, 1, kSeparatorColour);  // the line under the band
+  RgbImage band = legend_band(map.width, kBandMargin, map.width - 2 * kBandMargin, ramp);
+  draw_text(band, kBandMargin, kBandTitleTop, title);
+  const std::array pictures{std::move(band), std::move(map)};
+  const RgbImage picture = stacked(pictures);
+  write_png(path, picture.width, picture.height, picture.rgb);
 }
 
 }  // namespace smplsynth::render

@@ -14,6 +14,8 @@
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/io/hdf5.hpp"
 #include "smplsynth/io/mesh_file.hpp"
+#include "smplsynth/render/error_map.hpp"
+#include "smplsynth/render/transfer_sheet.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -98,10 +100,14 @@ TEST_F(CheckCli, WritesACompleteReport) {
         "\"invariance_ratio\"", "\"follows_identity_order\"", "\"noise\"", "\"sigma\": 0.02"})
     EXPECT_NE(json.find(key), std::string::npos) << key;
 
-  // Rows: the 2 best and the 2 worst pairs of the one split, 160×256 cells, 4 columns; the error
-  // map: front and back, 256×400 each; the PLY: the rest mesh with a colour per vertex.
-  EXPECT_EQ(png_size(report / "contact_sheet.png"), std::make_pair(640u, 1024u));
-  EXPECT_EQ(png_size(report / "error_map_train.png"), std::make_pair(512u, 400u));
+  // Rows: the 2 best and the 2 worst pairs of the one split, 160×256 cells, 4 columns, each row
+  // under its label's line, all under the header band of titles and legend; the error map: front
+  // and back, 256×400 each, under its band; the PLY: the rest mesh with a colour per vertex.
+  const auto band = static_cast<unsigned>(render::kLegendBandHeight);
+  const auto label = static_cast<unsigned>(render::kRowLabelHeight);
+  EXPECT_EQ(png_size(report / "contact_sheet.png"),
+            std::make_pair(640u, band + 4 * (label + 256u)));
+  EXPECT_EQ(png_size(report / "error_map_train.png"), std::make_pair(512u, band + 400u));
   EXPECT_EQ(io::read_mesh(report / "error_map_train.ply").vertices.rows(), 6890);
   EXPECT_NE(read_text(report / "error_map_train.ply").find("property uchar red"),
             std::string::npos);
