@@ -1,6 +1,7 @@
 #include "smplsynth/transfer/skeleton_transfer.hpp"
 
 #include <Eigen/SVD>
+#include <chrono>
 #include <exception>
 #include <optional>
 #include <string>
@@ -45,6 +46,23 @@ Eigen::MatrixX3d fitted_joints(const body::Model& model, const Eigen::Ref<const 
   const body::ModelFit fit = body::fit_model(model, mesh);
   return body::forward_body(model, fit.betas, fit.pose, fit.transl).joints.cast<double>();
 }
+
+// Adds the wall time since the last lap to a stage of SkeletonStageSeconds (nothing without one).
+class StageClock {
+ public:
+  explicit StageClock(SkeletonStageSeconds* seconds) : seconds_(seconds), last_(Clock::now()) {}
+  void lap(double SkeletonStageSeconds::*stage) {
+    if (!seconds_) return;
+    const Clock::time_point now = Clock::now();
+    seconds_->*stage += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  SkeletonStageSeconds* seconds_;
+  Clock::time_point last_;
+};
 
 void require_vertices(const body::Model& model, const Eigen::Ref<const RowMatrixXf>& mesh,
                       const char* name) {
@@ -110,22 +128,34 @@ SkeletonTransfer::SkeletonTransfer(body::Model model, SkeletonBinding binding)
     : model_(std::move(model)), binding_(binding) {}
 
 RowMatrixXf SkeletonTransfer::transfer(const Eigen::Ref<const RowMatrixXf>& identity,
-                                       const Eigen::Ref<const RowMatrixXf>& pose) const {
+                                       const Eigen::Ref<const RowMatrixXf>& pose,
+                                       SkeletonStageSeconds* seconds) const {
   require_vertices(model_, identity, "identity mesh");
   require_vertices(model_, pose, "pose mesh");
-  // 1. Joints of both meshes; 2. the skeleton's transforms; 3. skinning the identity mesh.
+  StageClock clock(seconds);
+  // 1. Joints of both meshes; 2. the skeleton's transforms; 3. (C.1) the identity's binding
+  //    weights; 4. skinning the identity mesh.
   const std::vector<int>& parents = model_.arrays().parents;
-  if (binding_ == SkeletonBinding::kOracle) {
-    const std::vector<Eigen::Isometry3d> transforms = skeleton_transforms(
-        parents, body::regress_joints(model_, identity), body::regress_joints(model_, pose));
-    return body::linear_blend_skinning(model_, identity, transforms);
-  }
-  const Eigen::MatrixX3d identity_joints = fitted_joints(model_, identity);
+  const bool fitted = binding_ == SkeletonBinding::kFitted;
+  const Eigen::MatrixX3d identity_joints =
+      fitted ? fitted_joints(model_, identity) : body::regress_joints(model_, identity);
+  const Eigen::MatrixX3d pose_joints =
+      fitted ? fitted_joints(model_, pose) : body::regress_joints(model_, pose);
+  clock.lap(&SkeletonStageSeconds::joints);
   const std::vector<Eigen::Isometry3d> transforms =
-      skeleton_transforms(parents, identity_joints, fitted_joints(model_, pose));
+      skeleton_transforms(parents, identity_joints, pose_joints);
+  clock.lap(&SkeletonStageSeconds::rotations);
+  if (!fitted) {
+    RowMatrixXf out = body::linear_blend_skinning(model_, identity, transforms);
+    clock.lap(&SkeletonStageSeconds::skinning);
+    return out;
+  }
   const body::BoneHeatWeights binding = body::bone_heat_weights(
       identity, model_.arrays().faces, identity_joints.cast<float>(), parents);
-  return body::linear_blend_skinning(binding.weights, identity, transforms);
+  clock.lap(&SkeletonStageSeconds::binding);
+  RowMatrixXf out = body::linear_blend_skinning(binding.weights, identity, transforms);
+  clock.lap(&SkeletonStageSeconds::skinning);
+  return out;
 }
 
 void SkeletonTransfer::run(const RowMatrixXf& identity, const RowMatrixXf& pose,

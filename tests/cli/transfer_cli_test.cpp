@@ -406,7 +406,28 @@ TEST(BenchSkeleton, ReportsMillisecondsPerPair) {
   const std::size_t at = r.out.find("ms_per_pair=");
   ASSERT_NE(at, std::string::npos) << r.out;
   EXPECT_GT(std::stod(r.out.substr(at + 12)), 0.0);
-  EXPECT_NE(r.out.find("threads:    1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("one thread"), std::string::npos) << r.out;
+}
+
+TEST(BenchSkeleton, ReportsTheSeedsC1StageByStageAndABatch) {
+  const Result r = smplsynth({"bench", "skeleton", "--binding", "fitted", "--seconds", "0.05",
+                              "--batch", "2", "--threads", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // Every stage of C.1 takes time (the oracle's binding stage is none), and the stages add up to
+  // the pair.
+  double stages = 0;
+  for (const char* stage : {"  joints ", "  rotations ", "  binding ", "  skinning "}) {
+    const std::size_t at = r.out.find(stage);
+    ASSERT_NE(at, std::string::npos) << stage << "\n" << r.out;
+    const double ms = std::stod(r.out.substr(at + std::string(stage).size()));
+    EXPECT_GT(ms, 0.0) << stage;
+    stages += ms;
+  }
+  const double pair = std::stod(r.out.substr(r.out.find("ms_per_pair=") + 12));
+  EXPECT_NEAR(stages, pair, 0.01 * pair + 0.005);
+  EXPECT_NE(r.out.find("batch:      2 pairs side by side in"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("on 2 threads"), std::string::npos) << r.out;
+  EXPECT_EQ(smplsynth({"bench", "skeleton", "--binding", "fit"}).status, 2);  // not a binding
 }
 
 }  // namespace

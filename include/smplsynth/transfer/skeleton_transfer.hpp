@@ -44,6 +44,15 @@ enum class SkeletonBinding {
   kFitted,
 };
 
+// Wall seconds of each stage of SkeletonTransfer::transfer, added up over the calls given it
+// (what `smplsynth bench skeleton` prints).
+struct SkeletonStageSeconds {
+  double joints = 0;     // both meshes' joints: regressed (oracle) or the two model fits (C.1)
+  double rotations = 0;  // skeleton_transforms
+  double binding = 0;    // bone heat on the identity mesh (C.1; 0 for the oracle)
+  double skinning = 0;   // the identity re-posed
+};
+
 // The method itself, over one model. Holds nothing but the model: safe to share between threads.
 class SkeletonTransfer {
  public:
@@ -52,9 +61,11 @@ class SkeletonTransfer {
   // The identity mesh in the pose mesh's pose:
   //   identity, pose  V×3, metres, both in the model's vertex order (V = model.vertex_count())
   // Returns V×3, metres, in the identity's vertex order, its root joint at the pose's. Throws
-  // Error naming the mesh ("identity mesh", "pose mesh") and the expected vertex count.
+  // Error naming the mesh ("identity mesh", "pose mesh") and the expected vertex count. With
+  // `seconds`, each stage's wall time is added to it.
   RowMatrixXf transfer(const Eigen::Ref<const RowMatrixXf>& identity,
-                       const Eigen::Ref<const RowMatrixXf>& pose) const;
+                       const Eigen::Ref<const RowMatrixXf>& pose,
+                       SkeletonStageSeconds* seconds = nullptr) const;
 
   // transfer() on B pairs: identity, pose B×3V (rows of (x,y,z) triples) → out B×3V. The fitted
   // binding runs the pairs side by side, a thread each (its fits are small loops).
