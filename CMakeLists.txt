@@ -135,7 +135,7 @@ smplsynth_module(body BELOW io core
           src/body/full_pose.cpp src/body/linear_blend_skinning.cpp src/body/mesh_topology.cpp
           src/body/model.cpp src/body/model_file.cpp src/body/model_topology.cpp
           src/body/random_model.cpp src/body/reference_forward.cpp src/body/regress_joints.cpp
-          src/body/rotation.cpp
+          src/body/rotation.cpp src/body/smal_data.cpp
           src/body/self_intersection.cpp src/body/skinned_body.cpp src/body/skinning.cpp
           src/body/triangle_bvh.cpp src/body/vertex_normals.cpp
           src/body/vertex_parts.cpp src/body/synth/animal_plan.cpp src/body/synth/body_plan.cpp

@@ -1,5 +1,6 @@
 // libFuzzer target: the restricted unpickler with the SMPL policy, then the numpy/chumpy/scipy
-// decoders on every value of a root dict (what a .pkl model loader does).
+// decoders on every value of a root dict (what a .pkl model loader does), and the reader of SMAL's
+// data file (body/smal_data.hpp) on the same bytes.
 //
 // Contract under test (pickle.hpp, numpy_pickle.hpp): any input either decodes or throws
 // smplsynth::Error; nothing else may escape (std::out_of_range from PickleGraph::at would mean a
@@ -10,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "smplsynth/body/smal_data.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/io/ndarray.hpp"
 #include "smplsynth/io/numpy_pickle.hpp"
@@ -60,6 +62,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         decode_value(graph, object.items[i + 1], "fuzz.pkl: " + std::string(key.value_or("?")));
       }
     }
+  } catch (const smplsynth::Error&) {
+  }
+  try {
+    const smplsynth::body::AnimalIdentities toys = smplsynth::body::parse_smal_data(bytes, "fuzz.pkl");
+    if (toys.toys_betas.rows() < 1 || toys.cluster_means.cols() != toys.toys_betas.cols()) std::abort();
   } catch (const smplsynth::Error&) {
   }
   return 0;
