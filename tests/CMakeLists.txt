@@ -108,6 +108,7 @@ add_executable(smplsynth_tests
   unit/body/family_files_test.cpp
   cli/family_cli_test.cpp
   unit/body/smal_data_test.cpp
+  cli/animal_cli_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,

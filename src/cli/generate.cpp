@@ -35,6 +35,7 @@ struct GenerateCliOptions {
   std::string model;
   std::vector<std::string> ranges;
   std::vector<std::string> poses_from;
+  std::string smal_data;
   std::string preset, protocol;
   std::int64_t identities = -1, poses = -1, triplets = -1, shard_size = 1000;
   std::uint64_t seed = 0;
@@ -79,6 +80,7 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.protocol = options.protocol;
   request.ranges = options.ranges;
   request.poses_from = options.poses_from;
+  request.smal_data = options.smal_data;
   request.identities = options.identities;
   request.poses = options.poses;
   request.triplets = options.triplets;
@@ -277,6 +279,10 @@ void setup_generate(CLI::App& app, Output& output) {
                       "model's 41 toys × 600 poses of the smal table, 3D-CoreNet's splits and "
                       "test list; --model default-animal) (docs/protocols.md)")
       ->check(one_of(dataset::kPresetNames));
+  command->add_option("--smal-data", options->smal_data,
+                      "--preset smal: SMAL's data file (smal_CVPR2017_data.pkl), whose 41 "
+                      "toys_betas are the identities, for --model smal_CVPR2017.pkl; the plan "
+                      "records its SHA-256 (default: the default animal's own toys)");
   command->add_option("--protocol", options->protocol,
                       "the splits of a paper on NPT's data: npt, 3d-corenet, mapconnet, "
                       "x-dualnet or ff-ptnet (implies --preset npt when none is given); on the "

@@ -12,12 +12,13 @@ namespace smplsynth::cli {
 namespace {
 
 // PlanRequest's fields, then the other options library messages name, and their flags.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 21> kFlags{{
+constexpr std::array<std::pair<std::string_view, std::string_view>, 22> kFlags{{
     {"preset", "--preset"},
     {"protocol", "--protocol"},
     {"obj_names", "--obj-names"},
     {"ranges", "--ranges"},
     {"poses_from", "--poses-from"},
+    {"smal_data", "--smal-data"},
     {"identities", "--identities"},
     {"poses", "--poses"},
     {"triplets", "--triplets"},
@@ -89,6 +90,7 @@ std::string plan_command(const dataset::Plan& plan) {
     add("--preset", name_of(dataset::kPresetNames, plan.preset));
   if (!plan.protocol.empty() && plan.protocol != "npt") add("--protocol", plan.protocol);
   if (!plan.model_name.empty()) add("--model", plan.model_name);
+  if (!plan.smal_data.empty()) add("--smal-data", plan.smal_data);
   if (plan.preset == dataset::Preset::kNone) {
     for (const dataset::PoseSource& source : plan.pose_sources)
       if (source.motion)

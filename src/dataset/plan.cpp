@@ -92,6 +92,9 @@ void check_plan(const Plan& plan, std::string_view where) {
   if (!(plan.pose_noise >= 0.0 && plan.pose_noise < 1.0))
     problem("pose_noise", "must be a standard deviation in metres, 0 ≤ σ < 1, got " +
                               std::to_string(plan.pose_noise));
+  if (!plan.smal_data.empty() && plan.preset != Preset::kSmal)
+    problem("smal_data", "gives the toys of `preset` smal, not those of preset " +
+                             std::string(name_of(kPresetNames, plan.preset)));
   if (plan.splits.empty()) problem("splits", "expected at least one split");
   std::int64_t shards = 0;
   for (std::size_t k = 0; k < plan.splits.size(); ++k) {

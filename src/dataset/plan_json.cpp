@@ -83,6 +83,8 @@ std::string plan_json(const Plan& plan, ListedTriplets listed) {
   if (records_protocol(plan)) json["protocol"] = plan.protocol;
   if (plan.streams != Streams::kCounter) json["streams"] = name_of(kStreamsNames, plan.streams);
   json["model"] = {{"name", plan.model_name}, {"sha256", plan.model_sha256}};
+  if (!plan.smal_data.empty())  // absent: the model's own toys, or no toys at all
+    json["smal_data"] = {{"path", plan.smal_data}, {"sha256", plan.smal_data_sha256}};
   json["identities"] = plan.identities;
   json["poses"] = plan.poses;
   json["ranges"] = Json::array();
@@ -159,6 +161,10 @@ Plan plan_from_json(std::string_view text, std::string_view where) {
                                  join_context(where, "plan: streams"));
     plan.model_name = field("model").at("name").get<std::string>();
     plan.model_sha256 = field("model").at("sha256").get<std::string>();
+    if (json.contains("smal_data")) {
+      plan.smal_data = field("smal_data").at("path").get<std::string>();
+      plan.smal_data_sha256 = field("smal_data").at("sha256").get<std::string>();
+    }
     plan.identities = json_integer<std::int64_t>(field("identities"));
     plan.poses = json_integer<std::int64_t>(field("poses"));
     for (const Json& source : field("ranges")) {

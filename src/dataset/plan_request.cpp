@@ -3,7 +3,9 @@
 
 #include "plan_check.hpp"
 #include "smplsynth/body/model.hpp"
+#include "smplsynth/body/smal_data.hpp"
 #include "smplsynth/core/error.hpp"
+#include "smplsynth/core/sha256.hpp"
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/dataset/protocol.hpp"
 #include "smplsynth/io/file.hpp"
@@ -222,10 +224,27 @@ void add_splits(Plan& plan, const PlanRequest& request) {
   }
 }
 
+// plan.smal_data and its SHA-256 from request.smal_data, parsed now so that a file that is not
+// SMAL's data is refused at once (SampleMaker reads it again, checks the digest, and fits the
+// toys to the model).
+void add_smal_data(Plan& plan, const PlanRequest& request) {
+  plan.smal_data = request.smal_data;
+  if (request.smal_data.empty() || plan.preset != Preset::kSmal) return;  // check_plan refuses
+  std::vector<std::byte> bytes;
+  try {
+    bytes = io::read_file_bytes(request.smal_data);
+    (void)body::parse_smal_data(bytes, request.smal_data);  // its sizes: SampleMaker's check
+  } catch (const Error& e) {
+    throw RequestError("smal_data", e.what());
+  }
+  plan.smal_data_sha256 = sha256_hex(bytes);
+}
+
 }  // namespace
 
 Plan make_plan(const PlanRequest& request) {
   Plan plan = plan_settings(request);
+  add_smal_data(plan, request);
   add_pose_sources(plan, table_arguments(plan, request), request.poses_from, request.poses);
   add_splits(plan, request);
   check_plan(plan, "");

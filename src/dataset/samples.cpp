@@ -7,9 +7,12 @@
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/forward.hpp"
 #include "smplsynth/body/model_file.hpp"
+#include "smplsynth/body/smal_data.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/core/random.hpp"
+#include "smplsynth/core/sha256.hpp"
+#include "smplsynth/io/file.hpp"
 #include "smplsynth/ranges/motion_file.hpp"
 #include "smplsynth/ranges/plausibility.hpp"
 #include "smplsynth/ranges/released_sampler.hpp"
@@ -67,19 +70,34 @@ RowMatrixXf motion_poses(const PoseSource& source, const body::Model& model) {
   return std::move(read.poses);
 }
 
-// The smal preset's identities: the model's toys (toys_betas, identities×K'), as SMAL's data file
-// holds them and the default animal carries them.
+// The toys of SMAL's data file `plan.smal_data`, read again: a file whose bytes are not those the
+// plan recorded is an error naming it.
+body::AnimalIdentities planned_smal_data(const Plan& plan) {
+  const std::vector<std::byte> bytes = io::read_file_bytes(plan.smal_data);
+  if (const std::string digest = sha256_hex(bytes); digest != plan.smal_data_sha256)
+    fail(plan.smal_data, "changed since the dataset was planned (SHA-256 " + digest +
+                             ", planned " + plan.smal_data_sha256 + ")");
+  return body::parse_smal_data(bytes, plan.smal_data);
+}
+
+// The smal preset's identities: the toys (toys_betas, identities×K') of SMAL's data file when the
+// plan names one, else the model's own (the default animal carries them).
 RowMatrixXf model_toys(const Plan& plan, const body::Model& model) {
-  const std::optional<body::AnimalIdentities> toys = body::load_animal_identities(model.source());
+  const std::string source = plan.smal_data.empty() ? model.source() : plan.smal_data;
+  const std::optional<body::AnimalIdentities> toys =
+      plan.smal_data.empty() ? body::load_animal_identities(model.source())
+                             : std::optional(planned_smal_data(plan));
   if (!toys)
     fail(model.source(), "the smal preset's identities are the model's toys (toys_betas, " +
                              std::to_string(plan.identities) +
-                             " of them): the default animal has them (`model` default-animal)");
+                             " of them): the default animal has them (`model` default-animal); "
+                             "for SMAL's model give its data file (`smal_data`)");
   if (toys->toys_betas.rows() < plan.identities || toys->toys_betas.cols() > model.shape_count())
-    fail(model.source(), "toys_betas: expected at least " + std::to_string(plan.identities) +
-                             " toys of at most " + std::to_string(model.shape_count()) +
-                             " betas, got (" + std::to_string(toys->toys_betas.rows()) + "," +
-                             std::to_string(toys->toys_betas.cols()) + ")");
+    fail(join_context(source, "toys_betas"),
+         "expected at least " + std::to_string(plan.identities) + " toys of at most " +
+             std::to_string(model.shape_count()) + " betas (the shape components of " +
+             model.source() + "), got (" + std::to_string(toys->toys_betas.rows()) + "," +
+             std::to_string(toys->toys_betas.cols()) + ")");
   return toys->toys_betas.topRows(plan.identities).cast<float>();
 }
 

@@ -30,6 +30,7 @@ struct TripletsOptions {
   std::uint64_t seed = 0;
   bool shuffle_vertices = false;
   double pose_noise = 0.0;
+  std::optional<std::filesystem::path> smal_data;
 };
 
 // A count option: None (generate's default, which the request spells -1) or a positive integer.
@@ -59,6 +60,7 @@ dataset::Plan plan_of(const TripletsOptions& options, const std::filesystem::pat
   request.seed = options.seed;
   request.shuffle_vertices = options.shuffle_vertices;
   request.pose_noise = options.pose_noise;
+  request.smal_data = options.smal_data ? options.smal_data->string() : "";
   dataset::Plan plan = dataset::make_plan(request);
   plan.model_name = options.model ? options.model->string() : "";
   plan.model_sha256 = sha256_file(model_path);
@@ -145,10 +147,11 @@ std::unique_ptr<PyTriplets> make_triplets(const std::optional<std::string>& pres
                                           std::optional<std::int64_t> poses,
                                           std::optional<std::int64_t> triplets, std::uint64_t seed,
                                           bool shuffle_vertices, double pose_noise,
-                                          const std::optional<std::string>& protocol) {
+                                          const std::optional<std::string>& protocol,
+                                          const std::optional<std::filesystem::path>& smal_data) {
   TripletsOptions options{preset.value_or(""), protocol.value_or(""), model,
                           range_arguments(ranges), identities, poses, triplets, seed,
-                          shuffle_vertices, pose_noise};
+                          shuffle_vertices, pose_noise, smal_data};
   return std::make_unique<PyTriplets>(options, split);
 }
 
@@ -159,7 +162,8 @@ void bind_triplets(py::module_& m) {
                          R"(The triplets of one split of a dataset plan, made on demand.
 
 Triplets(preset=None, split="train", *, model=None, ranges=None, identities=None, poses=None,
-         triplets=None, seed=0, shuffle_vertices=False, pose_noise=0.0, protocol=None)
+         triplets=None, seed=0, shuffle_vertices=False, pose_noise=0.0, protocol=None,
+         smal_data=None)
 takes `smplsynth generate`'s options of the same names (None: generate's default; ranges is one
 "TABLE[:COUNT]" or a list of them). Item k is the dict generate's datasets /SPLIT/ROLE/NAME hold
 at row k, bit for bit:
@@ -175,7 +179,7 @@ raise smplsynth.Error naming the option. Not picklable: a DataLoader worker buil
            py::arg("identities") = py::none(), py::arg("poses") = py::none(),
            py::arg("triplets") = py::none(), py::arg("seed") = 0,
            py::arg("shuffle_vertices") = false, py::arg("pose_noise") = 0.0,
-           py::arg("protocol") = py::none())
+           py::arg("protocol") = py::none(), py::arg("smal_data") = py::none())
       .def("__len__", &PyTriplets::size)
       .def("__getitem__", &PyTriplets::item, py::arg("k"))
       .def_property_readonly("faces", &PyTriplets::faces,

@@ -99,6 +99,9 @@ struct Plan {
   Streams streams = Streams::kCounter;
   std::string model_name;    // the --model argument; empty for the built-in default body
   std::string model_sha256;  // of the model file's bytes
+  // The smal preset's identities from SMAL's data file (body/smal_data.hpp: its toys_betas) in
+  // place of the model's own toys: the file as given and the SHA-256 of its bytes; "" for none.
+  std::string smal_data, smal_data_sha256;
   std::int64_t identities = 0;
   std::int64_t poses = 0;  // = Σ pose_sources[s].count
   // Betas come from pose_sources[0]'s betas section.
@@ -135,6 +138,7 @@ struct PlanRequest {
   std::vector<std::string> ranges;  // "TABLE[:COUNT]", resolved with resolve_table_path
   // Motion specs (ranges::parse_motion_spec), after the tables: all their selected frames.
   std::vector<std::string> poses_from;
+  std::string smal_data;  // preset smal: SMAL's data file, whose toys_betas are the identities
   std::int64_t identities = -1;     // -1: the preset's (kNptIdentities) or kDefaultIdentities
   std::int64_t poses = -1;          // -1: the sum of the COUNTs (npt: 800), or kDefaultPoses
   std::int64_t triplets = -1;       // train triplets; -1: kNptTrainTriplets or kDefaultTrainTriplets
