@@ -149,7 +149,7 @@ smplsynth_module(ranges BELOW body io core
   PRIVATE tomlplusplus::tomlplusplus)
 smplsynth_module(dataset BELOW ranges body io core
   SOURCES src/dataset/assemble.cpp src/dataset/generate.cpp src/dataset/generate_pieces.cpp
-          src/dataset/index_file.cpp src/dataset/manifest.cpp src/dataset/obj_tree.cpp
+          src/dataset/index_file.cpp src/dataset/manifest.cpp src/dataset/mesh_tree.cpp
           src/dataset/id_set.cpp src/dataset/piece_records.cpp src/dataset/plan.cpp
           src/dataset/plan_json.cpp src/dataset/plan_request.cpp src/dataset/protocol.cpp
           src/dataset/samples.cpp

@@ -1,5 +1,5 @@
-// smplsynth generate — the main job: paired identity / pose / target meshes as HDF5 shards or an
-// NPT-style OBJ tree (docs/format.md).
+// smplsynth generate — the main job: paired identity / pose / target meshes as HDF5 shards or a
+// tree of mesh files, NPT's OBJ or 3D-CoreNet's animal PLY (docs/format.md).
 #include "smplsynth/dataset/generate.hpp"
 
 #include <csignal>
@@ -162,7 +162,7 @@ std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& opti
 // What this process makes, for its progress bar: its piece's or its rank's samples, or all.
 std::int64_t samples_made_here(const dataset::Plan& plan,
                                const dataset::GenerateOptions& generate) {
-  if (plan.layout == dataset::Layout::kNptObj) return plan.identities * plan.poses;
+  if (dataset::is_mesh_tree(plan.layout)) return plan.identities * plan.poses;
   const std::vector<dataset::ShardSpan> spans = dataset::plan_shards(plan);
   const auto shards = static_cast<std::int64_t>(spans.size());
   dataset::ShardRange share = generate.shard_range.value_or(dataset::ShardRange{0, shards});
@@ -214,7 +214,9 @@ void run_generate(GenerateCliOptions options, Output& output) {
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
   if (options.render && plan.layout != dataset::Layout::kH5)
-    fail_usage("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
+    fail_usage("--render", std::string("renders the triplets of the h5 layout; --layout ")
+                               .append(options.layout)
+                               .append(" has none"));
   if (options.render && !options.shard_range.empty())
     fail_usage("--render",
                "needs the whole dataset, which a --shard-range piece is not; once "
@@ -301,7 +303,10 @@ void setup_generate(CLI::App& app, Output& output) {
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
   add_threads_option(*command, options->threads);
-  command->add_option("--layout", options->layout, "h5 (shards) or npt-obj (id{i}_{p}.obj files)")
+  command
+      ->add_option("--layout", options->layout,
+                   "h5 (shards), npt-obj (id{i}_{p}.obj files) or ply-tree (toy_{i}_{p}.ply "
+                   "files and animal_{split}_list, as 3D-CoreNet's SMAL loaders read them)")
       ->capture_default_str()
       ->check(one_of(dataset::kLayoutNames));
   command

@@ -16,7 +16,7 @@
 #include "smplsynth/core/version.hpp"
 #include "smplsynth/dataset/assemble.hpp"
 #include "smplsynth/dataset/manifest.hpp"
-#include "smplsynth/dataset/obj_tree.hpp"
+#include "smplsynth/dataset/mesh_tree.hpp"
 #include "smplsynth/dataset/samples.hpp"
 #include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/dataset/shard_writer.hpp"
@@ -236,16 +236,16 @@ GenerateResult generate_shards(const Plan& plan, const body::Model& model,
   return result;
 }
 
-GenerateResult generate_obj_tree(const Plan& plan, const body::Model& model,
-                                 const GenerateOptions& options) {
+GenerateResult generate_mesh_tree(const Plan& plan, const body::Model& model,
+                                  const GenerateOptions& options) {
   const fs::path& dir = options.out;
   Manifest manifest = prepare_output(plan, options);
   manifest.shards.clear();
   manifest.complete = false;
   write_manifest(dir / kManifestName, manifest);
 
-  const ObjTreeResult tree =
-      write_obj_tree(plan, model, dir, options.resume, options.stop, options.progress);
+  const MeshTreeResult tree =
+      write_mesh_tree(plan, model, dir, options.resume, options.stop, options.progress);
   GenerateResult result{tree.total, tree.written, tree.kept, tree.bytes, tree.interrupted, {}};
   if (tree.interrupted) return result;
   manifest.files = tree.total;
@@ -277,10 +277,11 @@ GenerateResult generate_dataset(const Plan& plan, const body::Model& model,
   create_output_folder(options.out);
   const io::FolderLock lock(
       options.out, scaled_out ? io::FolderLock::Mode::kShared : io::FolderLock::Mode::kExclusive);
-  if (plan.layout == Layout::kNptObj && scaled_out)
-    fail("`layout` npt-obj", "is made by one process; `shard_range` and mpirun need `layout` h5");
+  if (is_mesh_tree(plan.layout) && scaled_out)
+    fail("`layout` " + std::string(to_string(plan.layout)),
+         "is made by one process; `shard_range` and mpirun need `layout` h5");
   GenerateResult result = naming_memory("`out` " + options.out.string(), "making the dataset", [&] {
-    if (plan.layout == Layout::kNptObj) return generate_obj_tree(plan, model, options);
+    if (is_mesh_tree(plan.layout)) return generate_mesh_tree(plan, model, options);
     if (options.ranks && options.ranks->size() > 1)
       return generate_across_ranks(plan, model, options);
     if (options.shard_range) return generate_piece(plan, model, options);

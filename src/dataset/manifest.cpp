@@ -47,7 +47,7 @@ std::string manifest_json(const Manifest& manifest) {
                               {"bytes", shard.bytes},
                               {"sha256", shard.sha256}});
   }
-  if (manifest.layout == Layout::kNptObj) json["files"] = manifest.files;
+  if (is_mesh_tree(manifest.layout)) json["files"] = manifest.files;
   if (!manifest.poses_redrawn.empty()) {
     // The rejection rate of each table: draws made again per pose it supplies.
     json["pose_rejections"] = Json::array();

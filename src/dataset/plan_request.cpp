@@ -90,11 +90,12 @@ Plan plan_settings(const PlanRequest& request) {
   plan.pose_noise = request.pose_noise;
   plan.reject_intersecting = request.reject_intersecting;
   plan.shard_size = request.shard_size;
-  // The OBJ tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
+  // A mesh tree holds each (identity, pose) mesh once, clean and in model order: NPT-family
   // loaders shuffle it themselves, and noise belongs to a triplet's pose mesh, not to a file.
-  if (request.layout == Layout::kNptObj && (request.shuffle_vertices || request.pose_noise > 0))
-    throw RequestError("layout",
-                       "npt-obj: shuffled vertices and pose noise apply to the h5 layout only");
+  if (is_mesh_tree(request.layout) && (request.shuffle_vertices || request.pose_noise > 0))
+    throw RequestError("layout", std::string(to_string(request.layout)) +
+                                     ": shuffled vertices and pose noise apply to the h5 layout "
+                                     "only");
   return plan;
 }
 

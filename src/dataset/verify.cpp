@@ -13,14 +13,13 @@
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/dataset/index_file.hpp"
 #include "smplsynth/dataset/manifest.hpp"
-#include "smplsynth/dataset/obj_tree.hpp"
+#include "smplsynth/dataset/mesh_tree.hpp"
 #include "smplsynth/dataset/plan.hpp"
 #include "smplsynth/dataset/samples.hpp"
 #include "smplsynth/dataset/schema.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
 #include "smplsynth/dataset/shard_writer.hpp"
 #include "smplsynth/io/file.hpp"
-#include "smplsynth/io/obj_text.hpp"
 
 namespace smplsynth::dataset {
 namespace {
@@ -239,33 +238,31 @@ void verify_shards(const fs::path& dir, const Plan& plan, const Manifest& manife
   }
 }
 
-void verify_obj_tree(const fs::path& dir, const Plan& plan, const body::Model& model,
-                     const VerifyOptions& options, VerifyReport& report) {
+void verify_mesh_tree(const fs::path& dir, const Plan& plan, const body::Model& model,
+                      const VerifyOptions& options, VerifyReport& report) {
   for (std::int64_t i = 0; i < plan.identities; ++i) {
     for (std::int64_t p = 0; p < plan.poses; ++p) {
       std::error_code ignored;
-      if (!fs::is_regular_file(dir / obj_mesh_name(plan, i, p), ignored))
-        report.problems.push_back(obj_mesh_name(plan, i, p) + ": missing");
+      if (!fs::is_regular_file(dir / tree_mesh_name(plan, i, p), ignored))
+        report.problems.push_back(tree_mesh_name(plan, i, p) + ": missing");
       else
         ++report.files;
     }
   }
   for (const SplitPlan& split : plan.splits) {
     std::error_code ignored;
-    if (!fs::is_regular_file(dir / obj_list_name(split.name), ignored))
-      report.problems.push_back(obj_list_name(split.name) + ": missing");
+    if (!fs::is_regular_file(dir / tree_list_name(plan, split.name), ignored))
+      report.problems.push_back(tree_list_name(plan, split.name) + ": missing");
   }
   if (!report.ok()) return;
   const SampleMaker parameters(plan, model);
-  const std::vector<std::int32_t> faces(model.arrays().faces.data(),
-                                        model.arrays().faces.data() + model.arrays().faces.size());
-  const std::string face_lines = io::obj_face_lines(faces);
+  const TreeFaces faces = tree_faces(plan, model);
   for (const std::int64_t mesh : pick_distinct(options, plan.identities * plan.poses)) {
     const std::int64_t i = mesh / plan.poses, p = mesh % plan.poses;
-    const std::string text = obj_mesh_text(plan, parameters, model, i, p, face_lines);
-    const std::vector<std::byte> stored = io::read_file_bytes(dir / obj_mesh_name(plan, i, p));
+    const std::string text = tree_mesh_bytes(plan, parameters, model, i, p, faces);
+    const std::vector<std::byte> stored = io::read_file_bytes(dir / tree_mesh_name(plan, i, p));
     if (stored.size() != text.size() || std::memcmp(stored.data(), text.data(), text.size()) != 0)
-      report.problems.push_back(obj_mesh_name(plan, i, p) + ": differs from its regeneration");
+      report.problems.push_back(tree_mesh_name(plan, i, p) + ": differs from its regeneration");
     ++report.regenerated;
   }
 }
@@ -290,7 +287,7 @@ VerifyReport verify_dataset(const fs::path& dir, const fs::path& model_path,
   if (plan.layout == Layout::kH5)
     verify_shards(dir, plan, manifest, model, options, report);
   else
-    verify_obj_tree(dir, plan, model, options, report);
+    verify_mesh_tree(dir, plan, model, options, report);
   return report;
 }
 

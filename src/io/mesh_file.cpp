@@ -281,13 +281,10 @@ std::pair<bool, std::string> with_openmesh_messages(const std::function<bool()>&
   return {ok, said};
 }
 
-// Formats the mesh with OpenMesh's writer for the path's extension into memory, then writes the
-// bytes through the one checked, synced, atomic path (io/file.hpp): OpenMesh's own file writer
-// reported success on a full disk and left a truncated file.
-void write_through_openmesh(const std::filesystem::path& path, const TriangleMesh& mesh,
-                            const VertexAttributes& attributes, OpenMesh::IO::Options options,
-                            std::string_view format_name) {
-  const std::string where = path.string();
+// The mesh formatted by OpenMesh's writer `format_name` into memory; Error naming `where`.
+std::string openmesh_bytes(const TriangleMesh& mesh, const VertexAttributes& attributes,
+                           OpenMesh::IO::Options options, std::string_view format_name,
+                           const std::string& where) {
   if (mesh.vertices.cols() != 3)
     fail(where, "vertices: expected V×3, got " + std::to_string(mesh.vertices.cols()) + " columns");
   check_faces(mesh, where);
@@ -299,7 +296,16 @@ void write_through_openmesh(const std::filesystem::path& path, const TriangleMes
   if (!formatted || !text)
     fail(where, "cannot format the mesh (OpenMesh's " + std::string(format_name) +
                     " writer failed" + (said.empty() ? "" : ": " + said) + ")");
-  const std::string bytes = std::move(text).str();
+  return std::move(text).str();
+}
+
+// Formats the mesh into memory, then writes the bytes through the one checked, synced, atomic
+// path (io/file.hpp): OpenMesh's own file writer reported success on a full disk and left a
+// truncated file.
+void write_through_openmesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                            const VertexAttributes& attributes, OpenMesh::IO::Options options,
+                            std::string_view format_name) {
+  const std::string bytes = openmesh_bytes(mesh, attributes, options, format_name, path.string());
   write_file_atomically(path, std::as_bytes(std::span(bytes)));
 }
 
@@ -312,12 +318,17 @@ void check_attribute_rows(const std::string& where, const char* name, Eigen::Ind
 
 }  // namespace
 
-void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
-  const MeshFormat format = format_or_fail(path, true);
+std::string mesh_file_bytes(const TriangleMesh& mesh, MeshFormat format, std::string_view where) {
+  SMPLSYNTH_CHECK(format != MeshFormat::kOff);
   OpenMesh::IO::Options options;
   if (format == MeshFormat::kPly)
     options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::LSB;
-  write_through_openmesh(path, mesh, VertexAttributes{}, options, to_string(format));
+  return openmesh_bytes(mesh, VertexAttributes{}, options, to_string(format), std::string(where));
+}
+
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh) {
+  const std::string bytes = mesh_file_bytes(mesh, format_or_fail(path, true), path.string());
+  write_file_atomically(path, std::as_bytes(std::span(bytes)));
 }
 
 std::optional<ExportFormat> export_format_of(const std::filesystem::path& path) {

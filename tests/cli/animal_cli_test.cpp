@@ -1,15 +1,22 @@
-// The animal benchmark's inputs: identities from SMAL's data file (generate --smal-data).
+// The animal benchmark's inputs and outputs: identities from SMAL's data file (generate
+// --smal-data) and the ply-tree layout 3D-CoreNet's animal loaders read.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "cli/run_smplsynth.hpp"
 #include "cli/small_plan.hpp"
+#include "smplsynth/body/default_body.hpp"
 #include "smplsynth/body/smal_data.hpp"
 #include "smplsynth/core/sha256.hpp"
 #include "smplsynth/dataset/manifest.hpp"
+#include "smplsynth/dataset/mesh_tree.hpp"
+#include "smplsynth/dataset/protocol.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/io/mesh_file.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -72,6 +79,79 @@ TEST(GenerateSmalData, RefusesAFileThatIsNotSmalsDataAndOtherPresets) {
                                     (dir / "c").string(), "--quiet"}),
                          2, {"--smal-data", "--preset smal"}));
   EXPECT_FALSE(fs::exists(dir / "a") || fs::exists(dir / "b") || fs::exists(dir / "c"));
+}
+
+std::vector<std::string> small_animal(const fs::path& out, const std::string& layout) {
+  return {"generate", "--model", "default-animal", "--ranges", "smal:3", "--identities", "2",
+          "--triplets", "4", "--layout", layout, "--out", out.string(), "--quiet"};
+}
+
+TEST(PlyTree, WritesToyPlyFilesAsPymeshReadsThemWithTheH5LayoutsVertices) {
+  ScratchDir dir;
+  run_ok(small_animal(dir / "t", "ply-tree"));
+  run_ok(small_animal(dir / "h", "h5"));
+  // The names 3D-CoreNet's loader opens (data_path + 'toy_' + i + '_' + p + '.ply').
+  for (int i = 0; i < 2; ++i)
+    for (int p = 0; p < 3; ++p)
+      EXPECT_TRUE(fs::is_regular_file(dir / "t" /
+                                      ("toy_" + std::to_string(i) + "_" + std::to_string(p) + ".ply")));
+  // The header rply (pymesh's reader) parses: x y z floats, a uchar-counted int list.
+  const std::string bytes = testing::read_text(dir / "t/toy_1_2.ply");
+  const std::string end = "end_header\n";
+  const std::size_t body = bytes.find(end) + end.size();
+  const std::string header = bytes.substr(0, body);
+  EXPECT_EQ(header.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u) << header;
+  EXPECT_NE(header.find("element vertex 3889\nproperty float x\nproperty float y\n"
+                        "property float z\nelement face 7774\n"
+                        "property list uchar int vertex_indices\nend_header\n"),
+            std::string::npos)
+      << header;
+  EXPECT_EQ(bytes.size(), body + 3889 * 12 + 7774 * 13);
+  EXPECT_EQ(bytes[body + 3889 * 12], '\3');  // the first face's corner count
+
+  // Each triplet's target in the h5 layout is the tree's file of its (identity, pose), exactly.
+  const body::Model animal = body::load_default_animal();
+  const dataset::ShardReader shard(dir / "h/train/shard-00000.h5");
+  for (int n = 0; n < 4; ++n) {
+    const std::vector<std::int32_t> index =
+        io::to_c_order<std::int32_t>(shard.read(dataset::Role::kTarget, "index", n, 1), "index");
+    const io::TriangleMesh mesh = io::read_mesh(
+        dir / "t" / ("toy_" + std::to_string(index[0]) + "_" + std::to_string(index[1]) + ".ply"));
+    const std::vector<float> stored = shard.vertices(dataset::Role::kTarget, n);
+    ASSERT_EQ(mesh.vertices.rows(), 3889);
+    for (int k = 0; k < 3889; ++k)
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(mesh.vertices(k, c), stored[3 * k + c]) << n;
+    EXPECT_EQ(mesh.faces, animal.arrays().faces);
+  }
+  // The train list, in the loaders' line form, names files that exist.
+  const std::string list = testing::read_text(dir / "t/animal_train_list");
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 4);
+  EXPECT_EQ(list.rfind("toy_", 0), 0u);
+  const std::vector<dataset::TripletDraw> listed = [&] {
+    testing::write_bytes(dir / "list", list);
+    return dataset::read_triplet_list(dir / "list");
+  }();
+  EXPECT_EQ(listed.size(), 4u);
+
+  const Result verified = run_ok({"verify", (dir / "t").string(), "--model", "default-animal"});
+  EXPECT_NE(verified.out.find("OK (6 files"), std::string::npos) << verified.out;
+  // A damaged mesh is found by its regeneration; --resume keeps what is there.
+  testing::write_bytes(dir / "t/toy_0_0.ply", bytes);
+  EXPECT_EQ(smplsynth({"verify", (dir / "t").string(), "--model", "default-animal", "--sample",
+                       "6"}).status,
+            1);
+}
+
+TEST(PlyTree, TheAnimalProtocolsTestListIsThePublishedOneByteForByte) {
+  dataset::PlanRequest request;
+  request.preset = dataset::Preset::kSmal;
+  request.layout = dataset::Layout::kPlyTree;
+  const dataset::Plan plan = dataset::make_plan(request);
+  EXPECT_EQ(dataset::tree_list_name(plan, "test"), "animal_test_list");  // test.py's name
+  EXPECT_EQ(dataset::tree_list_name(plan, "train"), "animal_train_list");
+  EXPECT_EQ(dataset::tree_list_text(plan, plan.split("test")),
+            testing::read_text(dataset::protocol_lists_dir() / "3d-corenet-animal_test_list"));
+  EXPECT_EQ(dataset::tree_mesh_name(plan, 40, 540), "toy_40_540.ply");
 }
 
 }  // namespace

@@ -177,7 +177,7 @@ TEST(Cli, MistypedEnumValuesGetTheNamesAndASuggestion) {
   const Result layout = smplsynth({"generate", "--out", (dir / "d").string(), "--layout", "h55"});
   EXPECT_EQ(layout.status, 2);
   EXPECT_NE(layout.err.find("--layout"), std::string::npos) << layout.err;
-  EXPECT_NE(layout.err.find("unknown value 'h55'; expected h5 or npt-obj; did you mean 'h5'?"),
+  EXPECT_NE(layout.err.find("unknown value 'h55'; expected h5, npt-obj or ply-tree; did you mean 'h5'?"),
             std::string::npos)
       << layout.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "d"));

@@ -10,16 +10,20 @@
 namespace smplsynth::dataset {
 
 enum class Layout {
-  kH5,      // "h5": HDF5 shards per split, joined by the index dataset.h5 (docs/format.md)
-  kNptObj,  // "npt-obj": one OBJ per (identity, pose), id{i}_{p}.obj, as NPT's data is released
+  kH5,       // "h5": HDF5 shards per split, joined by the index dataset.h5 (docs/format.md)
+  kNptObj,   // "npt-obj": one OBJ per (identity, pose), id{i}_{p}.obj, as NPT's data is released
+  kPlyTree,  // "ply-tree": one PLY per (identity, pose), toy_{i}_{p}.ply, as 3D-CoreNet's SMAL
+             // loaders read them (mesh_tree.hpp)
 };
+// The layouts of one file per mesh (mesh_tree.hpp), rather than shards of triplets.
+inline bool is_mesh_tree(Layout layout) { return layout != Layout::kH5; }
 enum class Compression {
   kNone,  // "none"
   kGzip,  // "gzip": shuffle + deflate
 };
 
-inline constexpr std::array<NamedValue<Layout>, 2> kLayoutNames{
-    {{Layout::kH5, "h5"}, {Layout::kNptObj, "npt-obj"}}};
+inline constexpr std::array<NamedValue<Layout>, 3> kLayoutNames{
+    {{Layout::kH5, "h5"}, {Layout::kNptObj, "npt-obj"}, {Layout::kPlyTree, "ply-tree"}}};
 inline constexpr std::array<NamedValue<Compression>, 2> kCompressionNames{
     {{Compression::kNone, "none"}, {Compression::kGzip, "gzip"}}};
 

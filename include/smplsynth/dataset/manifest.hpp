@@ -28,8 +28,8 @@ struct Manifest {
   std::string command;              // the plan's command
   std::string plan_json;            // plan_json(plan)
   Layout layout = Layout::kH5;
-  std::vector<ShardRecord> shards;  // h5 layout: in plan order; npt-obj: none
-  std::int64_t files = 0;           // npt-obj: the OBJ files written
+  std::vector<ShardRecord> shards;  // h5 layout: in plan order; a mesh tree: none
+  std::int64_t files = 0;           // a mesh tree (npt-obj, ply-tree): the mesh files written
   // With plan.reject_intersecting: per pose source, the draws made again (samples.hpp).
   std::vector<std::int64_t> poses_redrawn;
 };

@@ -52,6 +52,14 @@ TriangleMesh read_mesh(const std::filesystem::path& path);
 // in [0, V).
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
 
+// The bytes write_mesh() puts in a file of `format` (kObj or kPly), for callers that write many
+// files their own way (a dataset's tree of meshes, synced once at the end). A PLY file is
+//   ply / format binary_little_endian 1.0 / element vertex V / property float x, y, z (one line
+//   each) / element face F / property list uchar int vertex_indices / end_header
+// then V·12 bytes of float32 positions and F·13 bytes (a count byte 3, three int32 indices).
+// Error naming `where` as write_mesh() does.
+std::string mesh_file_bytes(const TriangleMesh& mesh, MeshFormat format, std::string_view where);
+
 // What export_mesh() writes besides positions and faces; each array may be empty (not written).
 struct VertexAttributes {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> normals;  // V×3, unit
