@@ -149,4 +149,8 @@ std::span<const int> smpl_parents() {
   return family_layout(ModelFamily::kSmpl).parents;
 }
 
+BodyAxes body_axes(std::optional<ModelFamily> family) {
+  return family == ModelFamily::kSmal ? kSmalAxes : kSmplAxes;
+}
+
 }  // namespace smplsynth::body

@@ -91,10 +91,17 @@ body::Model dataset_model(const CheckCliOptions& options, const dataset::Dataset
   return body::load_model(path);
 }
 
+// The view of the sheets' pictures, in the body's terms: a person from the front, an animal (the
+// SMAL family, long rather than tall) from its side.
+render::View sheet_view(const body::Model& model) {
+  return model.family() == body::ModelFamily::kSmal ? render::View::kSide : render::View::kFront;
+}
+
 // The best and the worst `pairs` triplets of every split, rerun for their meshes.
 void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& network,
                  const std::vector<dataset::DatasetSplit>& splits,
-                 const std::vector<transfer::SplitCheck>& checks, int pairs) {
+                 const std::vector<transfer::SplitCheck>& checks, int pairs,
+                 const body::Model& model) {
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
     const transfer::PmdSummary& summary = checks[s].method(transfer::kNetworkMethod).pmd;
@@ -109,7 +116,10 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
           {std::move(m.identity), std::move(m.pose), std::move(m.prediction), std::move(m.target)});
     }
   }
-  render::write_transfer_sheet(path, rows, faces_of(splits.front()));
+  render::TransferSheetOptions options;
+  options.view = sheet_view(model);
+  options.axes = body::body_axes(model.family());
+  render::write_transfer_sheet(path, rows, faces_of(splits.front()), options);
 }
 
 // Per split, the error map as a coloured PLY of the rest mesh and a front/back picture, all on
@@ -133,7 +143,8 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
     colours.colours = render::vertex_error_colours(split.error_map.mean_error, ramp);
     io::export_mesh(dir / files.ply, {a.v_template, a.faces}, colours);
     render::write_error_map_picture(dir / files.png, a.v_template, a.faces,
-                                    split.error_map.mean_error, ramp);
+                                    split.error_map.mean_error, ramp, 256, 400,
+                                    body::body_axes(model.family()));
     split.error_map.files = files;
   }
 }
@@ -178,7 +189,9 @@ void check_identity_meshes_readable(const std::vector<std::filesystem::path>& fi
 // memory holds one mesh and the sheet's cells, whatever the folder's size.
 void check_identity_meshes(const CheckCliOptions& options, const transfer::CheckMethods& methods,
                            const std::vector<std::filesystem::path>& files,
-                           const dataset::DatasetSplit& split, transfer::CheckReport& report) {
+                           const dataset::DatasetSplit& split, const body::Model& model,
+                           transfer::CheckReport& report) {
+  const render::View view = sheet_view(model);
   const std::int64_t pairs =
       std::min<std::int64_t>(std::max(options.sheet_pairs, 1), split.reader.num_samples());
   std::vector<std::vector<render::SheetCell>> cells;
@@ -199,16 +212,19 @@ void check_identity_meshes(const CheckCliOptions& options, const transfer::Check
         row.network_vs_skeleton =
             transfer::mesh_errors(*out.network, out.skeleton).mean_vertex_error;
       if (m < kSheetIdentityMeshes)
-        cells.push_back({{mesh.vertices, {kIdentityColour}},
-                         {out.pose, {kPoseColour}},
+        cells.push_back({{mesh.vertices, {kIdentityColour}, view},
+                         {out.pose, {kPoseColour}, view},
                          {out.network ? *out.network : out.skeleton,
-                          {out.network ? kNetworkColour : kSkeletonColour}},
-                         {out.skeleton, {kSkeletonColour}}});
+                          {out.network ? kNetworkColour : kSkeletonColour},
+                          view},
+                         {out.skeleton, {kSkeletonColour}, view}});
     }
   }
   if (!options.report.empty() && options.sheet_pairs > 0) {
+    render::SheetOptions sheet;
+    sheet.axes = body::body_axes(model.family());
     render::write_mesh_sheet(std::filesystem::path(options.report) / kIdentitySheetName, cells,
-                             faces_of(split));
+                             faces_of(split), sheet);
     report.identity_sheet = kIdentitySheetName;
     report.identity_sheet_meshes = static_cast<std::int64_t>(std::min(files.size(), kSheetIdentityMeshes));
   }
@@ -348,13 +364,13 @@ void run_check(const CheckCliOptions& options, Output& output) {
     report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
   if (!mesh_files.empty())
-    check_identity_meshes(options, methods, mesh_files, splits.front(), report);
+    check_identity_meshes(options, methods, mesh_files, splits.front(), model, report);
 
   // 3. The report: files in --report, the Markdown (or JSON) on stdout.
   if (!options.report.empty()) {
     if (network && options.sheet_pairs > 0) {
       write_sheet(std::filesystem::path(options.report) / kSheetName, *network, splits,
-                  report.splits, options.sheet_pairs);
+                  report.splits, options.sheet_pairs, model);
       report.contact_sheet = kSheetName;
     }
     write_error_maps(options.report, model, report);

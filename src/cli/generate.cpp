@@ -194,7 +194,7 @@ void render_dataset(const GenerateCliOptions& options, const dataset::Plan& plan
     for (std::int64_t row = 0; row < split.reader.num_samples(); ++row) {
       const std::vector<NamedMesh> meshes = triplet_meshes(split, row, model);
       const std::string name = meshes.front().name.substr(0, meshes.front().name.rfind('-'));
-      render_views(views, meshes, part, dir, name, false);
+      render_views(views, meshes, part, body::body_axes(model.family()), dir, name, false);
       progress.advance(std::int64_t(views.names.size()));
     }
   }

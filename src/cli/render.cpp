@@ -70,8 +70,8 @@ void run_render(const RenderOptions& options, Output& output) {
   if (error) fail(options.out, "cannot create the output folder (" + error.message() + ")");
 
   const std::vector<std::filesystem::path> written =
-      render_views(views, meshes, body::vertex_parts(model.arrays().weights), options.out,
-                   scene_name(options, meshes), true);
+      render_views(views, meshes, body::vertex_parts(model.arrays().weights),
+                   body::body_axes(model.family()), options.out, scene_name(options, meshes), true);
   if (!options.quiet)
     for (std::size_t view = 0; view < written.size(); ++view)
       output.out << "wrote " << written[view].string() << " and .png (" << views.width << "x"

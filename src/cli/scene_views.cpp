@@ -123,13 +123,15 @@ Views parse_views(const ViewOptions& options, const std::string& prefix) {
 std::vector<std::filesystem::path> render_views(const Views& views,
                                                 const std::vector<NamedMesh>& meshes,
                                                 const std::vector<std::int32_t>& part,
+                                                const body::BodyAxes& axes,
                                                 const std::filesystem::path& dir,
                                                 const std::string& name, bool preview) {
   std::vector<std::filesystem::path> written;
   for (std::size_t view = 0; view < views.rotations.size(); ++view) {
+    const Eigen::Matrix3d rotation = views.rotations[view] * render::world_from_body(axes);
     std::vector<render::SceneObject> objects = scene_objects(meshes, part);
-    render::place_side_by_side(objects, views.rotations[view].row(0).transpose());
-    const render::Camera camera = fit_view(views, views.rotations[view], objects);
+    render::place_side_by_side(objects, rotation.row(0).transpose());
+    const render::Camera camera = fit_view(views, rotation, objects);
     const render::Passes passes = render::render_passes(camera, objects, views.method);
     const std::filesystem::path stem = dir / (name + "-" + views.names[view]);
     render::write_pass_file(stem.string() + ".exr", passes);

@@ -45,10 +45,13 @@ Views parse_views(const ViewOptions& options, const std::string& prefix = "");
 
 // For each view: the meshes side by side along its right axis, a camera fitted to them all, the
 // passes (render/passes.hpp), written to DIR/NAME-VIEW.exr and, when `preview`, DIR/NAME-VIEW.png.
-// `part` is the model's vertex_parts(), used by meshes with its topology. Returns the EXR paths.
+// `part` is the model's vertex_parts(), used by meshes with its topology; `axes` the model's
+// (body::body_axes), so that the views are the body's: a SMAL animal stands, z up, as SMPL does.
+// Returns the EXR paths.
 std::vector<std::filesystem::path> render_views(const Views& views,
                                                 const std::vector<NamedMesh>& meshes,
                                                 const std::vector<std::int32_t>& part,
+                                                const body::BodyAxes& axes,
                                                 const std::filesystem::path& dir,
                                                 const std::string& name, bool preview);
 

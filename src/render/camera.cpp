@@ -59,6 +59,15 @@ Eigen::Matrix3d view_rotation(View view) {
   detail::check_failed("view_rotation: a View value outside the enum", __FILE__, __LINE__);
 }
 
+Eigen::Matrix3d world_from_body(const body::BodyAxes& axes) {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();
+  rotation(0, axes.left) = 1.0;     // world x: the body's left
+  rotation(1, axes.up) = 1.0;       // world y: up
+  rotation(2, axes.forward) = 1.0;  // world z: where the body faces
+  SMPLSYNTH_CHECK(rotation.determinant() == 1.0);
+  return rotation;
+}
+
 Eigen::Matrix3d orbit_rotation(double azimuth, double elevation) {
   if (!std::isfinite(azimuth) || !(std::abs(elevation) < 0.5 * M_PI))
     fail("camera", "expected a finite azimuth and an elevation in (-90, 90) degrees, got " +

@@ -36,7 +36,8 @@ VertexColours vertex_error_colours(const Eigen::VectorXd& values, const ErrorRam
 
 void write_error_map_picture(const std::filesystem::path& path, const RowMatrixXf& vertices,
                              const FaceMatrix& faces, const Eigen::VectorXd& values,
-                             const ErrorRamp& ramp, int cell_width, int cell_height) {
+                             const ErrorRamp& ramp, int cell_width, int cell_height,
+                             const body::BodyAxes& axes) {
   if (values.size() != vertices.rows())
     fail(path.string(), "expected " + std::to_string(vertices.rows()) + " per-vertex values, got " +
                             std::to_string(values.size()));
@@ -46,7 +47,7 @@ void write_error_map_picture(const std::filesystem::path& path, const RowMatrixX
     fail(path.string(), "faces: expected indices in [0, " + std::to_string(vertices.rows()) + ")");
   const std::vector<Eigen::Vector3f> colours = face_error_colours(values, faces, ramp);
   write_mesh_sheet(path, {{{vertices, colours, View::kFront}, {vertices, colours, View::kBack}}},
-                   faces, {cell_width, cell_height});
+                   faces, {cell_width, cell_height, axes});
 }
 
 }  // namespace smplsynth::render

@@ -36,8 +36,8 @@ void draw_separators(std::vector<std::uint8_t>& sheet, int width, int height, in
 
 void require_cells(const std::filesystem::path& path,
                    const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
-                   const SheetSize& size, std::size_t columns) {
-  const int cw = size.cell_width, ch = size.cell_height;
+                   const SheetOptions& options, std::size_t columns) {
+  const int cw = options.cell_width, ch = options.cell_height;
   if (rows.empty() || columns == 0) fail(path.string(), "a sheet needs at least one picture");
   if (cw < 8 || ch < 8 || cw * static_cast<long>(columns) > kMaxImageSide ||
       ch * static_cast<long>(rows.size()) > kMaxImageSide)
@@ -69,12 +69,12 @@ RowMatrixXf centred_on_box(const RowMatrixXf& mesh) {
 
 void write_mesh_sheet(const std::filesystem::path& path,
                       const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
-                      const SheetSize& size) {
+                      const SheetOptions& options) {
   std::size_t columns = 0;
   for (const std::vector<SheetCell>& row : rows)
     columns = std::max(columns, row.size());
-  require_cells(path, rows, faces, size, columns);
-  const int cw = size.cell_width, ch = size.cell_height;
+  require_cells(path, rows, faces, options, columns);
+  const int cw = options.cell_width, ch = options.cell_height;
   const int width = cw * static_cast<int>(columns), height = ch * static_cast<int>(rows.size());
   std::vector<std::uint8_t> sheet(static_cast<std::size_t>(3) * width * height, 255);
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -89,7 +89,8 @@ void write_mesh_sheet(const std::filesystem::path& path,
     }
     std::map<View, Camera> cameras;
     for (const auto& [view, all] : seen)
-      cameras.emplace(view, fit_camera(view, all, cw, ch));
+      cameras.emplace(view,
+                      fit_camera(view_rotation(view) * world_from_body(options.axes), all, cw, ch));
     // 3. The cells.
     for (std::size_t c = 0; c < rows[r].size(); ++c) {
       const SheetCell& cell = rows[r][c];

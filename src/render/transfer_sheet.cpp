@@ -39,12 +39,13 @@ void write_transfer_sheet(const std::filesystem::path& path,
       fail(path.string(),
            "faces: expected indices in [0, " + std::to_string(row.identity.rows()) + ")");
     cells.push_back(
-        {{row.identity, {kIdentityColour}},
-         {row.pose, {kPoseColour}},
-         {row.prediction, error_colours(row.prediction, row.target, faces, options.error_scale)},
-         {row.target, {kTargetColour}}});
+        {{row.identity, {kIdentityColour}, options.view},
+         {row.pose, {kPoseColour}, options.view},
+         {row.prediction, error_colours(row.prediction, row.target, faces, options.error_scale),
+          options.view},
+         {row.target, {kTargetColour}, options.view}});
   }
-  write_mesh_sheet(path, cells, faces, {options.cell_width, options.cell_height});
+  write_mesh_sheet(path, cells, faces, {options.cell_width, options.cell_height, options.axes});
 }
 
 }  // namespace smplsynth::render

@@ -15,6 +15,7 @@
 #include "smplsynth/dataset/mesh_tree.hpp"
 #include "smplsynth/dataset/protocol.hpp"
 #include "smplsynth/dataset/shard_reader.hpp"
+#include "smplsynth/io/exr_file.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/mesh_file.hpp"
 #include "support/test_data.hpp"
@@ -92,9 +93,10 @@ TEST(PlyTree, WritesToyPlyFilesAsPymeshReadsThemWithTheH5LayoutsVertices) {
   run_ok(small_animal(dir / "h", "h5"));
   // The names 3D-CoreNet's loader opens (data_path + 'toy_' + i + '_' + p + '.ply').
   for (int i = 0; i < 2; ++i)
-    for (int p = 0; p < 3; ++p)
-      EXPECT_TRUE(fs::is_regular_file(dir / "t" /
-                                      ("toy_" + std::to_string(i) + "_" + std::to_string(p) + ".ply")));
+    for (int p = 0; p < 3; ++p) {
+      const std::string name = "toy_" + std::to_string(i) + "_" + std::to_string(p) + ".ply";
+      EXPECT_TRUE(fs::is_regular_file(dir / "t" / name)) << name;
+    }
   // The header rply (pymesh's reader) parses: x y z floats, a uchar-counted int list.
   const std::string bytes = testing::read_text(dir / "t/toy_1_2.ply");
   const std::string end = "end_header\n";
@@ -152,6 +154,35 @@ TEST(PlyTree, TheAnimalProtocolsTestListIsThePublishedOneByteForByte) {
   EXPECT_EQ(dataset::tree_list_text(plan, plan.split("test")),
             testing::read_text(dataset::protocol_lists_dir() / "3d-corenet-animal_test_list"));
   EXPECT_EQ(dataset::tree_mesh_name(plan, 40, 540), "toy_40_540.ply");
+}
+
+// The (columns, rows) the covered pixels of a render's EXR span.
+std::pair<int, int> covered_extent(const fs::path& exr) {
+  const io::ExrImage image = io::read_exr(exr);
+  const std::vector<float>& object = image.find("object")->values;
+  int left = image.width, right = -1, top = image.height, bottom = -1;
+  for (int r = 0; r < image.height; ++r)
+    for (int c = 0; c < image.width; ++c)
+      if (object[static_cast<std::size_t>(r * image.width + c)] >= 0) {
+        left = std::min(left, c), right = std::max(right, c);
+        top = std::min(top, r), bottom = std::max(bottom, r);
+      }
+  return {right - left + 1, bottom - top + 1};
+}
+
+TEST(AnimalRender, TheZUpAnimalStandsInTheBodysViews) {
+  ScratchDir dir;
+  const body::Model animal = body::load_default_animal();
+  io::write_mesh(dir / "rest.ply", {animal.arrays().v_template, animal.arrays().faces});
+  run_ok({"render", "--model", "default-animal", (dir / "rest.ply").string(), "--camera",
+          "front,side", "--size", "128x128", "--out", (dir / "out").string(), "--quiet"});
+  // Face on it is narrow and tall (0.4 m across, 1.06 m from paws to ears); from its side long
+  // (1.69 m nose to tail). Taken for y up, the front view would look down on its back instead.
+  const auto [front_columns, front_rows] = covered_extent(dir / "out/rest-front.exr");
+  EXPECT_GT(2 * front_rows, 3 * front_columns);
+  const auto [side_columns, side_rows] = covered_extent(dir / "out/rest-side.exr");
+  EXPECT_GT(side_columns, side_rows);
+  EXPECT_GT(side_columns, 100);  // the length fills the image's width, inside the margins
 }
 
 }  // namespace

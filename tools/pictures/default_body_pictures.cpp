@@ -32,14 +32,11 @@ struct Sheet {
   std::vector<Eigen::Matrix3d> views;  // world→camera rotations
 };
 
-// The animal's axes (x forward, y left, z up) as the renderer's world (SMPL's: y up, facing +z,
-// left at +x), so the standard views see it as they see the body.
-const Eigen::Matrix3d kAnimalToWorld = (Eigen::Matrix3d() << 0, 1, 0, 0, 0, 1, 1, 0, 0).finished();
-
 Eigen::Matrix3d animal_view(double azimuth_degrees, double elevation_degrees) {
   constexpr double kDegree = 3.14159265358979323846 / 180;
+  // The animal's axes turned into the renderer's world, so the views see it as they see the body.
   return render::orbit_rotation(azimuth_degrees * kDegree, elevation_degrees * kDegree) *
-         kAnimalToWorld;
+         render::world_from_body(smplsynth::body::kSmalAxes);
 }
 
 // SMPL's 24 part colours; joints past them (the animal's tail and jaw) in darker copies.

@@ -49,6 +49,17 @@ std::optional<ModelFamily> family_of_tree(std::span<const int> parents);
 // range table may use.
 std::span<const std::string> family_joint_names();
 
+// How a model's body lies along its axes: the axis (0 x, 1 y, 2 z) it faces along, the one to its
+// left and the one up, each in its positive direction.
+struct BodyAxes {
+  int forward, left, up;
+  bool operator==(const BodyAxes&) const = default;
+};
+inline constexpr BodyAxes kSmplAxes{2, 0, 1};  // SMPL's: faces +z, left +x, y up (design.md §3)
+inline constexpr BodyAxes kSmalAxes{0, 1, 2};  // SMAL's: head at +x, left +y, z up
+// SMAL's axes for kSmal; SMPL's for the other families and for a custom model (nullopt).
+BodyAxes body_axes(std::optional<ModelFamily> family);
+
 // SMPL-X v1.0's shapedirs columns: 10 shape, then 10 expression (v1.1 has 300 + 100).
 inline constexpr int kSmplxV10ShapeColumns = 20;
 

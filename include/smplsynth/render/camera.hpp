@@ -2,6 +2,7 @@
 //
 // Conventions (used by the whole render module):
 //   world   SMPL axes (docs/design.md §3): y up, the body faces +z, the body's left is +x; metres.
+//           A model of other axes (SMAL's: z up) is turned into them first (world_from_body).
 //   camera  right-handed: x right, y up, z towards the viewer; the camera looks along −z.
 //           p_camera = rotation · (p_world − centre).
 //   image   H×W pixels (H rows, W columns), row-major, row 0 at the top; pixel (column c,
@@ -19,6 +20,7 @@
 #include <optional>
 #include <string_view>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/body/model.hpp"
 #include "smplsynth/core/named_values.hpp"
 
@@ -55,6 +57,12 @@ inline Projection parse_projection(std::string_view name, std::string_view field
 // The world→camera rotation of `view` (rows: the camera's right, up and towards-viewer axes in
 // world coordinates); a proper rotation (det = +1).
 Eigen::Matrix3d view_rotation(View view);
+
+// The rotation that turns a body of `axes` into the world's (SMPL's): p_world = R · p_model, so that
+// every view sees any model as it sees SMPL's: view_rotation(kSide) · world_from_body(kSmalAxes)
+// looks at an animal's left flank, standing, head towards the image's left. Rows: the model's
+// left, up and forward axes; identity for kSmplAxes. `axes` must make a right-handed frame.
+Eigen::Matrix3d world_from_body(const body::BodyAxes& axes);
 
 // The world→camera rotation of a camera orbiting the body (the "custom" view): it looks at the
 // body from the direction (sin a · cos e, sin e, cos a · cos e) with up as near +y as it can be:

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/render/vertex_colours.hpp"
 
@@ -34,8 +35,10 @@ VertexColours vertex_error_colours(const Eigen::VectorXd& values, const ErrorRam
 // coloured per face by face_error_colours: an RGB PNG written atomically. Throws Error as
 // write_mesh_sheet does, for values that are not V, and for a ramp with low ≥ high.
 //   vertices  V×3, metres (e.g. the model's v_template)
+//   axes      the model's (world_from_body): front and back are the body's, a SMAL animal stands
 void write_error_map_picture(const std::filesystem::path& path, const RowMatrixXf& vertices,
                              const FaceMatrix& faces, const Eigen::VectorXd& values,
-                             const ErrorRamp& ramp, int cell_width = 256, int cell_height = 400);
+                             const ErrorRamp& ramp, int cell_width = 256, int cell_height = 400,
+                             const body::BodyAxes& axes = body::kSmplAxes);
 
 }  // namespace smplsynth::render

@@ -21,20 +21,23 @@ struct SheetCell {
   View view = View::kFront;
 };
 
-struct SheetSize {
+struct SheetOptions {
   int cell_width = 160;  // pixels per picture
   int cell_height = 256;
+  // The meshes' model's axes (world_from_body), so that each view is the body's.
+  body::BodyAxes axes = body::kSmplAxes;
 };
 
 // Writes the sheet as an RGB PNG (atomically, png.hpp): rows top to bottom, W = (the longest
 // row's cells) · cell_width. Steps per row: 1. centre every mesh on its bounding box; 2. per view,
-// one camera (fit_camera) framing all the row's meshes seen from it, so that sizes compare within
+// one camera (fit_camera, the view turned by world_from_body(options.axes), so that a z-up animal
+// stands) framing all the row's meshes seen from it, so that sizes compare within
 // the row; 3. each cell rasterised and shaded (shade.hpp). Cells are separated by 1-pixel grey
 // lines; a short row leaves its last cells white. Throws Error for no rows, a cell whose mesh is
 // not V×3 with V = the first cell's, faces out of range, colours of another count than 1 or F, or
 // a sheet larger than kMaxImageSide.
 void write_mesh_sheet(const std::filesystem::path& path,
                       const std::vector<std::vector<SheetCell>>& rows, const FaceMatrix& faces,
-                      const SheetSize& size = {});
+                      const SheetOptions& options = {});
 
 }  // namespace smplsynth::render

@@ -194,5 +194,39 @@ TEST(FitCamera, RejectsBadInput) {
       {"camera", "margin"}));
 }
 
+// The image-space extent (columns, rows) of `vertices` seen by a camera fitted to them.
+Eigen::Vector2d image_extent(const Eigen::Matrix3d& rotation, const RowMatrixXf& vertices) {
+  const Camera camera = fit_camera(rotation, vertices, 200, 200);
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(1e9), high = -low;
+  for (Eigen::Index v = 0; v < vertices.rows(); ++v) {
+    const Eigen::Vector3d p = camera.project(vertices.row(v).transpose().cast<double>());
+    low = low.cwiseMin(p.head<2>());
+    high = high.cwiseMax(p.head<2>());
+  }
+  return high - low;
+}
+
+TEST(WorldFromBody, StandsAZUpBodyUprightInEveryView) {
+  EXPECT_TRUE(world_from_body(body::kSmplAxes).isIdentity(0.0));
+  const Eigen::Matrix3d animal = world_from_body(body::kSmalAxes);
+  EXPECT_EQ(animal.determinant(), 1.0);
+  EXPECT_EQ(animal * kZ, kY);  // z up becomes the world's up
+  EXPECT_EQ(animal * kX, kZ);  // the head at +x faces where SMPL faces
+  // A post standing in SMAL's axes: 0.2 m square, 1 m tall along z; its corners.
+  RowMatrixXf post(8, 3);
+  for (int c = 0; c < 8; ++c)
+    post.row(c) << 0.2f * (c & 1), 0.2f * ((c >> 1) & 1), 1.0f * ((c >> 2) & 1);
+  for (View view : {View::kFront, View::kSide, View::kBack}) {
+    const Eigen::Vector2d upright = image_extent(view_rotation(view) * animal, post);
+    EXPECT_GT(upright.y(), 3 * upright.x()) << to_string(view);  // rows ≫ columns: standing
+  }
+  // Taken for SMPL's axes, the same post lies along the side view's image rows.
+  const Eigen::Vector2d lying = image_extent(view_rotation(View::kSide), post);
+  EXPECT_GT(lying.x(), 3 * lying.y());
+  // From the side an animal's head (+x) is on the image's left, as a body faces image-left.
+  const Eigen::Matrix3d side = view_rotation(View::kSide) * animal;
+  EXPECT_LT((side * kX).x(), 0.0);
+}
+
 }  // namespace
 }  // namespace smplsynth::render
