@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import smplsynth
 import torch
-from conftest import TINY_MODEL, run_cli
+from conftest import DATA, TINY_MODEL, run_cli
 from torch_dataset import BatchFaces, collate_triplets, npt_item
 from torch_triplets import OnTheFlyTriplets
 
@@ -182,3 +182,18 @@ def test_shared_faces_cross_from_forked_workers():
         assert all(torch.equal(faces[b], dataset.faces) for b in range(len(faces)))
         for b in range(len(faces)):
             assert torch.equal(batch["target_vertices"][b], dataset[2 * k + b]["target_vertices"])
+
+
+def test_the_smal_presets_identities_come_from_smals_data_file_as_generate_takes_them():
+    """smal_data= is generate's --smal-data: identity i's betas are row i of toys_betas."""
+    import pickle
+    data = DATA / "smal_data_py2.pkl"
+    with open(data, "rb") as f:
+        toys = pickle.load(f, encoding="latin1")["toys_betas"]
+    triplets = smplsynth.Triplets(preset="smal", split="test", model="default-animal",
+                                  smal_data=str(data), triplets=2)
+    assert len(triplets) == 400
+    for k in (0, 17, 399):
+        identity = triplets[k]["identity"]
+        np.testing.assert_array_equal(identity["betas"],
+                                      toys[identity["index"][0]].astype(np.float32))
