@@ -18,6 +18,7 @@
 #include "smplsynth/io/exr_file.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/mesh_file.hpp"
+#include "support/pickle_bytes.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -68,8 +69,25 @@ TEST(GenerateSmalData, TheIdentitiesAreTheDataFilesToysAndThePlanRecordsTheFile)
   EXPECT_NE(smplsynth(resume).status, 0);
 }
 
+// A pickled dict {"toys_betas": zeros (rows, cols) float64}, as SMAL's data file holds it.
+std::string toys_pickle(int rows, int cols) {
+  namespace pb = testing::pickle_bytes;
+  const std::string zeros(static_cast<std::size_t>(8 * rows * cols), '\0');
+  return pb::proto(2) + "}" + pb::short_binstring("toys_betas") +
+         pb::ndarray_ops(pb::binint1(rows) + pb::binint1(cols) + pb::kTuple2, pb::dtype("f8"),
+                         false, zeros) +
+         "s.";
+}
+
 TEST(GenerateSmalData, RefusesAFileThatIsNotSmalsDataAndOtherPresets) {
   ScratchDir dir;
+  // The default animal has 41 shape components; the preset needs 41 toys.
+  testing::write_bytes(dir / "wide.pkl", toys_pickle(41, 42));
+  EXPECT_TRUE(fails_with(smplsynth(smal_with(dir / "w", dir / "wide.pkl")), 1,
+                         {"wide.pkl: toys_betas", "at most 41 betas", "got (41,42)"}));
+  testing::write_bytes(dir / "few.pkl", toys_pickle(40, 3));
+  EXPECT_TRUE(fails_with(smplsynth(smal_with(dir / "f", dir / "few.pkl")), 1,
+                         {"few.pkl: toys_betas", "at least 41 toys", "got (40,3)"}));
   EXPECT_TRUE(fails_with(smplsynth(smal_with(dir / "a", data_path("tiny_model_py2.pkl"))), 2,
                          {"--smal-data", "tiny_model_py2.pkl: toys_betas", "missing",
                           "v_template"}));
@@ -79,7 +97,7 @@ TEST(GenerateSmalData, RefusesAFileThatIsNotSmalsDataAndOtherPresets) {
                                     data_path("smal_data_py2.pkl").string(), "--out",
                                     (dir / "c").string(), "--quiet"}),
                          2, {"--smal-data", "--preset smal"}));
-  EXPECT_FALSE(fs::exists(dir / "a") || fs::exists(dir / "b") || fs::exists(dir / "c"));
+  for (const char* out : {"w", "f", "a", "b", "c"}) EXPECT_FALSE(fs::exists(dir / out)) << out;
 }
 
 std::vector<std::string> small_animal(const fs::path& out, const std::string& layout) {
