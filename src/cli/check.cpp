@@ -106,10 +106,17 @@ std::string sheet_label(const std::string& split, const char* ranking, std::size
   return label.str();
 }
 
+// The view of the sheets' pictures, in the body's terms: a person from the front, an animal (the
+// SMAL family, long rather than tall) from its side.
+render::View sheet_view(const body::Model& model) {
+  return model.family() == body::ModelFamily::kSmal ? render::View::kSide : render::View::kFront;
+}
+
 // The best and the worst `pairs` triplets of every split, rerun for their meshes.
 void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& network,
                  const std::vector<dataset::DatasetSplit>& splits,
-                 const std::vector<transfer::SplitCheck>& checks, int pairs) {
+                 const std::vector<transfer::SplitCheck>& checks, int pairs,
+                 const body::Model& model) {
   std::vector<render::TransferSheetRow> rows;
   for (std::size_t s = 0; s < splits.size(); ++s) {
     const transfer::PmdSummary& summary = checks[s].method(transfer::kNetworkMethod).pmd;
@@ -122,7 +129,10 @@ void write_sheet(const std::filesystem::path& path, transfer::NptNetwork& networ
                         std::move(m.target), sheet_label(checks[s].split, ranking, r, t)});
       }
   }
-  render::write_transfer_sheet(path, rows, faces_of(splits.front()));
+  render::TransferSheetOptions options;
+  options.view = sheet_view(model);
+  options.axes = body::body_axes(model.family());
+  render::write_transfer_sheet(path, rows, faces_of(splits.front()), options);
 }
 
 // An error map's title: "test-seen, mean error per vertex: NPT original (weights/x.pt)", the
@@ -156,7 +166,8 @@ void write_error_maps(const std::filesystem::path& dir, const body::Model& model
     io::export_mesh(dir / files.ply, {a.v_template, a.faces}, colours);
     render::write_error_map_picture(dir / files.png, a.v_template, a.faces,
                                     split.error_map.mean_error, ramp,
-                                    error_map_title(report, split));
+                                    error_map_title(report, split), 256, 400,
+                                    body::body_axes(model.family()));
     split.error_map.files = files;
   }
 }
@@ -201,7 +212,9 @@ void check_identity_meshes_readable(const std::vector<std::filesystem::path>& fi
 // memory holds one mesh and the sheet's cells, whatever the folder's size.
 void check_identity_meshes(const CheckCliOptions& options, const transfer::CheckMethods& methods,
                            const std::vector<std::filesystem::path>& files,
-                           const dataset::DatasetSplit& split, transfer::CheckReport& report) {
+                           const dataset::DatasetSplit& split, const body::Model& model,
+                           transfer::CheckReport& report) {
+  const render::View view = sheet_view(model);
   const std::int64_t pairs =
       std::min<std::int64_t>(std::max(options.sheet_pairs, 1), split.reader.num_samples());
   std::vector<std::vector<render::SheetCell>> cells;
@@ -222,16 +235,19 @@ void check_identity_meshes(const CheckCliOptions& options, const transfer::Check
         row.network_vs_skeleton =
             transfer::mesh_errors(*out.network, out.skeleton).mean_vertex_error;
       if (m < kSheetIdentityMeshes)
-        cells.push_back({{mesh.vertices, {kIdentityColour}},
-                         {out.pose, {kPoseColour}},
+        cells.push_back({{mesh.vertices, {kIdentityColour}, view},
+                         {out.pose, {kPoseColour}, view},
                          {out.network ? *out.network : out.skeleton,
-                          {out.network ? kNetworkColour : kSkeletonColour}},
-                         {out.skeleton, {kSkeletonColour}}});
+                          {out.network ? kNetworkColour : kSkeletonColour},
+                          view},
+                         {out.skeleton, {kSkeletonColour}, view}});
     }
   }
   if (!options.report.empty() && options.sheet_pairs > 0) {
+    render::SheetOptions sheet;
+    sheet.axes = body::body_axes(model.family());
     render::write_mesh_sheet(std::filesystem::path(options.report) / kIdentitySheetName, cells,
-                             faces_of(split));
+                             faces_of(split), sheet);
     report.identity_sheet = kIdentitySheetName;
     report.identity_sheet_meshes = static_cast<std::int64_t>(std::min(files.size(), kSheetIdentityMeshes));
   }
@@ -371,13 +387,13 @@ void run_check(const CheckCliOptions& options, Output& output) {
     report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
   if (!mesh_files.empty())
-    check_identity_meshes(options, methods, mesh_files, splits.front(), report);
+    check_identity_meshes(options, methods, mesh_files, splits.front(), model, report);
 
   // 3. The report: files in --report, the Markdown (or JSON) on stdout.
   if (!options.report.empty()) {
     if (network && options.sheet_pairs > 0) {
       write_sheet(std::filesystem::path(options.report) / kSheetName, *network, splits,
-                  report.splits, options.sheet_pairs);
+                  report.splits, options.sheet_pairs, model);
       report.contact_sheet = kSheetName;
     }
     write_error_maps(options.report, model, report);

@@ -1,5 +1,5 @@
-// smplsynth generate — the main job: paired identity / pose / target meshes as HDF5 shards or an
-// NPT-style OBJ tree (docs/format.md).
+// smplsynth generate — the main job: paired identity / pose / target meshes as HDF5 shards or a
+// tree of mesh files, NPT's OBJ or 3D-CoreNet's animal PLY (docs/format.md).
 #include "smplsynth/dataset/generate.hpp"
 
 #include <csignal>
@@ -35,6 +35,7 @@ struct GenerateCliOptions {
   std::string model;
   std::vector<std::string> ranges;
   std::vector<std::string> poses_from;
+  std::string smal_data;
   std::string preset, protocol;
   std::int64_t identities = -1, poses = -1, triplets = -1, shard_size = 1000;
   std::uint64_t seed = 0;
@@ -79,6 +80,7 @@ dataset::Plan plan_from(const GenerateCliOptions& options) {
   request.protocol = options.protocol;
   request.ranges = options.ranges;
   request.poses_from = options.poses_from;
+  request.smal_data = options.smal_data;
   request.identities = options.identities;
   request.poses = options.poses;
   request.triplets = options.triplets;
@@ -160,7 +162,7 @@ std::optional<dataset::ShardRange> shard_range_of(const GenerateCliOptions& opti
 // What this process makes, for its progress bar: its piece's or its rank's samples, or all.
 std::int64_t samples_made_here(const dataset::Plan& plan,
                                const dataset::GenerateOptions& generate) {
-  if (plan.layout == dataset::Layout::kNptObj) return plan.identities * plan.poses;
+  if (dataset::is_mesh_tree(plan.layout)) return plan.identities * plan.poses;
   const std::vector<dataset::ShardSpan> spans = dataset::plan_shards(plan);
   const auto shards = static_cast<std::int64_t>(spans.size());
   dataset::ShardRange share = generate.shard_range.value_or(dataset::ShardRange{0, shards});
@@ -192,7 +194,7 @@ void render_dataset(const GenerateCliOptions& options, const dataset::Plan& plan
     for (std::int64_t row = 0; row < split.reader.num_samples(); ++row) {
       const std::vector<NamedMesh> meshes = triplet_meshes(split, row, model);
       const std::string name = meshes.front().name.substr(0, meshes.front().name.rfind('-'));
-      render_views(views, meshes, part, dir, name, false);
+      render_views(views, meshes, part, body::body_axes(model.family()), dir, name, false);
       progress.advance(std::int64_t(views.names.size()));
     }
   }
@@ -212,7 +214,9 @@ void run_generate(GenerateCliOptions options, Output& output) {
   set_thread_count(options.threads);
   dataset::Plan plan = plan_from(options);
   if (options.render && plan.layout != dataset::Layout::kH5)
-    fail_usage("--render", "renders the triplets of the h5 layout; --layout npt-obj has none");
+    fail_usage("--render", std::string("renders the triplets of the h5 layout; --layout ")
+                               .append(options.layout)
+                               .append(" has none"));
   if (options.render && !options.shard_range.empty())
     fail_usage("--render",
                "needs the whole dataset, which a --shard-range piece is not; once "
@@ -277,6 +281,10 @@ void setup_generate(CLI::App& app, Output& output) {
                       "model's 41 toys × 600 poses of the smal table, 3D-CoreNet's splits and "
                       "test list; --model default-animal) (docs/protocols.md)")
       ->check(one_of(dataset::kPresetNames));
+  command->add_option("--smal-data", options->smal_data,
+                      "--preset smal: SMAL's data file (smal_CVPR2017_data.pkl), whose 41 "
+                      "toys_betas are the identities, for --model smal_CVPR2017.pkl; the plan "
+                      "records its SHA-256 (default: the default animal's own toys)");
   command->add_option("--protocol", options->protocol,
                       "the splits of a paper on NPT's data: npt, 3d-corenet, mapconnet, "
                       "x-dualnet or ff-ptnet (implies --preset npt when none is given); on the "
@@ -295,7 +303,10 @@ void setup_generate(CLI::App& app, Output& output) {
       ->capture_default_str()
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX}));
   add_threads_option(*command, options->threads);
-  command->add_option("--layout", options->layout, "h5 (shards) or npt-obj (id{i}_{p}.obj files)")
+  command
+      ->add_option("--layout", options->layout,
+                   "h5 (shards), npt-obj (id{i}_{p}.obj files) or ply-tree (toy_{i}_{p}.ply "
+                   "files and animal_{split}_list, as 3D-CoreNet's SMAL loaders read them)")
       ->capture_default_str()
       ->check(one_of(dataset::kLayoutNames));
   command

@@ -69,7 +69,7 @@ RgbImage legend_band(int width, int legend_x, int legend_width, const ErrorRamp&
 void write_error_map_picture(const std::filesystem::path& path, const RowMatrixXf& vertices,
                              const FaceMatrix& faces, const Eigen::VectorXd& values,
                              const ErrorRamp& ramp, std::string_view title, int cell_width,
-                             int cell_height) {
+                             int cell_height, const body::BodyAxes& axes) {
   if (values.size() != vertices.rows())
     fail(path.string(), "expected " + std::to_string(vertices.rows()) + " per-vertex values, got " +
                             std::to_string(values.size()));
@@ -80,7 +80,7 @@ void write_error_map_picture(const std::filesystem::path& path, const RowMatrixX
   const std::vector<Eigen::Vector3f> colours = face_error_colours(values, faces, ramp);
   RgbImage map =
       draw_mesh_sheet(path, {{{vertices, colours, View::kFront}, {vertices, colours, View::kBack}}},
-                      faces, {cell_width, cell_height});
+                      faces, {cell_width, cell_height, axes});
   fill_box(map, 0, 0, map.width, 1, kSeparatorColour);  // the line under the band
   RgbImage band = legend_band(map.width, kBandMargin, map.width - 2 * kBandMargin, ramp);
   draw_text(band, kBandMargin, kBandTitleTop, title);

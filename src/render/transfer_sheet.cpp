@@ -63,11 +63,13 @@ RgbImage header(int cell_width, double error_scale) {
 RgbImage row_picture(const std::filesystem::path& path, const TransferSheetRow& row,
                      const FaceMatrix& faces, const TransferSheetOptions& options) {
   const std::vector<std::vector<SheetCell>> cells{
-      {{row.identity, {kIdentityColour}},
-       {row.pose, {kPoseColour}},
-       {row.prediction, error_colours(row.prediction, row.target, faces, options.error_scale)},
-       {row.target, {kTargetColour}}}};
-  return draw_mesh_sheet(path, cells, faces, {options.cell_width, options.cell_height});
+      {{row.identity, {kIdentityColour}, options.view},
+       {row.pose, {kPoseColour}, options.view},
+       {row.prediction, error_colours(row.prediction, row.target, faces, options.error_scale),
+        options.view},
+       {row.target, {kTargetColour}, options.view}}};
+  return draw_mesh_sheet(path, cells, faces,
+                         {options.cell_width, options.cell_height, options.axes});
 }
 
 // The line of a row's label, W pixels wide.

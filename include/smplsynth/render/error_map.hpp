@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "smplsynth/body/family.hpp"
 #include "smplsynth/core/matrix.hpp"
 #include "smplsynth/render/image.hpp"
 #include "smplsynth/render/text.hpp"
@@ -59,9 +60,10 @@ RgbImage legend_band(int width, int legend_x, int legend_width, const ErrorRamp&
 // that are not V, for a ramp with low ≥ high, and for a title that is not UTF-8.
 //   vertices  V×3, metres (e.g. the model's v_template)
 //   values    V per-vertex errors, metres (the legend writes them in mm)
+//   axes      the model's (world_from_body): front and back are the body's, a SMAL animal stands
 void write_error_map_picture(const std::filesystem::path& path, const RowMatrixXf& vertices,
                              const FaceMatrix& faces, const Eigen::VectorXd& values,
                              const ErrorRamp& ramp, std::string_view title, int cell_width = 256,
-                             int cell_height = 400);
+                             int cell_height = 400, const body::BodyAxes& axes = body::kSmplAxes);
 
 }  // namespace smplsynth::render

@@ -1,6 +1,6 @@
 // A contact sheet of pose-transfer results: one row per triplet, four pictures per row —
-// identity, pose mesh, prediction, ground truth — seen from the front (what `smplsynth check`
-// draws for its best and worst pairs), under a header that names the columns and tells the
+// identity, pose mesh, prediction, ground truth — seen from the front, or another view (what
+// `smplsynth check` draws for its best and worst pairs: an animal from its side), under a header that names the columns and tells the
 // prediction's colours in millimetres.
 #pragma once
 
@@ -23,7 +23,9 @@ struct TransferSheetRow {
 struct TransferSheetOptions {
   int cell_width = 160;  // pixels per picture
   int cell_height = 256;
-  double error_scale = 0.05;  // metres: prediction error shown fully red (0 is white)
+  double error_scale = 0.05;              // metres: prediction error shown fully red (0 is white)
+  View view = View::kFront;               // in the body's terms (camera.hpp)
+  body::BodyAxes axes = body::kSmplAxes;  // the meshes' model's (world_from_body)
 };
 
 // The columns' titles, left to right.
@@ -37,7 +39,8 @@ inline constexpr int kRowLabelHeight = kTextHeight + 2;
 // (kTransferSheetTitles) and, under "prediction", the legend of its colours: 0 to error_scale in
 // mm. Then the rows top to bottom in the given order, each cell_height high, under its label's
 // line (kRowLabelHeight) when it has one. Steps per row: 1. centre every mesh on its bounding
-// box; 2. one front camera (fit_camera) framing all four, so that sizes compare within the row;
+// box; 2. one camera of options.view (draw_mesh_sheet) framing all four, so that sizes compare
+// within the row (an animal is drawn from its side);
 // 3. draw each mesh in its cell: identity blue, pose mesh green, ground truth grey, and the
 // prediction coloured per face by the mean distance of its corners to the ground truth's (both
 // centred), white at 0 through red at error_scale and above. Cells, rows and the header are
