@@ -121,7 +121,7 @@ smplsynth_module(core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE OpenSSL::Crypto)
 smplsynth_module(io BELOW core
-  SOURCES src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/hdf5_guards.cpp
+  SOURCES src/io/base64.cpp src/io/file.cpp src/io/hdf5.cpp src/io/hdf5_format.cpp src/io/hdf5_guards.cpp
           src/io/exr_file.cpp src/io/gltf_file.cpp src/io/mesh_file.cpp src/io/report_html.cpp
           src/io/mesh_reader.cpp src/io/obj_reader.cpp src/io/off_reader.cpp src/io/ply_reader.cpp
           src/io/ndarray.cpp src/io/npy.cpp src/io/obj_text.cpp src/io/npz.cpp
@@ -219,6 +219,7 @@ add_library(smplsynth_cli STATIC
   src/cli/weights_convert.cpp
   src/cli/weights_info.cpp
   src/cli/standard_output.cpp
+  src/cli/check_viewer.cpp
 )
 target_link_libraries(smplsynth_cli PUBLIC smplsynth_transfer smplsynth_render CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)
@@ -303,6 +304,42 @@ foreach(table ${SMPLSYNTH_RANGE_TABLES})
   list(APPEND SMPLSYNTH_BUILT_TABLES ${built})
 endforeach()
 add_custom_target(range_tables ALL DEPENDS ${SMPLSYNTH_BUILT_TABLES})
+# The 3D viewer of `check --report`'s page (docs/transfer.md): three.js's plain scripts from
+# Debian's libjs-three (r111, MIT; ES modules do not load from file:// pages), the page's own
+# viewer.js and a README naming the version and licence, beside the executable in
+# share/smplsynth/viewer as once installed. Without the package the folder is not made, and check
+# writes its page without the viewer, saying so.
+set(SMPLSYNTH_THREE_JS_DIR /usr/share/javascript/three CACHE PATH "three.js as libjs-three installs it")
+set(SMPLSYNTH_VIEWER_DIR ${PROJECT_BINARY_DIR}/share/smplsynth/viewer)
+set(SMPLSYNTH_THREE_FILES three.min.js examples/js/loaders/GLTFLoader.js
+    examples/js/controls/OrbitControls.js)
+set(SMPLSYNTH_VIEWER_FILES)
+foreach(file ${SMPLSYNTH_THREE_FILES})
+  if(EXISTS ${SMPLSYNTH_THREE_JS_DIR}/${file})
+    get_filename_component(name ${file} NAME)
+    add_custom_command(OUTPUT ${SMPLSYNTH_VIEWER_DIR}/${name}
+                       COMMAND ${CMAKE_COMMAND} -E copy ${SMPLSYNTH_THREE_JS_DIR}/${file} ${SMPLSYNTH_VIEWER_DIR}/${name}
+                       DEPENDS ${SMPLSYNTH_THREE_JS_DIR}/${file} VERBATIM)
+    list(APPEND SMPLSYNTH_VIEWER_FILES ${SMPLSYNTH_VIEWER_DIR}/${name})
+  endif()
+endforeach()
+list(LENGTH SMPLSYNTH_VIEWER_FILES SMPLSYNTH_THREE_FOUND)
+if(SMPLSYNTH_THREE_FOUND EQUAL 3)
+  file(READ ${SMPLSYNTH_THREE_JS_DIR}/three.min.js SMPLSYNTH_THREE_TEXT LIMIT 2000000)
+  string(REGEX MATCH "REVISION=\"([0-9]+)\"" SMPLSYNTH_THREE_MATCH "${SMPLSYNTH_THREE_TEXT}")
+  set(SMPLSYNTH_THREE_REVISION ${CMAKE_MATCH_1})
+  unset(SMPLSYNTH_THREE_TEXT)
+  configure_file(src/transfer/viewer/README.in ${SMPLSYNTH_VIEWER_DIR}/README @ONLY)
+  add_custom_command(OUTPUT ${SMPLSYNTH_VIEWER_DIR}/viewer.js
+                     COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/src/transfer/viewer/viewer.js
+                             ${SMPLSYNTH_VIEWER_DIR}/viewer.js
+                     DEPENDS ${PROJECT_SOURCE_DIR}/src/transfer/viewer/viewer.js VERBATIM)
+  add_custom_target(report_viewer ALL DEPENDS ${SMPLSYNTH_VIEWER_FILES} ${SMPLSYNTH_VIEWER_DIR}/viewer.js)
+  install(DIRECTORY ${SMPLSYNTH_VIEWER_DIR} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
+else()
+  message(STATUS "three.js not found in ${SMPLSYNTH_THREE_JS_DIR} (Debian: libjs-three): check reports will have no 3D viewer")
+  add_custom_target(report_viewer)
+endif()
 if(SMPLSYNTH_FUZZ)
   add_custom_target(default_body DEPENDS ${SMPLSYNTH_DEFAULT_BODY})  # fuzzers do not need them
   add_custom_target(default_animal DEPENDS ${SMPLSYNTH_DEFAULT_ANIMAL})

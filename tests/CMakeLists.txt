@@ -121,7 +121,7 @@ target_link_libraries(smplsynth_tests PRIVATE OpenMeshCore PkgConfig::OPENEXR nl
 # OpenMesh's code inlined here, so -isystem does not hide it). The file compiles on its own.
 set_source_files_properties(cli/export_cli_test.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # The tests read the built default body and animal and range tables and run the built binary.
-add_dependencies(smplsynth_tests default_body default_animal range_tables smplsynth-cli)
+add_dependencies(smplsynth_tests default_body default_animal range_tables smplsynth-cli report_viewer)
 gtest_discover_tests(smplsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # generate's output read by h5py and checked against an independent numpy forward pass, plus the
@@ -221,3 +221,12 @@ else()
   add_test(NAME gltf_validator COMMAND /bin/sh -c
            "echo 'node and npm are not installed, so neither is the glTF Validator: tools/dev.sh test installs them'; exit 1")
 endif()
+
+# check --report's web page in headless Chromium over the DevTools protocol (Debian chromium and
+# python3-websocket; skipped, saying so, where either is missing or three.js was not built in):
+# it loads from file:// without errors or other requests, its 3D viewer draws and switches
+# entries, and its tables hold check.json's numbers.
+add_test(NAME check_page_browser
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_check_page.py
+                 $<TARGET_FILE:smplsynth-cli> ${CMAKE_CURRENT_SOURCE_DIR}/data/transfer/small_original.zip.pt)
+set_tests_properties(check_page_browser PROPERTIES TIMEOUT 120 COST 100 SKIP_RETURN_CODE 77)

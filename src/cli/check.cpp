@@ -15,6 +15,7 @@
 #include <span>
 #include <sstream>
 
+#include "check_viewer.hpp"
 #include "commands.hpp"
 #include "mesh_inputs.hpp"
 #include "named_option.hpp"
@@ -49,6 +50,7 @@ struct CheckCliOptions {
   std::vector<double> noise_cm{0.0, 0.5, 1.0, 2.0};
   std::vector<double> detail_cm{0.5, 2.0};
   std::string report;
+  std::vector<std::string> view_triplets;  // SPLIT:N, beside each split's worst, median and best
   int sheet_pairs = 2;
   int batch = 8;
   int threads = 0;
@@ -310,6 +312,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
     mesh_files = identity_mesh_files(options.identity_meshes);
     check_identity_meshes_readable(mesh_files, model, output.err);
   }
+  std::vector<ViewedTriplet> viewed;
+  for (const std::string& text : options.view_triplets)
+    viewed.push_back(parse_viewed_triplet(text));
+  check_viewed_triplets(viewed, splits);
   std::error_code error;
   if (!options.report.empty()) {
     std::filesystem::create_directories(options.report, error);
@@ -358,6 +364,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
       report.contact_sheet = kSheetName;
     }
     write_error_maps(options.report, model, report);
+    report.viewer = write_viewer(options.report, model, splits, faces_of(splits.front()), report,
+                                 viewed);
+    if (!report.viewer->missing.empty() && !options.quiet)
+      output.err << "smplsynth: warning: " << report.viewer->missing << "\n";
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string markdown = transfer::check_markdown(report);
@@ -417,6 +427,11 @@ void setup_check(CLI::App& app, Output& output) {
   command->add_option("--report", options->report,
                       "folder that receives check.md, check.json, the error maps and the contact "
                       "sheets");
+  command
+      ->add_option("--view-triplets", options->view_triplets,
+                   "triplets the report's 3D viewer shows beside each split's worst, median and "
+                   "best: SPLIT:N (row N of the split), comma-separated")
+      ->delimiter(',');
   command
       ->add_option("--noise-cm", options->noise_cm,
                    "D.2: standard deviations of the pose-mesh noise, in cm, comma-separated")

@@ -7,6 +7,7 @@
 
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/version.hpp"
+#include "smplsynth/io/base64.hpp"
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/mesh_file.hpp"
 
@@ -129,9 +130,11 @@ int add_inverse_bind_matrices(BufferBuilder& buffer, const RowMatrixXf& matrices
 
 Json primitive(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
   Json attributes = {{"POSITION", buffer.add_floats(mesh.positions, "VEC3", true, kArrayBuffer)},
-                     {"NORMAL", buffer.add_floats(mesh.normals, "VEC3", false, kArrayBuffer)},
-                     {"JOINTS_0", add_joint_indices(buffer, mesh)},
-                     {"WEIGHTS_0", buffer.add_floats(mesh.weights, "VEC4", false, kArrayBuffer)}};
+                     {"NORMAL", buffer.add_floats(mesh.normals, "VEC3", false, kArrayBuffer)}};
+  if (mesh.skinned()) {
+    attributes["JOINTS_0"] = add_joint_indices(buffer, mesh);
+    attributes["WEIGHTS_0"] = buffer.add_floats(mesh.weights, "VEC4", false, kArrayBuffer);
+  }
   if (mesh.colours.rows() > 0) attributes["COLOR_0"] = add_colours(buffer, mesh.colours);
   for (const GltfScalarAttribute& scalar : mesh.scalars)
     attributes[scalar.name] = buffer.add_floats(
@@ -212,8 +215,25 @@ Json animation_json(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
   return {{"name", animation.name}, {"samplers", samplers}, {"channels", channels}};
 }
 
+Json asset_json() {
+  return {{"version", "2.0"}, {"generator", std::string(generator_name())}};
+}
+
+// A static mesh's document: one node holding the mesh, nothing animated.
+Json static_document(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
+  Json meshes = Json::array({mesh_json(buffer, mesh)});
+  return {{"asset", asset_json()},
+          {"scene", 0},
+          {"scenes", Json::array({{{"nodes", {0}}}})},
+          {"nodes", Json::array({{{"name", mesh.name}, {"mesh", 0}}})},
+          {"meshes", meshes},
+          {"accessors", buffer.accessors()},
+          {"bufferViews", buffer.views()}};
+}
+
 // The document without its buffer's location (the container adds it).
 Json document(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
+  if (!mesh.skinned()) return static_document(buffer, mesh);
   const int J = int(mesh.skeleton.parents.size());
   std::vector<int> joint_nodes(J);
   for (int j = 0; j < J; ++j)
@@ -224,7 +244,7 @@ Json document(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
                {"skeleton", 0},
                {"joints", joint_nodes}};
   Json animations = Json::array({animation_json(buffer, mesh)});
-  return {{"asset", {{"version", "2.0"}, {"generator", std::string(generator_name())}}},
+  return {{"asset", asset_json()},
           {"scene", 0},
           {"scenes", Json::array({{{"nodes", {0, J}}}})},
           {"nodes", nodes_json(mesh)},
@@ -233,22 +253,6 @@ Json document(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
           {"animations", animations},
           {"accessors", buffer.accessors()},
           {"bufferViews", buffer.views()}};
-}
-
-std::string base64(std::span<const std::byte> bytes) {
-  static constexpr char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string text;
-  text.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t group = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      group = group << 8 | (k < n ? std::uint32_t(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k)
-      text += k <= n ? kDigits[(group >> (18 - 6 * k)) & 63] : '=';
-  }
-  return text;
 }
 
 void append_u32(std::vector<std::byte>& out, std::uint32_t value) {
@@ -283,18 +287,27 @@ void require_rows(const std::filesystem::path& path, std::string_view what, Eige
                             "×" + std::to_string(columns));
 }
 
+// What a static mesh (no joints) must leave empty: everything that skins or animates it.
+void check_static(const std::filesystem::path& path, const GltfSkinnedMesh& mesh) {
+  if (mesh.joints.size() > 0 || mesh.weights.size() > 0 || !mesh.animation.times.empty() ||
+      !mesh.morph_targets.empty())
+    fail(path.string(), "a mesh without joints is static: expected no joint indices, weights, "
+                        "keyframes or morph targets");
+}
+
 void check_shapes(const std::filesystem::path& path, const GltfSkinnedMesh& mesh) {
   const Eigen::Index V = mesh.positions.rows(), J = Eigen::Index(mesh.skeleton.parents.size());
   const Eigen::Index B = Eigen::Index(mesh.animation.times.size());
   const Eigen::Index T = Eigen::Index(mesh.morph_targets.size());
   require_rows(path, "positions", V, mesh.positions.cols(), V, 3);
   require_rows(path, "normals", mesh.normals.rows(), mesh.normals.cols(), V, 3);
-  require_rows(path, "joints", mesh.joints.rows(), mesh.joints.cols(), V, 4);
-  require_rows(path, "weights", mesh.weights.rows(), mesh.weights.cols(), V, 4);
   if (mesh.colours.rows() > 0)
     require_rows(path, "colours", mesh.colours.rows(), mesh.colours.cols(), V, 3);
   for (const GltfScalarAttribute& scalar : mesh.scalars)
     require_rows(path, scalar.name, Eigen::Index(scalar.values.size()), 1, V, 1);
+  if (!mesh.skinned()) return check_static(path, mesh);
+  require_rows(path, "joints", mesh.joints.rows(), mesh.joints.cols(), V, 4);
+  require_rows(path, "weights", mesh.weights.rows(), mesh.weights.cols(), V, 4);
   for (const RowMatrixXf& target : mesh.morph_targets)
     require_rows(path, "morph_targets", target.rows(), target.cols(), V, 3);
   const GltfSkeleton& skeleton = mesh.skeleton;

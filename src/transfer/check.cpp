@@ -482,13 +482,13 @@ SplitCheck check_split(const CheckMethods& methods, const DatasetSplit& split,
   return check_split(methods.skeleton.model(), standard_methods(methods), split, options);
 }
 
-TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,
+TripletMeshes transfer_triplet(const PredictMeshes& predict, const DatasetSplit& split,
                                std::int64_t sample) {
-  // The network runs on the meshes as stored (as check_split scores them); the pictures need
+  // The method runs on the meshes as stored (as check_split scores them); the pictures need
   // model order, which dataset::read_triplet gives for the inputs and the target.
   const TripletBlock block = read_triplets(split, sample, 1);
   RowMatrixXf predicted, model_order;
-  network.run(block.identity, block.pose, predicted);
+  predict(block.identity, block.pose, predicted);
   if (split.reader.has(dataset::Role::kIdentity, "permutation")) {
     scatter_vertices(predicted, read_permutation(split, dataset::Role::kIdentity, sample, 1),
                      model_order);
@@ -498,6 +498,11 @@ TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,
   const auto V = static_cast<Eigen::Index>(triplet.identity.rows());
   return {std::move(triplet.identity), std::move(triplet.pose),
           Eigen::Map<const RowMatrixXf>(predicted.data(), V, 3), std::move(triplet.target)};
+}
+
+TripletMeshes transfer_triplet(NptNetwork& network, const DatasetSplit& split,
+                               std::int64_t sample) {
+  return transfer_triplet(run_of(network), split, sample);
 }
 
 UserTransfer transfer_user_identity(const CheckMethods& methods,

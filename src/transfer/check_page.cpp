@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "smplsynth/io/report_html.hpp"
 #include "smplsynth/transfer/check_report.hpp"
 
@@ -104,6 +106,63 @@ std::string curve_svg(const LearningCurve& curve) {
   return svg + axes("training step", "PMD ×10⁴ (m², log)") + "</svg>\n";
 }
 
+// The viewer's entries as the JSON viewer.js reads (lengths in mm), inside a script element: every
+// '<' is written as its JSON escape, so that no text of a file name or label can end the element.
+std::string viewer_data(const ReportViewer& viewer) {
+  nlohmann::ordered_json entries = nlohmann::ordered_json::array();
+  for (const ViewerEntry& entry : viewer.entries) {
+    nlohmann::ordered_json panels = nlohmann::ordered_json::array();
+    for (const ViewerPanel& panel : entry.panels)
+      panels.push_back({{"title", panel.title},
+                        {"mesh", panel.mesh},
+                        {"colour", panel.colour},
+                        {"overlay", panel.overlay}});
+    nlohmann::ordered_json legend = nullptr;
+    if (!entry.legend.empty())
+      legend = {{"title", entry.legend},
+                {"low_mm", entry.legend_low * 1e3},
+                {"high_mm", entry.legend_high * 1e3}};
+    entries.push_back({{"label", entry.label},
+                       {"script", entry.script},
+                       {"files", entry.files},
+                       {"panels", panels},
+                       {"legend", legend}});
+  }
+  std::string json;
+  for (const char c : nlohmann::ordered_json{{"entries", entries}}.dump())
+    json += c == '<' ? std::string("\\u003c") : std::string(1, c);
+  return json;
+}
+
+// The 3D viewer: its controls, one canvas for all views (viewer.js draws each view in its own
+// part of it, with one camera), its data and its scripts, all beside the page in viewer/.
+std::string viewer_html(const ReportViewer& viewer) {
+  std::string html = "<h2 id=\"viewer\">3D viewer</h2>\n";
+  if (!viewer.missing.empty())
+    return html.append("<p>").append(io::html_escaped(viewer.missing)).append("</p>\n");
+  html +=
+      "<p>Drag to turn, scroll to zoom, right-drag to move: every view shares one camera. Each mesh "
+      "is centred on its bounding box, as PMD centres it; the prediction is coloured by each "
+      "vertex's distance to the ground truth.</p>\n"
+      "<div id=\"viewer-controls\"><label>Show <select id=\"viewer-entry\"></select></label>\n"
+      "<label><input type=\"checkbox\" id=\"viewer-wireframe\"> wireframe</label>\n"
+      "<label><input type=\"checkbox\" id=\"viewer-overlay\"> ground truth over the "
+      "prediction</label></div>\n"
+      "<div id=\"viewer-titles\"></div>\n<canvas id=\"viewer-canvas\"></canvas>\n"
+      "<div id=\"viewer-legend\"></div>\n<p id=\"viewer-files\"></p>\n"
+      "<script type=\"application/json\" id=\"viewer-data\">" + viewer_data(viewer) +
+      "</script>\n";
+  // The first entry's meshes load beside three.js rather than after it (viewer.js takes them
+  // whichever runs first).
+  if (!viewer.entries.empty())
+    html.append("<script async src=\"")
+        .append(io::html_escaped(viewer.entries.front().script))
+        .append("\"></script>\n");
+  for (const char* script : {"three.min.js", "GLTFLoader.js", "OrbitControls.js", "viewer.js"})
+    html.append("<script src=\"viewer/").append(script).append("\"></script>\n");
+  return html;
+}
+
 constexpr const char* kStyle = R"(<style>
 body { font: 15px/1.45 system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
 table { border-collapse: collapse; margin: 0.5em 0 1em; }
@@ -120,6 +179,13 @@ svg polyline.line0 { stroke: #1f77b4; } svg text.line0 { fill: #1f77b4; }
 svg polyline.line1 { stroke: #ff7f0e; } svg text.line1 { fill: #ff7f0e; }
 svg polyline.line2 { stroke: #2ca02c; } svg text.line2 { fill: #2ca02c; }
 svg polyline.line3 { stroke: #d62728; } svg text.line3 { fill: #d62728; }
+#viewer-controls label { margin-right: 1.2em; }
+#viewer-titles { display: flex; margin-top: 0.6em; }
+#viewer-titles div { flex: 1; text-align: center; font-weight: 600; }
+#viewer-canvas { display: block; width: 100%; height: 440px; border: 1px solid #ddd; }
+#viewer-legend { margin: 0.4em 0; font-size: 13px; }
+#viewer-legend .bar { display: inline-block; vertical-align: middle; width: 260px; height: 12px;
+  margin: 0 0.5em; border: 1px solid #999; background: linear-gradient(to right, #fff, #f00); }
 </style>
 )";
 
@@ -136,6 +202,7 @@ std::string check_html(const CheckReport& report, const std::optional<LearningCu
     page += "<h3>" + io::html_escaped(split.split) + "</h3>\n";
     page += histogram_svg(split.split, split.method(subject_of(report.methods).key).pmd.per_triplet);
   }
+  if (report.viewer) page += viewer_html(*report.viewer);
   if (curve) {
     page += "<h2 id=\"learning-curve\">Learning curve</h2>\n<p>PMD ×10⁴ at full resolution as the "
             "training run evaluated it, from <code>" + io::html_escaped(curve->file) + "</code>.</p>\n";

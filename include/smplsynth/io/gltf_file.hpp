@@ -1,4 +1,4 @@
-// glTF 2.0 files of one skinned, animated triangle mesh, written by a writer of our own (the
+// glTF 2.0 files of one triangle mesh, skinned and animated or static, written by a writer of our own (the
 // JSON through nlohmann/json): `.gltf` (JSON with the binary buffer embedded as a base64 data
 // URI, so that one file is the whole asset) or `.glb` (the binary container: a JSON chunk and a
 // BIN chunk). The layout follows the Khronos glTF 2.0 specification; docs/render.md says what
@@ -43,6 +43,8 @@ struct GltfScalarAttribute {
   std::vector<float> values;  // V
 };
 
+// A mesh whose skeleton has no joints is static: written without a skin or an animation, so its
+// joints, weights, keyframes and morph targets are left empty (the check report's meshes).
 struct GltfSkinnedMesh {
   std::string name;
   RowMatrixXf positions;                     // V×3, metres: the bind pose (POSITION)
@@ -58,10 +60,12 @@ struct GltfSkinnedMesh {
   std::vector<std::string> morph_target_names;  // T (mesh extras.targetNames), or empty
   GltfSkeleton skeleton;
   GltfAnimation animation;
+
+  bool skinned() const { return !skeleton.parents.empty(); }
 };
 
 // Writes `mesh` as one scene: the J joint nodes (the root first), a node holding the mesh and
-// its skin, and the animation, in the container the extension names (io::export_format_of).
+// its skin, and the animation (a static mesh: the node holding the mesh alone), in the container the extension names (io::export_format_of).
 // JOINTS_0 is unsigned byte for J ≤ 256 (else unsigned short); the indices unsigned short for
 // V ≤ 65535 (else unsigned int). Atomic. Throws Error naming the file
 // for an extension other than .gltf or .glb and for arrays whose shapes disagree with the above.

@@ -219,9 +219,12 @@ SplitCheck check_split(const CheckMethods& methods, const dataset::DatasetSplit&
 
 // One triplet's meshes with the network's answer, for pictures: V×3 each, metres, in model vertex
 // order (a shuffled dataset's permutations undone), so that the split's faces fit all four.
+// `predict` is any method's (a CheckedMethod's); the network's overload runs it alone.
 struct TripletMeshes {
   RowMatrixXf identity, pose, prediction, target;
 };
+TripletMeshes transfer_triplet(const PredictMeshes& predict, const dataset::DatasetSplit& split,
+                               std::int64_t sample);
 TripletMeshes transfer_triplet(NptNetwork& network, const dataset::DatasetSplit& split,
                                std::int64_t sample);
 

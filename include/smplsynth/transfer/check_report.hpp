@@ -38,6 +38,35 @@ struct CheckedProtocol {
   bool scale_normalised = false;  // its PMD is the scale-normalised one, not NPT's
 };
 
+// One view of the web page's 3D viewer: a mesh of its entry drawn in a view of its own, all views
+// sharing one camera.
+struct ViewerPanel {
+  std::string title;    // above the view: "identity", "pose mesh", "prediction", ...
+  std::string mesh;     // the mesh's key in its entry's script
+  std::string colour;   // "#rrggbb", or empty to draw the file's vertex colours
+  std::string overlay;  // the key of a mesh of the entry that the page can draw over this one
+                        // (the ground truth over the prediction), or empty
+};
+
+// What the viewer's selector offers: a triplet's four meshes, or the splits' error maps.
+struct ViewerEntry {
+  std::string label;   // the selector's text
+  std::string script;  // relative to the report: the entry's meshes (base64 glTF binary) in a
+                       // script, which a page opened from the file system may load
+  std::vector<std::string> files;  // the same meshes as .glb files, relative to the report
+  std::vector<ViewerPanel> panels;
+  std::string legend;         // the colour bar's title, or empty for no colour bar
+  double legend_low = 0.0;    // metres: the value drawn white
+  double legend_high = 0.0;   // metres: the value drawn red (and every larger one)
+};
+
+// The page's 3D viewer: the scripts it runs (three.js and the page's own, in viewer/) and its
+// entries; or, when those scripts were not installed, why the page has none.
+struct ReportViewer {
+  std::vector<ViewerEntry> entries;
+  std::string missing;  // the page's one line instead of the viewer, or empty
+};
+
 struct CheckReport {
   std::string dataset;                    // the dataset folder, as given
   CheckedProtocol protocol;
@@ -53,6 +82,7 @@ struct CheckReport {
   std::string identity_sheet;  // file name of their contact sheet, or empty
   std::int64_t identity_sheet_meshes = 0;  // the first meshes whose rows the sheet shows
   std::string contact_sheet;   // file name of the picture beside the report, or empty
+  std::optional<ReportViewer> viewer;  // the web page's 3D viewer, when drawn
   double seconds = 0.0;        // wall time of the whole check
 };
 
@@ -75,8 +105,9 @@ struct LearningCurve {
 
 // The report as one web page (`check --report`'s index.html): check_markdown's text as HTML,
 // then per split a histogram of the checked method's per-triplet PMD and, when given, the
-// learning curve, both inline SVG. It fetches nothing and runs no script: the pictures it shows
-// are the files beside it.
+// learning curve, both inline SVG, and the 3D viewer when the report has one. It fetches nothing
+// from elsewhere: the pictures it shows and the viewer's scripts are the files beside it, and
+// without a viewer it runs no script.
 std::string check_html(const CheckReport& report, const std::optional<LearningCurve>& curve);
 
 }  // namespace smplsynth::transfer

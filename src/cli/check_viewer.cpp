@@ -1,0 +1,246 @@
+#include "check_viewer.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <span>
+
+#include "smplsynth/body/vertex_normals.hpp"
+#include "smplsynth/core/data_files.hpp"
+#include "smplsynth/core/error.hpp"
+#include "smplsynth/core/suggest.hpp"
+#include "smplsynth/io/base64.hpp"
+#include "smplsynth/io/file.hpp"
+#include "smplsynth/io/gltf_file.hpp"
+#include "smplsynth/render/error_map.hpp"
+#include "smplsynth/render/transfer_sheet.hpp"
+#include "smplsynth/transfer/metrics.hpp"
+
+namespace smplsynth::cli {
+namespace {
+
+// The installed scripts the page runs and the README that names their version and licence
+// (CMakeLists.txt copies them into share/smplsynth/viewer).
+constexpr std::array<const char*, 5> kViewerFiles{"three.min.js", "GLTFLoader.js",
+                                                  "OrbitControls.js", "viewer.js", "README"};
+constexpr const char* kViewerFolder = "viewer";
+constexpr const char* kMeshFolder = "viewer/meshes";
+
+// The colours of the contact sheet (render/transfer_sheet.hpp): identity blue, pose mesh green,
+// ground truth grey; the prediction carries its error's colours.
+constexpr const char* kIdentityColour = "#739ee6";
+constexpr const char* kPoseColour = "#73cc80";
+constexpr const char* kTargetColour = "#b3b3b3";
+
+// share/smplsynth/viewer (or $SMPLSYNTH_VIEWER) when it holds three.js; empty when it is not
+// installed, which leaves the page without its viewer rather than failing the check.
+std::filesystem::path installed_viewer() {
+  try {
+    const std::filesystem::path dir =
+        find_data_path("share/smplsynth/viewer", "SMPLSYNTH_VIEWER", "the 3D viewer", "");
+    std::error_code error;
+    return std::filesystem::is_regular_file(dir / kViewerFiles[0], error) ? dir
+                                                                          : std::filesystem::path();
+  } catch (const Error&) {
+    return {};
+  }
+}
+
+// A mesh of the viewer as a static glTF binary file, vertex colours when given.
+//   vertices  V×3, metres;  colours  V×3 RGB, or 0 rows
+void write_glb(const std::filesystem::path& path, const std::string& name,
+               const RowMatrixXf& vertices, const FaceMatrix& faces,
+               const RowMatrixX<std::uint8_t>& colours) {
+  io::GltfSkinnedMesh mesh;
+  mesh.name = name;
+  mesh.positions = vertices;
+  mesh.normals = body::vertex_normals(vertices, faces).cast<float>();
+  mesh.faces = faces;
+  mesh.colours = colours;
+  io::write_gltf(path, mesh);
+}
+
+// An entry's meshes, written as .glb files and, in one script, as the same bytes in base64.
+class EntryWriter {
+ public:
+  EntryWriter(const std::filesystem::path& dir, std::string stem, std::string label)
+      : dir_(dir), stem_(std::move(stem)) {
+    entry_.label = std::move(label);
+    entry_.script = std::string(kMeshFolder) + "/" + stem_ + ".js";
+  }
+
+  // Writes mesh `key` and adds its panel.
+  void add(transfer::ViewerPanel panel, const RowMatrixXf& vertices, const FaceMatrix& faces,
+           const RowMatrixX<std::uint8_t>& colours = {}) {
+    const std::string file = std::string(kMeshFolder) + "/" + stem_ + "-" + panel.mesh + ".glb";
+    write_glb(dir_ / file, stem_ + "-" + panel.mesh, vertices, faces, colours);
+    meshes_[panel.mesh] = io::base64(io::read_file_bytes(dir_ / file));
+    entry_.files.push_back(file);
+    entry_.panels.push_back(std::move(panel));
+  }
+
+  void set_legend(std::string title, double low, double high) {
+    entry_.legend = std::move(title);
+    entry_.legend_low = low;
+    entry_.legend_high = high;
+  }
+
+  // Writes the script, which hands the meshes to viewer.js (before or after it has run):
+  // (window.smplsynthMeshes = window.smplsynthMeshes || []).push({script, meshes: {KEY: BASE64}}).
+  transfer::ViewerEntry finish() {
+    const nlohmann::ordered_json delivered = {{"script", entry_.script}, {"meshes", meshes_}};
+    const std::string text = "(window.smplsynthMeshes = window.smplsynthMeshes || []).push(" +
+                             delivered.dump() + ");\n";
+    io::write_file_atomically(dir_ / entry_.script, std::as_bytes(std::span(text)));
+    return std::move(entry_);
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::string stem_;
+  transfer::ViewerEntry entry_;
+  nlohmann::ordered_json meshes_ = nlohmann::ordered_json::object();
+};
+
+// A triplet to show and why: "worst", "median", "best", "named" (several when they coincide).
+struct ChosenTriplet {
+  std::int64_t sample = 0;
+  std::string why;
+};
+
+void choose(std::vector<ChosenTriplet>& chosen, std::int64_t sample, const std::string& why) {
+  for (ChosenTriplet& c : chosen)
+    if (c.sample == sample) {
+      if (c.why.find(why) == std::string::npos) c.why += ", " + why;
+      return;
+    }
+  chosen.push_back({sample, why});
+}
+
+// The worst, median and best triplets of one split by per-triplet PMD (N values, sample order),
+// then the named ones.
+std::vector<ChosenTriplet> chosen_triplets(const std::vector<double>& pmd,
+                                           const std::string& split,
+                                           const std::vector<ViewedTriplet>& viewed) {
+  std::vector<std::int64_t> order(pmd.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::int64_t a, std::int64_t b) { return pmd[a] < pmd[b]; });
+  std::vector<ChosenTriplet> chosen;
+  if (order.empty()) return chosen;
+  choose(chosen, order.back(), "worst");
+  choose(chosen, order[(order.size() - 1) / 2], "median");
+  choose(chosen, order.front(), "best");
+  for (const ViewedTriplet& v : viewed)
+    if (v.split == split) choose(chosen, v.sample, "named");
+  return chosen;
+}
+
+// One triplet's entry: its four meshes (model vertex order), the prediction coloured by its error.
+transfer::ViewerEntry triplet_entry(const std::filesystem::path& dir,
+                                    const transfer::CheckedMethod& method,
+                                    const dataset::DatasetSplit& split, const ChosenTriplet& chosen,
+                                    double pmd, const FaceMatrix& faces) {
+  const transfer::TripletMeshes m = transfer::transfer_triplet(method.predict, split, chosen.sample);
+  const Eigen::VectorXd errors = transfer::vertex_errors(m.prediction, m.target);
+  const render::ErrorRamp ramp{0.0, render::TransferSheetOptions{}.error_scale};
+  char score[64];
+  std::snprintf(score, sizeof score, "PMD ×10⁴ %.2f, mean error %.1f mm", pmd * 1e4,
+                errors.mean() * 1e3);
+  EntryWriter entry(dir, split.name + "-" + std::to_string(chosen.sample),
+                    split.name + ": " + chosen.why + ", sample " + std::to_string(chosen.sample) +
+                        " (" + score + ")");
+  entry.add({"identity", "identity", kIdentityColour, ""}, m.identity, faces);
+  entry.add({"pose mesh", "pose", kPoseColour, ""}, m.pose, faces);
+  entry.add({"prediction: " + method.label, "prediction", "", "target"}, m.prediction, faces,
+            render::vertex_error_colours(errors, ramp));
+  entry.add({"ground truth", "target", kTargetColour, ""}, m.target, faces);
+  entry.set_legend("distance to the ground truth", ramp.low, ramp.high);
+  return entry.finish();
+}
+
+// The splits' error maps side by side on the model's rest mesh, on the report's one ramp.
+transfer::ViewerEntry error_map_entry(const std::filesystem::path& dir, const body::Model& model,
+                                      const transfer::CheckReport& report) {
+  const body::ModelArrays& a = model.arrays();
+  const render::ErrorRamp ramp{report.error_map_low, report.error_map_high};
+  EntryWriter entry(dir, "error_maps",
+                    "mean error per vertex of " + transfer::subject_of(report.methods).label +
+                        ", every split");
+  for (const transfer::SplitCheck& split : report.splits)
+    entry.add({split.split + ": mean over " + std::to_string(split.triplets) + " triplets",
+               "error_map_" + split.split, "", ""},
+              a.v_template, a.faces, render::vertex_error_colours(split.error_map.mean_error, ramp));
+  entry.set_legend("mean distance to the ground truth", ramp.low, ramp.high);
+  return entry.finish();
+}
+
+void copy_viewer_scripts(const std::filesystem::path& from, const std::filesystem::path& to) {
+  for (const char* name : kViewerFiles)
+    io::write_file_atomically(to / name, io::read_file_bytes(from / name));
+}
+
+}  // namespace
+
+ViewedTriplet parse_viewed_triplet(const std::string& text) {
+  const std::size_t colon = text.rfind(':');
+  ViewedTriplet viewed;
+  if (colon != std::string::npos && colon > 0) {
+    viewed.split = text.substr(0, colon);
+    const char* first = text.data() + colon + 1;
+    const char* last = text.data() + text.size();
+    const auto [end, error] = std::from_chars(first, last, viewed.sample);
+    if (error == std::errc() && end == last && first != last && viewed.sample >= 0) return viewed;
+  }
+  throw CLI::ValidationError("--view-triplets",
+                             "'" + text + "': expected SPLIT:N, a split and a triplet's row in it");
+}
+
+void check_viewed_triplets(const std::vector<ViewedTriplet>& viewed,
+                           const std::vector<dataset::DatasetSplit>& splits) {
+  std::vector<std::string> names;
+  for (const dataset::DatasetSplit& split : splits)
+    names.push_back(split.name);
+  for (const ViewedTriplet& v : viewed) {
+    const auto found = std::find(names.begin(), names.end(), v.split);
+    if (found == names.end())
+      fail("--view-triplets", unknown_name("split", v.split, names) + " (the checked splits)");
+    const std::int64_t N = splits[found - names.begin()].reader.num_samples();
+    if (v.sample >= N)
+      fail("--view-triplets", v.split + ":" + std::to_string(v.sample) + ": the split has " +
+                                  std::to_string(N) + " triplets, rows 0 to " +
+                                  std::to_string(N - 1));
+  }
+}
+
+transfer::ReportViewer write_viewer(const std::filesystem::path& dir, const body::Model& model,
+                                    const std::vector<dataset::DatasetSplit>& splits,
+                                    const FaceMatrix& faces, const transfer::CheckReport& report,
+                                    const std::vector<ViewedTriplet>& viewed) {
+  transfer::ReportViewer viewer;
+  const std::filesystem::path scripts = installed_viewer();
+  if (scripts.empty()) {
+    viewer.missing =
+        "three.js (Debian's libjs-three) was not installed when smplsynth was built (no "
+        "share/smplsynth/viewer), so this report has no 3D viewer";
+    return viewer;
+  }
+  std::filesystem::create_directories(dir / kMeshFolder);
+  copy_viewer_scripts(scripts, dir / kViewerFolder);
+  const transfer::CheckedMethod& subject = transfer::subject_of(report.methods);
+  for (std::size_t s = 0; s < splits.size(); ++s) {
+    const std::vector<double>& pmd = report.splits[s].method(subject.key).pmd.per_triplet;
+    for (const ChosenTriplet& chosen : chosen_triplets(pmd, splits[s].name, viewed))
+      viewer.entries.push_back(
+          triplet_entry(dir, subject, splits[s], chosen, pmd[chosen.sample], faces));
+  }
+  if (report.error_map_low < report.error_map_high)
+    viewer.entries.push_back(error_map_entry(dir, model, report));
+  return viewer;
+}
+
+}  // namespace smplsynth::cli
