@@ -7,13 +7,19 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <set>
 #include <sstream>
 
 #include "cli/run_smplsynth.hpp"
 #include "smplsynth/body/default_body.hpp"
 #include "smplsynth/io/hdf5.hpp"
+#include "smplsynth/dataset/triplet.hpp"
 #include "smplsynth/io/mesh_file.hpp"
+#include "support/gltf_reader.hpp"
 #include "support/test_data.hpp"
 
 namespace smplsynth::cli {
@@ -200,8 +206,19 @@ TEST_F(CheckCli, WritesAWebPageOfTheReport) {
   ASSERT_EQ(smplsynth(check).status, 0);
   std::string page = read_text(report / "index.html");
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
-  for (const char* absent : {"http:", "https:", "<script", "<link", "@import"})
+  for (const char* absent : {"http:", "https:", "<link", "@import"})
     EXPECT_EQ(page.find(absent), std::string::npos) << absent;
+  // Its only scripts are the viewer's data and files beside it (tests/python/test_check_page.py
+  // runs them in a browser).
+  for (std::size_t at = page.find("<script"); at != std::string::npos;
+       at = page.find("<script", at + 1)) {
+    const std::string tag = page.substr(at, page.find('>', at) - at);
+    if (tag.find("application/json") != std::string::npos) continue;
+    const std::size_t src = tag.find("src=\"viewer/");
+    ASSERT_NE(src, std::string::npos) << tag;
+    const std::string file = tag.substr(src + 5, tag.find('"', src + 5) - src - 5);
+    EXPECT_TRUE(std::filesystem::is_regular_file(report / file)) << file;
+  }
   // Table 4 of check.md, row by row: "| label | value |" → "<td class="num">value</td>".
   const std::string markdown = read_text(report / "check.md");
   const std::size_t table = markdown.find("| method | train |");
@@ -236,6 +253,85 @@ TEST_F(CheckCli, WritesAWebPageOfTheReport) {
   smplsynth::testing::write_bytes(dir.path() / "run" / "eval.csv",
                                   "step,seconds,pmd_train_x1e4\n100,1.0,fifty\n");
   EXPECT_TRUE(fails_with(smplsynth(check), 1, {"eval.csv:2", "expected numbers"}));
+}
+
+// The viewer's meshes: per split the worst, median and best triplets by the network's PMD and
+// those named, four glTF binaries each, whose positions are the dataset's meshes (the identity's
+// and the ground truth's, read back independently) and whose prediction carries error colours;
+// and the error map's rest mesh.
+TEST_F(CheckCli, WritesTheViewersMeshes) {
+  const std::filesystem::path report = dir.path() / "report";
+  const Result r = smplsynth({"check", "--weights", transfer_fixture("small_original.zip.pt"),
+                              "--data", data().string(), "--split", "train", "--report",
+                              report.string(), "--detail-cm", "0,0", "--noise-cm", "0",
+                              "--view-triplets", "train:4", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(r.out);
+  const std::vector<double> pmd = json["splits"]["train"]["network"]["per_triplet"];
+  std::vector<int> order(pmd.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pmd[a] < pmd[b]; });
+  std::set<int> expected{order.front(), order[(order.size() - 1) / 2], order.back(), 4};
+  std::set<int> written;
+  for (const auto& entry : std::filesystem::directory_iterator(report / "viewer" / "meshes")) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("train-") && name.ends_with("-identity.glb"))
+      written.insert(std::stoi(name.substr(6)));
+  }
+  EXPECT_EQ(written, expected);
+  const dataset::Triplet triplet = dataset::read_triplet(dataset::open_dataset_split(data(), "train"), 4);
+  const auto positions = [&](const std::string& mesh) {
+    const testing::GltfAsset asset = testing::read_gltf_asset(report / "viewer" / "meshes" / mesh);
+    EXPECT_FALSE(asset.json.contains("skins"));
+    EXPECT_FALSE(asset.json.contains("animations"));
+    return std::make_pair(asset, testing::accessor_values(
+        asset, asset.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].get<int>()));
+  };
+  EXPECT_TRUE(positions("train-4-identity.glb").second.isApprox(triplet.identity, 1e-6f));
+  EXPECT_TRUE(positions("train-4-target.glb").second.isApprox(triplet.target, 1e-6f));
+  const auto [prediction, predicted] = positions("train-4-prediction.glb");
+  ASSERT_EQ(predicted.rows(), triplet.target.rows());
+  const nlohmann::json& attributes = prediction.json["meshes"][0]["primitives"][0]["attributes"];
+  ASSERT_TRUE(attributes.contains("COLOR_0"));
+  EXPECT_EQ(attributes.size(), 3u);  // POSITION, NORMAL, COLOR_0: no skin
+  EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / "meshes" / "train-4.js"));
+  EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / "meshes" /
+                                               "error_maps-error_map_train.glb"));
+  for (const char* file : {"three.min.js", "GLTFLoader.js", "OrbitControls.js", "viewer.js"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / file)) << file;
+  EXPECT_NE(read_text(report / "viewer" / "README").find("MIT"), std::string::npos);
+  const std::string page = read_text(report / "index.html");
+  EXPECT_NE(page.find("train: named, sample 4"), std::string::npos);
+}
+
+// Without three.js installed the page is written without its viewer, saying so, as is stderr.
+TEST_F(CheckCli, WithoutThreeJsThePageSaysItHasNoViewer) {
+  const std::filesystem::path report = dir.path() / "report";
+  setenv("SMPLSYNTH_VIEWER", (dir.path() / "no-viewer").c_str(), 1);
+  const Result r = smplsynth({"check", "--data", data().string(), "--split", "train", "--report",
+                              report.string(), "--detail-cm", "0,0"});
+  unsetenv("SMPLSYNTH_VIEWER");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: three.js (Debian's libjs-three) was not installed"),
+            std::string::npos) << r.err;
+  const std::string page = read_text(report / "index.html");
+  EXPECT_NE(page.find("so this report has no 3D viewer"), std::string::npos);
+  EXPECT_EQ(page.find("<script"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(report / "viewer"));
+}
+
+TEST_F(CheckCli, ViewTripletsAreChecked) {
+  const std::vector<std::string> check{"check", "--data", data().string(), "--split", "train",
+                                       "--view-triplets"};
+  auto with = [&](const std::string& value) {
+    std::vector<std::string> args = check;
+    args.push_back(value);
+    return smplsynth(args);
+  };
+  EXPECT_TRUE(fails_with(with("train"), 2, {"--view-triplets", "expected SPLIT:N"}));
+  EXPECT_TRUE(fails_with(with("train:x"), 2, {"expected SPLIT:N"}));
+  EXPECT_TRUE(fails_with(with("trian:1"), 1, {"--view-triplets", "unknown split 'trian'; expected train"}));
+  EXPECT_TRUE(fails_with(with("train:6"), 1, {"train:6: the split has 6 triplets, rows 0 to 5"}));
 }
 
 TEST_F(CheckCli, WithoutWeightsReportsTheBaselines) {
