@@ -19,11 +19,14 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 JOBS=$(nproc)
 
-# What each command needs from Debian.
+# What each command needs from Debian. libjs-three: three.js, which the build copies into
+# share/smplsynth/viewer for the check report's 3D viewer (docs/transfer.md).
 BUILD_PACKAGES=(g++ cmake ninja-build ccache pkg-config libeigen3-dev libzip-dev libssl-dev libcli11-dev
   libgtest-dev libopenmesh-dev libpng-dev libtomlplusplus-dev libhdf5-dev nlohmann-json3-dev
-  libopenexr-dev libembree-dev pybind11-dev python3-pybind11 python3-dev)
-TEST_PACKAGES=(python3-h5py python3-numpy python3-torch python3-pytest)
+  libopenexr-dev libembree-dev pybind11-dev python3-pybind11 python3-dev libjs-three)
+# chromium and python3-websocket: the check report's page in a headless browser
+# (tests/python/test_check_page.py).
+TEST_PACKAGES=(python3-h5py python3-numpy python3-torch python3-pytest chromium python3-websocket)
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev libomp-14-dev)
 MPI_PACKAGES=(openmpi-bin libopenmpi-dev)
 BENCH_PACKAGES=(python3-torch python3-h5py libopenblas0-pthread)
