@@ -176,11 +176,13 @@ void check_identity_meshes_readable(const std::vector<std::filesystem::path>& fi
 }
 
 // Every mesh of --identity-meshes onto the pose meshes of the first `pairs` triplets of the
-// first split: the report's rows and the sheet's. The meshes are read again one at a time, so
-// memory holds one mesh and the sheet's cells, whatever the folder's size.
+// first split: the report's rows, the sheet's and the viewer's (the first pair of each mesh the
+// sheet shows, in `viewed`). The meshes are read again one at a time, so memory holds one mesh
+// and the sheet's cells, whatever the folder's size.
 void check_identity_meshes(const CheckCliOptions& options, const transfer::CheckMethods& methods,
                            const std::vector<std::filesystem::path>& files,
-                           const dataset::DatasetSplit& split, transfer::CheckReport& report) {
+                           const dataset::DatasetSplit& split, transfer::CheckReport& report,
+                           std::vector<IdentityMeshView>& viewed) {
   const std::int64_t pairs =
       std::min<std::int64_t>(std::max(options.sheet_pairs, 1), split.reader.num_samples());
   std::vector<std::vector<render::SheetCell>> cells;
@@ -200,6 +202,9 @@ void check_identity_meshes(const CheckCliOptions& options, const transfer::Check
       if (out.network)
         row.network_vs_skeleton =
             transfer::mesh_errors(*out.network, out.skeleton).mean_vertex_error;
+      if (m < kSheetIdentityMeshes && sample == 0 && !options.report.empty())
+        viewed.push_back({row.mesh, split.name, sample, mesh.vertices, out.pose, out.skeleton,
+                          out.network});
       if (m < kSheetIdentityMeshes)
         cells.push_back({{mesh.vertices, {kIdentityColour}},
                          {out.pose, {kPoseColour}},
@@ -353,8 +358,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
   for (const dataset::DatasetSplit& split : splits)
     report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
+  std::vector<IdentityMeshView> viewed_identity_meshes;
   if (!mesh_files.empty())
-    check_identity_meshes(options, methods, mesh_files, splits.front(), report);
+    check_identity_meshes(options, methods, mesh_files, splits.front(), report,
+                          viewed_identity_meshes);
 
   // 3. The report: files in --report, the Markdown (or JSON) on stdout.
   if (!options.report.empty()) {
@@ -365,7 +372,7 @@ void run_check(const CheckCliOptions& options, Output& output) {
     }
     write_error_maps(options.report, model, report);
     report.viewer = write_viewer(options.report, model, splits, faces_of(splits.front()), report,
-                                 viewed);
+                                 viewed, viewed_identity_meshes);
     if (!report.viewer->missing.empty() && !options.quiet)
       output.err << "smplsynth: warning: " << report.viewer->missing << "\n";
   }

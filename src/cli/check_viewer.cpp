@@ -35,6 +35,8 @@ constexpr const char* kMeshFolder = "viewer/meshes";
 constexpr const char* kIdentityColour = "#739ee6";
 constexpr const char* kPoseColour = "#73cc80";
 constexpr const char* kTargetColour = "#b3b3b3";
+constexpr const char* kNetworkColour = "#f2a64d";
+constexpr const char* kSkeletonColour = "#b38cd9";
 
 // share/smplsynth/viewer (or $SMPLSYNTH_VIEWER) when it holds three.js; empty when it is not
 // installed, which leaves the page without its viewer rather than failing the check.
@@ -179,6 +181,20 @@ transfer::ViewerEntry error_map_entry(const std::filesystem::path& dir, const bo
   return entry.finish();
 }
 
+// A user's identity mesh onto a pose mesh: no ground truth, so no error colours.
+transfer::ViewerEntry identity_mesh_entry(const std::filesystem::path& dir,
+                                          const IdentityMeshView& view, std::size_t index,
+                                          const FaceMatrix& faces) {
+  EntryWriter entry(dir, "identity_mesh-" + std::to_string(index),
+                    "D.3 identity mesh " + view.mesh + " onto the pose mesh of " + view.split +
+                        " sample " + std::to_string(view.sample) + " (no ground truth)");
+  entry.add({"identity: " + view.mesh, "identity", kIdentityColour, ""}, view.identity, faces);
+  entry.add({"pose mesh", "pose", kPoseColour, ""}, view.pose, faces);
+  if (view.network) entry.add({"network", "network", kNetworkColour, ""}, *view.network, faces);
+  entry.add({"skeleton oracle", "skeleton", kSkeletonColour, ""}, view.skeleton, faces);
+  return entry.finish();
+}
+
 void copy_viewer_scripts(const std::filesystem::path& from, const std::filesystem::path& to) {
   for (const char* name : kViewerFiles)
     io::write_file_atomically(to / name, io::read_file_bytes(from / name));
@@ -220,7 +236,8 @@ void check_viewed_triplets(const std::vector<ViewedTriplet>& viewed,
 transfer::ReportViewer write_viewer(const std::filesystem::path& dir, const body::Model& model,
                                     const std::vector<dataset::DatasetSplit>& splits,
                                     const FaceMatrix& faces, const transfer::CheckReport& report,
-                                    const std::vector<ViewedTriplet>& viewed) {
+                                    const std::vector<ViewedTriplet>& viewed,
+                                    const std::vector<IdentityMeshView>& identity_meshes) {
   transfer::ReportViewer viewer;
   const std::filesystem::path scripts = installed_viewer();
   if (scripts.empty()) {
@@ -240,6 +257,8 @@ transfer::ReportViewer write_viewer(const std::filesystem::path& dir, const body
   }
   if (report.error_map_low < report.error_map_high)
     viewer.entries.push_back(error_map_entry(dir, model, report));
+  for (std::size_t m = 0; m < identity_meshes.size(); ++m)
+    viewer.entries.push_back(identity_mesh_entry(dir, identity_meshes[m], m, faces));
   return viewer;
 }
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,16 @@ struct ViewedTriplet {
   std::int64_t sample = 0;
 };
 
+// A mesh of --identity-meshes transferred onto a pose mesh (D.3, no ground truth): V×3 each,
+// metres, model vertex order.
+struct IdentityMeshView {
+  std::string mesh;  // the file's name
+  std::string split;
+  std::int64_t sample = 0;  // the pose mesh's triplet
+  RowMatrixXf identity, pose, skeleton;
+  std::optional<RowMatrixXf> network;
+};
+
 // "SPLIT:N" → {SPLIT, N}; a usage error (CLI::ValidationError) for any other text.
 ViewedTriplet parse_viewed_triplet(const std::string& text);
 
@@ -32,7 +43,8 @@ void check_viewed_triplets(const std::vector<ViewedTriplet>& viewed,
 // checked method's PMD, then `viewed`, each as identity, pose mesh, prediction (coloured by each
 // vertex's distance to the ground truth, both centred on their bounding boxes, white at 0 to red
 // at 5 cm, as on the contact sheet) and ground truth; then the splits' error maps on the model's
-// rest mesh (the report's ramp). When the scripts are not installed, writes nothing and returns
+// rest mesh (the report's ramp); then each of `identity_meshes` with the network's and the
+// skeleton method's outputs. When the scripts are not installed, writes nothing and returns
 // a viewer whose `missing` says so.
 //   model   the model the dataset was made with (its rest mesh carries the error maps)
 //   splits  the checked splits, in the order of report.splits
@@ -40,6 +52,7 @@ void check_viewed_triplets(const std::vector<ViewedTriplet>& viewed,
 transfer::ReportViewer write_viewer(const std::filesystem::path& dir, const body::Model& model,
                                     const std::vector<dataset::DatasetSplit>& splits,
                                     const FaceMatrix& faces, const transfer::CheckReport& report,
-                                    const std::vector<ViewedTriplet>& viewed);
+                                    const std::vector<ViewedTriplet>& viewed,
+                                    const std::vector<IdentityMeshView>& identity_meshes);
 
 }  // namespace smplsynth::cli

@@ -367,6 +367,16 @@ TEST_F(CheckCli, TransfersIdentityMeshesWithoutGroundTruth) {
   EXPECT_NE(r.out.find("![identity meshes](identity_meshes.png)"), std::string::npos);
   // One mesh × one pose mesh: one row of four 160×256 cells.
   EXPECT_EQ(png_size(report / "identity_meshes.png"), std::make_pair(640u, 256u));
+  // The viewer shows it too, as it was read: the identity's positions are the file's.
+  const testing::GltfAsset identity =
+      testing::read_gltf_asset(report / "viewer" / "meshes" / "identity_mesh-0-identity.glb");
+  EXPECT_TRUE(testing::accessor_values(
+                  identity, identity.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"])
+                  .isApprox(model.arrays().v_template, 1e-6f));
+  for (const char* mesh : {"pose", "network", "skeleton"})
+    EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / "meshes" /
+                                                 ("identity_mesh-0-" + std::string(mesh) + ".glb")));
+  EXPECT_NE(read_text(report / "index.html").find("D.3 identity mesh rest.obj"), std::string::npos);
 
   // A mesh of another vertex count is refused, naming the count expected.
   io::write_mesh(dir.path() / "meshes" / "small.obj",
