@@ -9,7 +9,6 @@
 #include <numeric>
 #include <span>
 
-#include "smplsynth/body/vertex_normals.hpp"
 #include "smplsynth/core/data_files.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
@@ -52,7 +51,8 @@ std::filesystem::path installed_viewer() {
   }
 }
 
-// A mesh of the viewer as a static glTF binary file, vertex colours when given.
+// A mesh of the viewer as a static glTF binary file, vertex colours when given. Without normals:
+// viewer.js computes them, and the page loads a third less.
 //   vertices  V×3, metres;  colours  V×3 RGB, or 0 rows
 void write_glb(const std::filesystem::path& path, const std::string& name,
                const RowMatrixXf& vertices, const FaceMatrix& faces,
@@ -60,7 +60,6 @@ void write_glb(const std::filesystem::path& path, const std::string& name,
   io::GltfSkinnedMesh mesh;
   mesh.name = name;
   mesh.positions = vertices;
-  mesh.normals = body::vertex_normals(vertices, faces).cast<float>();
   mesh.faces = faces;
   mesh.colours = colours;
   io::write_gltf(path, mesh);

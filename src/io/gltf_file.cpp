@@ -129,8 +129,9 @@ int add_inverse_bind_matrices(BufferBuilder& buffer, const RowMatrixXf& matrices
 }
 
 Json primitive(BufferBuilder& buffer, const GltfSkinnedMesh& mesh) {
-  Json attributes = {{"POSITION", buffer.add_floats(mesh.positions, "VEC3", true, kArrayBuffer)},
-                     {"NORMAL", buffer.add_floats(mesh.normals, "VEC3", false, kArrayBuffer)}};
+  Json attributes = {{"POSITION", buffer.add_floats(mesh.positions, "VEC3", true, kArrayBuffer)}};
+  if (mesh.normals.rows() > 0)
+    attributes["NORMAL"] = buffer.add_floats(mesh.normals, "VEC3", false, kArrayBuffer);
   if (mesh.skinned()) {
     attributes["JOINTS_0"] = add_joint_indices(buffer, mesh);
     attributes["WEIGHTS_0"] = buffer.add_floats(mesh.weights, "VEC4", false, kArrayBuffer);
@@ -300,7 +301,8 @@ void check_shapes(const std::filesystem::path& path, const GltfSkinnedMesh& mesh
   const Eigen::Index B = Eigen::Index(mesh.animation.times.size());
   const Eigen::Index T = Eigen::Index(mesh.morph_targets.size());
   require_rows(path, "positions", V, mesh.positions.cols(), V, 3);
-  require_rows(path, "normals", mesh.normals.rows(), mesh.normals.cols(), V, 3);
+  if (mesh.normals.rows() > 0 || mesh.skinned())
+    require_rows(path, "normals", mesh.normals.rows(), mesh.normals.cols(), V, 3);
   if (mesh.colours.rows() > 0)
     require_rows(path, "colours", mesh.colours.rows(), mesh.colours.cols(), V, 3);
   for (const GltfScalarAttribute& scalar : mesh.scalars)

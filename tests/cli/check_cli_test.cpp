@@ -293,7 +293,7 @@ TEST_F(CheckCli, WritesTheViewersMeshes) {
   ASSERT_EQ(predicted.rows(), triplet.target.rows());
   const nlohmann::json& attributes = prediction.json["meshes"][0]["primitives"][0]["attributes"];
   ASSERT_TRUE(attributes.contains("COLOR_0"));
-  EXPECT_EQ(attributes.size(), 3u);  // POSITION, NORMAL, COLOR_0: no skin
+  EXPECT_EQ(attributes.size(), 2u);  // POSITION, COLOR_0: no skin, no normals (the page's own)
   EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / "meshes" / "train-4.js"));
   EXPECT_TRUE(std::filesystem::is_regular_file(report / "viewer" / "meshes" /
                                                "error_maps-error_map_train.glb"));

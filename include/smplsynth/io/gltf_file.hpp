@@ -48,7 +48,8 @@ struct GltfScalarAttribute {
 struct GltfSkinnedMesh {
   std::string name;
   RowMatrixXf positions;                     // V×3, metres: the bind pose (POSITION)
-  RowMatrixXf normals;                       // V×3 unit vectors (NORMAL)
+  RowMatrixXf normals;                       // V×3 unit vectors (NORMAL); a static mesh may
+                                             // have 0 rows for none (viewers compute them)
   FaceMatrix faces;                          // F×3 indices in [0, V), counter-clockwise = front
   RowMatrixX<std::uint8_t> colours;          // V×3 RGB (COLOR_0, opaque), or 0 rows for none
   std::vector<GltfScalarAttribute> scalars;  // custom attributes

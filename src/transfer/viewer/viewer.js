@@ -60,13 +60,14 @@
     return out.buffer;
   }
 
-  // Centred on its bounding box, and white vertex colours where the file has none, so that one
-  // program draws every mesh.
+  // Centred on its bounding box, smooth normals (the files have none), and white vertex colours
+  // where the file has none, so that one program draws every mesh.
   function prepared(geometry) {
     geometry.computeBoundingBox();
     var centre = new THREE.Vector3();
     geometry.boundingBox.getCenter(centre);
     geometry.translate(-centre.x, -centre.y, -centre.z);
+    geometry.computeVertexNormals();
     if (!geometry.attributes.color) {
       var white = new Float32Array(geometry.attributes.position.count * 3).fill(1);
       geometry.setAttribute('color', new THREE.BufferAttribute(white, 3));
@@ -82,22 +83,23 @@
     return new THREE.MeshLambertMaterial(options);
   }
 
+  // A view's scene: the mesh, a dim sky light and a light at the camera (draw() moves it).
+  function lit(mesh) {
+    var scene = new THREE.Scene(), light = new THREE.DirectionalLight(0xffffff, 0.6);
+    scene.background = background;
+    scene.add(new THREE.HemisphereLight(0xffffff, 0x666666, 0.65), light, mesh);
+    return { scene: scene, light: light, meshes: [mesh], overlay: null };
+  }
+
   function show(index) {
     var entry = data.entries[index], geometries = loaded[index];
     views = entry.panels.map(function (panel) {
-      var scene = new THREE.Scene();
-      scene.background = background;
-      scene.add(new THREE.HemisphereLight(0xffffff, 0x666666, 0.65));
-      var light = new THREE.DirectionalLight(0xffffff, 0.6);
-      scene.add(light);
-      var mesh = new THREE.Mesh(geometries[panel.mesh], material(panel.colour));
-      scene.add(mesh);
-      var view = { scene: scene, light: light, meshes: [mesh], overlay: null };
+      var view = lit(new THREE.Mesh(geometries[panel.mesh], material(panel.colour)));
       if (panel.overlay) {
         view.overlay = new THREE.Mesh(geometries[panel.overlay], material('#3b6fd4',
           { transparent: true, opacity: 0.35, depthWrite: false }));
         view.overlay.visible = overlay.checked;
-        scene.add(view.overlay);
+        view.scene.add(view.overlay);
         view.meshes.push(view.overlay);
       }
       return view;
@@ -188,6 +190,11 @@
     draw();
   });
   window.addEventListener('resize', function () { if (shown >= 0) resize(); });
+  // The program every mesh is drawn with, compiled while the first entry's meshes load.
+  var triangle = new THREE.BufferGeometry();
+  triangle.setAttribute('position', new THREE.BufferAttribute(new Float32Array(9), 3));
+  prepared(triangle);
+  renderer.compile(lit(new THREE.Mesh(triangle, material())).scene, camera);
   early.forEach(add);
   if (data.entries.length > 0) request(0);
 })();

@@ -48,6 +48,20 @@ TEST(GltfFile, AMeshWithoutJointsIsOneStaticNode) {
   }
 }
 
+TEST(GltfFile, AStaticMeshMayLeaveOutItsNormals) {
+  ScratchDir dir;
+  GltfSkinnedMesh mesh = tetrahedron();
+  mesh.normals.resize(0, 3);
+  write_gltf(dir.path() / "bare.glb", mesh);
+  const testing::GltfAsset asset = testing::read_gltf_asset(dir.path() / "bare.glb");
+  const nlohmann::json& attributes = asset.json["meshes"][0]["primitives"][0]["attributes"];
+  EXPECT_FALSE(attributes.contains("NORMAL"));
+  EXPECT_TRUE(attributes.contains("POSITION"));
+  mesh.normals.resize(2, 3);
+  EXPECT_TRUE(testing::throws_error_with([&] { write_gltf(dir.path() / "bad.glb", mesh); },
+                                         {"bad.glb", "normals: expected 4×3, got 2×3"}));
+}
+
 TEST(GltfFile, AStaticMeshRefusesSkinningArrays) {
   ScratchDir dir;
   GltfSkinnedMesh mesh = tetrahedron();
