@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -16,7 +17,6 @@
 #include "smplsynth/io/file.hpp"
 #include "smplsynth/io/gltf_file.hpp"
 #include "smplsynth/render/error_map.hpp"
-#include "smplsynth/render/transfer_sheet.hpp"
 #include "smplsynth/transfer/metrics.hpp"
 
 namespace smplsynth::cli {
@@ -141,6 +141,20 @@ std::vector<ChosenTriplet> chosen_triplets(const std::vector<double>& pmd,
   return chosen;
 }
 
+// The red end of a triplet's colour ramp, metres: its 95th percentile of vertex error rounded up
+// to 1, 2 or 5 × 10ⁿ mm, so that the body is not one colour whatever the error's size (the worst
+// triplets of a weak network err by 8 cm on average) and the colour bar reads in round numbers.
+//   errors  V per-vertex distances, metres
+double ramp_top(Eigen::VectorXd errors) {
+  const auto rank = static_cast<Eigen::Index>(0.95 * double(errors.size() - 1));
+  std::nth_element(errors.data(), errors.data() + rank, errors.data() + errors.size());
+  const double mm = std::max(errors(rank) * 1e3, 1e-3);
+  const double decade = std::pow(10.0, std::floor(std::log10(mm)));
+  for (const double step : {1.0, 2.0, 5.0})
+    if (step * decade >= mm * (1 - 1e-9)) return step * decade * 1e-3;
+  return 10 * decade * 1e-3;
+}
+
 // One triplet's entry: its four meshes (model vertex order), the prediction coloured by its error.
 transfer::ViewerEntry triplet_entry(const std::filesystem::path& dir,
                                     const transfer::CheckedMethod& method,
@@ -148,7 +162,7 @@ transfer::ViewerEntry triplet_entry(const std::filesystem::path& dir,
                                     double pmd, const FaceMatrix& faces) {
   const transfer::TripletMeshes m = transfer::transfer_triplet(method.predict, split, chosen.sample);
   const Eigen::VectorXd errors = transfer::vertex_errors(m.prediction, m.target);
-  const render::ErrorRamp ramp{0.0, render::TransferSheetOptions{}.error_scale};
+  const render::ErrorRamp ramp{0.0, ramp_top(errors)};
   char score[64];
   std::snprintf(score, sizeof score, "PMD ×10⁴ %.2f, mean error %.1f mm", pmd * 1e4,
                 errors.mean() * 1e3);
@@ -157,7 +171,7 @@ transfer::ViewerEntry triplet_entry(const std::filesystem::path& dir,
                         " (" + score + ")");
   entry.add({"identity", "identity", kIdentityColour, ""}, m.identity, faces);
   entry.add({"pose mesh", "pose", kPoseColour, ""}, m.pose, faces);
-  entry.add({"prediction: " + method.label, "prediction", "", "target"}, m.prediction, faces,
+  entry.add({"prediction", "prediction", "", "target"}, m.prediction, faces,
             render::vertex_error_colours(errors, ramp));
   entry.add({"ground truth", "target", kTargetColour, ""}, m.target, faces);
   entry.set_legend("distance to the ground truth", ramp.low, ramp.high);

@@ -42,7 +42,8 @@ void check_viewed_triplets(const std::vector<ViewedTriplet>& viewed,
 // returns the entries for the page: per split, the worst, median and best triplets by the
 // checked method's PMD, then `viewed`, each as identity, pose mesh, prediction (coloured by each
 // vertex's distance to the ground truth, both centred on their bounding boxes, white at 0 to red
-// at 5 cm, as on the contact sheet) and ground truth; then the splits' error maps on the model's
+// at the triplet's 95th percentile rounded up to 1, 2 or 5 × 10ⁿ mm) and ground truth; then the
+// splits' error maps on the model's
 // rest mesh (the report's ramp); then each of `identity_meshes` with the network's and the
 // skeleton method's outputs. When the scripts are not installed, writes nothing and returns
 // a viewer whose `missing` says so.

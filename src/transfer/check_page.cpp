@@ -136,14 +136,16 @@ std::string viewer_data(const ReportViewer& viewer) {
 
 // The 3D viewer: its controls, one canvas for all views (viewer.js draws each view in its own
 // part of it, with one camera), its data and its scripts, all beside the page in viewer/.
-std::string viewer_html(const ReportViewer& viewer) {
+//   method  the checked method's label (Markdown), whose predictions the triplets show
+std::string viewer_html(const ReportViewer& viewer, const std::string& method) {
   std::string html = "<h2 id=\"viewer\">3D viewer</h2>\n";
   if (!viewer.missing.empty())
     return html.append("<p>").append(io::html_escaped(viewer.missing)).append("</p>\n");
+  html.append("<p>Drag to turn, scroll to zoom, right-drag to move: every view shares one camera. "
+              "Each mesh is centred on its bounding box, as PMD centres it; the prediction, of ")
+      .append(io::inline_report_html(method))
+      .append(", is coloured by each vertex's distance to the ground truth.</p>\n");
   html +=
-      "<p>Drag to turn, scroll to zoom, right-drag to move: every view shares one camera. Each mesh "
-      "is centred on its bounding box, as PMD centres it; the prediction is coloured by each "
-      "vertex's distance to the ground truth.</p>\n"
       "<div id=\"viewer-controls\"><label>Show <select id=\"viewer-entry\"></select></label>\n"
       "<label><input type=\"checkbox\" id=\"viewer-wireframe\"> wireframe</label>\n"
       "<label><input type=\"checkbox\" id=\"viewer-overlay\"> ground truth over the "
@@ -202,7 +204,7 @@ std::string check_html(const CheckReport& report, const std::optional<LearningCu
     page += "<h3>" + io::html_escaped(split.split) + "</h3>\n";
     page += histogram_svg(split.split, split.method(subject_of(report.methods).key).pmd.per_triplet);
   }
-  if (report.viewer) page += viewer_html(*report.viewer);
+  if (report.viewer) page += viewer_html(*report.viewer, subject_of(report.methods).label);
   if (curve) {
     page += "<h2 id=\"learning-curve\">Learning curve</h2>\n<p>PMD ×10⁴ at full resolution as the "
             "training run evaluated it, from <code>" + io::html_escaped(curve->file) + "</code>.</p>\n";

@@ -95,10 +95,13 @@ class Browser:
         return False
 
     def warm_up(self, folder):
-        """Loads an empty file:// page: the browser's first page pays ~4 s of start-up here
-        (its renderer process), which is no part of opening the report."""
+        """Loads an empty file:// page that makes a WebGL context: the browser's first page and
+        its first context pay seconds of start-up here (the renderer process, SwiftShader in the
+        GPU process), which a browser already running has paid before the report is opened."""
         blank = Path(folder) / "blank.html"
-        blank.write_text("<!DOCTYPE html><title>blank</title>")
+        blank.write_text("<!DOCTYPE html><canvas id=c></canvas><script>"
+                         "document.getElementById('c').getContext('webgl');"
+                         "document.title = 'blank';</script>")
         self.call("Page.navigate", url=blank.resolve().as_uri())
         self.wait_for("document.title === 'blank'")
 
@@ -191,7 +194,7 @@ def report_bytes(folder):
 
 def measure(folder, screenshot):
     """Time to interactive and size of a report; optionally a screenshot of its viewer."""
-    with tempfile.TemporaryDirectory() as profile:
+    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as profile:
         browser = Browser(profile)
         browser.warm_up(profile)
         print(f"report: {report_bytes(folder) / 1e6:.1f} MB in {folder}")

@@ -21,12 +21,14 @@
   var overlay = document.getElementById('viewer-overlay');
   var background = new THREE.Color(0xf7f7f7);
 
-  var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true,
+  // Without multisampling: in a software renderer (no GPU, as in CI) it doubled the first frame's
+  // time, and the page is to be interactive within 2 s (docs/transfer.md).
+  var renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: false,
                                            preserveDrawingBuffer: true });  // for reading pixels
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   renderer.setScissorTest(true);
   var camera = new THREE.PerspectiveCamera(30, 1, 0.05, 50);
-  camera.position.set(0, 0.1, 4.2);
+  camera.position.set(0, 0.1, 4.8);
   var controls = new THREE.OrbitControls(camera, canvas);
   controls.addEventListener('change', draw);
 
