@@ -109,6 +109,7 @@ add_executable(smplsynth_tests
   cli/family_cli_test.cpp
   unit/io/base64_test.cpp
   unit/io/gltf_file_test.cpp
+  unit/transfer/check_page_test.cpp
 )
 target_link_libraries(smplsynth_tests PRIVATE smplsynth_test_support smplsynth_cli PNG::PNG GTest::gtest_main)
 # Units of 8 test files: GoogleTest's and our headers are parsed, and their templates optimised,
