@@ -6,7 +6,8 @@ checked with the committed fixture network:
   * index.html loads from file:// with no console error and no request for anything but file://
     URLs (the page and its viewer/ scripts);
   * the 3D viewer draws: the WebGL canvas, read back, is not the background alone;
-  * selecting another entry of the viewer changes the picture;
+  * selecting another entry of the viewer changes the picture, and so do its two toggles (the
+    ground truth over the prediction, wireframe);
   * the numbers of the page's tables (the seed's Table 4 and the checked network's distribution)
     equal check.json's, formatted as the report prints them.
 
@@ -266,6 +267,11 @@ def main():
             second = browser.evaluate(PIXELS)
             check(second["hash"] != first["hash"] and second["lit"] > 0.05,
                   "another entry changes the picture")
+            for toggle in ("viewer-overlay", "viewer-wireframe"):
+                browser.evaluate(f"document.getElementById('{toggle}').click()")
+                toggled = browser.evaluate(PIXELS)
+                check(toggled["hash"] != second["hash"], f"{toggle} changes the picture")
+                second = toggled
             check_tables(browser.evaluate(TABLES), expected)
             urls = requested_urls(browser.events)
             check(len(urls) >= 6 and all(u.startswith("file://") for u in urls),
