@@ -217,9 +217,10 @@ SplitCheck check_split(const body::Model& model, std::span<const CheckedMethod> 
 SplitCheck check_split(const CheckMethods& methods, const dataset::DatasetSplit& split,
                        const CheckOptions& options);
 
-// One triplet's meshes with the network's answer, for pictures: V×3 each, metres, in model vertex
-// order (a shuffled dataset's permutations undone), so that the split's faces fit all four.
-// `predict` is any method's (a CheckedMethod's); the network's overload runs it alone.
+// One triplet's meshes with a method's answer, for pictures and the report's viewer: V×3 each,
+// metres, in model vertex order (a shuffled dataset's permutations undone), so that the split's
+// faces fit all four. `predict` is any method's (a CheckedMethod's); the network's overload runs
+// the network alone.
 struct TripletMeshes {
   RowMatrixXf identity, pose, prediction, target;
 };
