@@ -183,9 +183,9 @@ transfer::ViewerEntry error_map_entry(const std::filesystem::path& dir, const bo
                                       const transfer::CheckReport& report) {
   const body::ModelArrays& a = model.arrays();
   const render::ErrorRamp ramp{report.error_map_low, report.error_map_high};
-  EntryWriter entry(dir, "error_maps",
-                    "mean error per vertex of " + transfer::subject_of(report.methods).label +
-                        ", every split");
+  std::string method = transfer::subject_of(report.methods).label;
+  std::erase(method, '`');  // Markdown's code marks; the selector shows plain text
+  EntryWriter entry(dir, "error_maps", "mean error per vertex of " + method + ", every split");
   for (const transfer::SplitCheck& split : report.splits)
     entry.add({split.split + ": mean over " + std::to_string(split.triplets) + " triplets",
                "error_map_" + split.split, "", ""},
