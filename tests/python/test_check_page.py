@@ -8,8 +8,8 @@ checked with the committed fixture network:
   * the 3D viewer draws: the WebGL canvas, read back, is not the background alone;
   * selecting another entry of the viewer changes the picture, and so do its two toggles (the
     ground truth over the prediction, wireframe);
-  * the numbers of the page's tables (the seed's Table 4 and the checked network's distribution)
-    equal check.json's, formatted as the report prints them.
+  * the numbers of the page's tables (the seed's Table 4, the PMD conventions and the checked
+    network's distribution) equal check.json's, formatted as the report prints them.
 
 Skipped (exit 77, ctest SKIP_RETURN_CODE) where chromium or python3-websocket is missing, or
 where smplsynth was built without three.js (no viewer to test).
@@ -24,6 +24,7 @@ import base64
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -52,7 +53,8 @@ class Browser:
         import websocket
         self.process = subprocess.Popen([CHROMIUM, *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
                                          "about:blank"],
-                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                        start_new_session=True)  # its own process group
         port_file = Path(profile) / "DevToolsActivePort"
         for _ in range(300):
             if port_file.exists() and port_file.read_text().count("\n") >= 1:
@@ -112,9 +114,18 @@ class Browser:
         self.call("Page.navigate", url=url)
 
     def close(self):
+        """Ends the browser and its helper processes (its process group), so that none writes
+        in its profile while the test removes it."""
         self.socket.close()
-        self.process.terminate()
+        os.killpg(self.process.pid, signal.SIGTERM)
         self.process.wait(timeout=10)
+        for _ in range(100):
+            try:
+                os.killpg(self.process.pid, 0)
+            except ProcessLookupError:
+                return
+            time.sleep(0.05)
+        os.killpg(self.process.pid, signal.SIGKILL)
 
 
 # The canvas read back through a 2D canvas: the share of pixels that are not the background
@@ -173,14 +184,19 @@ def methods_of(split):
 
 
 def check_tables(tables, report):
-    """Table 4 (methods × splits) and the distribution table against check.json."""
+    """Table 4 (methods × splits), the PMD conventions and the distribution against check.json."""
     splits = report["splits"]
     table4 = next(t for t in tables if t and t[0][0] == "method" and t[0][1:] == list(splits))
     for column, name in enumerate(splits, start=1):
         shown = sorted(row[column] for row in table4[1:])
-        expected = sorted(scaled(m["pmd"]["mean"] if "pmd" in m else m["mean"])
-                          for m in methods_of(splits[name]).values())
+        expected = sorted(scaled(m["mean"]) for m in methods_of(splits[name]).values())
         check(shown == expected, f"Table 4, {name}: {shown} are check.json's means {expected}")
+    conventions = next(t for t in tables if t and t[0][:3] == ["method", "split", "PMD ×10⁴ (m², NPT)"])
+    for name in splits:
+        shown = sorted(row[2:] for row in conventions[1:] if row[1] == name)
+        expected = sorted([scaled(m["mean"]), f"{m['mean_vertex_error'] * 1e3:.1f}",
+                           scaled(m["scaled_pmd"])] for m in methods_of(splits[name]).values())
+        check(shown == expected, f"PMD conventions, {name}: {shown} are check.json's {expected}")
     distribution = next(t for t in tables if t and t[0][:3] == ["split", "triplets", "mean"])
     for row in distribution[1:]:
         m = splits[row[0]]["network"]
@@ -195,7 +211,7 @@ def report_bytes(folder):
 
 def measure(folder, screenshot):
     """Time to interactive and size of a report; optionally a screenshot of its viewer."""
-    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as profile:
+    with tempfile.TemporaryDirectory() as profile:
         browser = Browser(profile)
         browser.warm_up(profile)
         print(f"report: {report_bytes(folder) / 1e6:.1f} MB in {folder}")
