@@ -155,13 +155,13 @@ std::string viewer_html(const ReportViewer& viewer, const std::string& method) {
       "<script type=\"application/json\" id=\"viewer-data\">" + viewer_data(viewer) +
       "</script>\n";
   // The first entry's meshes load beside three.js rather than after it (viewer.js takes them
-  // whichever runs first).
+  // whichever runs first); the scripts are deferred, so that the rest of the page shows first.
   if (!viewer.entries.empty())
     html.append("<script async src=\"")
         .append(io::html_escaped(viewer.entries.front().script))
         .append("\"></script>\n");
   for (const char* script : {"three.min.js", "GLTFLoader.js", "OrbitControls.js", "viewer.js"})
-    html.append("<script src=\"viewer/").append(script).append("\"></script>\n");
+    html.append("<script defer src=\"viewer/").append(script).append("\"></script>\n");
   return html;
 }
 

@@ -55,10 +55,10 @@ TEST(CheckPage, TheViewersDataAndScripts) {
   EXPECT_EQ(script_tags(page),
             (std::vector<std::string>{"<script type=\"application/json\" id=\"viewer-data\">",
                                       "<script async src=\"viewer/meshes/train-0.js\">",
-                                      "<script src=\"viewer/three.min.js\">",
-                                      "<script src=\"viewer/GLTFLoader.js\">",
-                                      "<script src=\"viewer/OrbitControls.js\">",
-                                      "<script src=\"viewer/viewer.js\">"}));
+                                      "<script defer src=\"viewer/three.min.js\">",
+                                      "<script defer src=\"viewer/GLTFLoader.js\">",
+                                      "<script defer src=\"viewer/OrbitControls.js\">",
+                                      "<script defer src=\"viewer/viewer.js\">"}));
   const std::size_t data = page.find("id=\"viewer-data\">") + 17;
   const std::string json = page.substr(data, page.find("</script>", data) - data);
   EXPECT_EQ(json.find('<'), std::string::npos);  // the label's "</script>" is escaped
