@@ -227,8 +227,9 @@ def measure(folder, screenshot):
             box = browser.evaluate("""(() => {
               const top = document.getElementById('viewer').getBoundingClientRect();
               const end = document.getElementById('viewer-files').getBoundingClientRect();
-              return {x: top.left - 8, y: top.top + window.scrollY - 8,
-                      width: top.width + 16, height: end.bottom - top.top + 16}; })()""")
+              return {x: 0, y: top.top + window.scrollY - 8,
+                      width: document.documentElement.clientWidth,
+                      height: end.bottom - top.top + 16}; })()""")
             shot = browser.call("Page.captureScreenshot", format="png",
                                 clip={**box, "scale": 1}, captureBeyondViewport=True)
             Path(screenshot).write_bytes(base64.b64decode(shot["data"]))
