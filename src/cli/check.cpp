@@ -16,6 +16,7 @@
 #include <span>
 #include <sstream>
 
+#include "check_viewer.hpp"
 #include "commands.hpp"
 #include "mesh_inputs.hpp"
 #include "named_option.hpp"
@@ -50,6 +51,7 @@ struct CheckCliOptions {
   std::vector<double> noise_cm{0.0, 0.5, 1.0, 2.0};
   std::vector<double> detail_cm{0.5, 2.0};
   std::string report;
+  std::vector<std::string> view_triplets;  // SPLIT:N, beside each split's worst, median and best
   int sheet_pairs = 2;
   int batch = 8;
   int threads = 0;
@@ -208,12 +210,13 @@ void check_identity_meshes_readable(const std::vector<std::filesystem::path>& fi
 }
 
 // Every mesh of --identity-meshes onto the pose meshes of the first `pairs` triplets of the
-// first split: the report's rows and the sheet's. The meshes are read again one at a time, so
-// memory holds one mesh and the sheet's cells, whatever the folder's size.
+// first split: the report's rows, the sheet's and the viewer's (the first pair of each mesh the
+// sheet shows, in `viewed`). The meshes are read again one at a time, so memory holds one mesh
+// and the sheet's cells, whatever the folder's size.
 void check_identity_meshes(const CheckCliOptions& options, const transfer::CheckMethods& methods,
                            const std::vector<std::filesystem::path>& files,
                            const dataset::DatasetSplit& split, const body::Model& model,
-                           transfer::CheckReport& report) {
+                           transfer::CheckReport& report, std::vector<IdentityMeshView>& viewed) {
   const render::View view = sheet_view(model);
   const std::int64_t pairs =
       std::min<std::int64_t>(std::max(options.sheet_pairs, 1), split.reader.num_samples());
@@ -234,6 +237,9 @@ void check_identity_meshes(const CheckCliOptions& options, const transfer::Check
       if (out.network)
         row.network_vs_skeleton =
             transfer::mesh_errors(*out.network, out.skeleton).mean_vertex_error;
+      if (m < kSheetIdentityMeshes && sample == 0 && !options.report.empty())
+        viewed.push_back({row.mesh, split.name, sample, mesh.vertices, out.pose, out.skeleton,
+                          out.network});
       if (m < kSheetIdentityMeshes)
         cells.push_back({{mesh.vertices, {kIdentityColour}, view},
                          {out.pose, {kPoseColour}, view},
@@ -349,6 +355,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
     mesh_files = identity_mesh_files(options.identity_meshes);
     check_identity_meshes_readable(mesh_files, model, output.err);
   }
+  std::vector<ViewedTriplet> viewed;
+  for (const std::string& text : options.view_triplets)
+    viewed.push_back(parse_viewed_triplet(text));
+  check_viewed_triplets(viewed, splits);
   std::error_code error;
   if (!options.report.empty()) {
     std::filesystem::create_directories(options.report, error);
@@ -386,8 +396,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
   for (const dataset::DatasetSplit& split : splits)
     report.splits.push_back(transfer::check_split(model, report.methods, split, check_options));
   progress.finish();
+  std::vector<IdentityMeshView> viewed_identity_meshes;
   if (!mesh_files.empty())
-    check_identity_meshes(options, methods, mesh_files, splits.front(), model, report);
+    check_identity_meshes(options, methods, mesh_files, splits.front(), model, report,
+                          viewed_identity_meshes);
 
   // 3. The report: files in --report, the Markdown (or JSON) on stdout.
   if (!options.report.empty()) {
@@ -397,6 +409,10 @@ void run_check(const CheckCliOptions& options, Output& output) {
       report.contact_sheet = kSheetName;
     }
     write_error_maps(options.report, model, report);
+    report.viewer = write_viewer(options.report, model, splits, faces_of(splits.front()), report,
+                                 viewed, viewed_identity_meshes);
+    if (!report.viewer->missing.empty() && !options.quiet)
+      output.err << "smplsynth: warning: " << report.viewer->missing << "\n";
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string markdown = transfer::check_markdown(report);
@@ -456,6 +472,11 @@ void setup_check(CLI::App& app, Output& output) {
   command->add_option("--report", options->report,
                       "folder that receives check.md, check.json, the error maps and the contact "
                       "sheets");
+  command
+      ->add_option("--view-triplets", options->view_triplets,
+                   "triplets the report's 3D viewer shows beside each split's worst, median and "
+                   "best: SPLIT:N (row N of the split), comma-separated")
+      ->delimiter(',');
   command
       ->add_option("--noise-cm", options->noise_cm,
                    "D.2: standard deviations of the pose-mesh noise, in cm, comma-separated")
