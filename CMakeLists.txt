@@ -221,6 +221,8 @@ add_library(smplsynth_cli STATIC
   src/cli/weights_info.cpp
   src/cli/standard_output.cpp
   src/cli/check_viewer.cpp
+  src/cli/viewer_files.cpp
+  src/cli/glb_player.cpp
 )
 target_link_libraries(smplsynth_cli PUBLIC smplsynth_transfer smplsynth_render CLI11::CLI11
                       PRIVATE nlohmann_json::nlohmann_json)
@@ -305,7 +307,8 @@ foreach(table ${SMPLSYNTH_RANGE_TABLES})
   list(APPEND SMPLSYNTH_BUILT_TABLES ${built})
 endforeach()
 add_custom_target(range_tables ALL DEPENDS ${SMPLSYNTH_BUILT_TABLES})
-# The 3D viewer of `check --report`'s page (docs/transfer.md): three.js's plain scripts from
+# The 3D viewer of `check --report`'s page (docs/transfer.md) and of `export --viewer`'s pages
+# (docs/render.md): three.js's plain scripts from
 # Debian's libjs-three (r111, MIT; ES modules do not load from file:// pages), the page's own
 # viewer.js and a README naming the version and licence, beside the executable in
 # share/smplsynth/viewer as once installed. Without the package the folder is not made, and check
@@ -331,11 +334,15 @@ if(SMPLSYNTH_THREE_FOUND EQUAL 3)
   set(SMPLSYNTH_THREE_REVISION ${CMAKE_MATCH_1})
   unset(SMPLSYNTH_THREE_TEXT)
   configure_file(src/transfer/viewer/README.in ${SMPLSYNTH_VIEWER_DIR}/README @ONLY)
-  add_custom_command(OUTPUT ${SMPLSYNTH_VIEWER_DIR}/viewer.js
-                     COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/src/transfer/viewer/viewer.js
-                             ${SMPLSYNTH_VIEWER_DIR}/viewer.js
-                     DEPENDS ${PROJECT_SOURCE_DIR}/src/transfer/viewer/viewer.js VERBATIM)
-  add_custom_target(report_viewer ALL DEPENDS ${SMPLSYNTH_VIEWER_FILES} ${SMPLSYNTH_VIEWER_DIR}/viewer.js)
+  # The pages' own scripts: viewer.js (check's report), player.js (export --viewer's pages).
+  foreach(script viewer.js player.js)
+    add_custom_command(OUTPUT ${SMPLSYNTH_VIEWER_DIR}/${script}
+                       COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/src/transfer/viewer/${script}
+                               ${SMPLSYNTH_VIEWER_DIR}/${script}
+                       DEPENDS ${PROJECT_SOURCE_DIR}/src/transfer/viewer/${script} VERBATIM)
+    list(APPEND SMPLSYNTH_VIEWER_FILES ${SMPLSYNTH_VIEWER_DIR}/${script})
+  endforeach()
+  add_custom_target(report_viewer ALL DEPENDS ${SMPLSYNTH_VIEWER_FILES})
   install(DIRECTORY ${SMPLSYNTH_VIEWER_DIR} DESTINATION ${CMAKE_INSTALL_DATADIR}/smplsynth)
 else()
   message(STATUS "three.js not found in ${SMPLSYNTH_THREE_JS_DIR} (Debian: libjs-three): check reports will have no 3D viewer")

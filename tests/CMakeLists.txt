@@ -240,3 +240,11 @@ add_test(NAME check_page_browser
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_check_page.py
                  $<TARGET_FILE:smplsynth-cli> ${CMAKE_CURRENT_SOURCE_DIR}/data/transfer/small_original.zip.pt)
 set_tests_properties(check_page_browser PROPERTIES TIMEOUT 120 COST 100 SKIP_RETURN_CODE 77)
+
+# export --format glb --viewer's page in headless Chromium (the same tools as check_page_browser,
+# skipped likewise): it loads from file:// without errors or other requests, draws the skinned
+# body, plays its animation and stops on pause.
+add_test(NAME export_player_browser
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_export_player.py
+                 $<TARGET_FILE:smplsynth-cli> ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_forward_ref.npz)
+set_tests_properties(export_player_browser PROPERTIES TIMEOUT 60 COST 20 SKIP_RETURN_CODE 77)

@@ -10,7 +10,6 @@
 #include <numeric>
 #include <span>
 
-#include "smplsynth/core/data_files.hpp"
 #include "smplsynth/core/error.hpp"
 #include "smplsynth/core/suggest.hpp"
 #include "smplsynth/io/base64.hpp"
@@ -18,6 +17,7 @@
 #include "smplsynth/io/gltf_file.hpp"
 #include "smplsynth/render/error_map.hpp"
 #include "smplsynth/transfer/metrics.hpp"
+#include "viewer_files.hpp"
 
 namespace smplsynth::cli {
 namespace {
@@ -36,20 +36,6 @@ constexpr const char* kPoseColour = "#73cc80";
 constexpr const char* kTargetColour = "#b3b3b3";
 constexpr const char* kNetworkColour = "#f2a64d";
 constexpr const char* kSkeletonColour = "#b38cd9";
-
-// share/smplsynth/viewer (or $SMPLSYNTH_VIEWER) when it holds three.js; empty when it is not
-// installed, which leaves the page without its viewer rather than failing the check.
-std::filesystem::path installed_viewer() {
-  try {
-    const std::filesystem::path dir =
-        find_data_path("share/smplsynth/viewer", "SMPLSYNTH_VIEWER", "the 3D viewer", "");
-    std::error_code error;
-    return std::filesystem::is_regular_file(dir / kViewerFiles[0], error) ? dir
-                                                                          : std::filesystem::path();
-  } catch (const Error&) {
-    return {};
-  }
-}
 
 // A mesh of the viewer as a static glTF binary file, vertex colours when given. Without normals:
 // viewer.js computes them, and the page loads a third less.
@@ -93,10 +79,8 @@ class EntryWriter {
   // Writes the script, which hands the meshes to viewer.js (before or after it has run):
   // (window.smplsynthMeshes = window.smplsynthMeshes || []).push({script, meshes: {KEY: BASE64}}).
   transfer::ViewerEntry finish() {
-    const nlohmann::ordered_json delivered = {{"script", entry_.script}, {"meshes", meshes_}};
-    const std::string text = "(window.smplsynthMeshes = window.smplsynthMeshes || []).push(" +
-                             delivered.dump() + ");\n";
-    io::write_file_atomically(dir_ / entry_.script, std::as_bytes(std::span(text)));
+    write_data_script(dir_ / entry_.script, "smplsynthMeshes",
+                      {{"script", entry_.script}, {"meshes", meshes_}});
     return std::move(entry_);
   }
 
@@ -208,11 +192,6 @@ transfer::ViewerEntry identity_mesh_entry(const std::filesystem::path& dir,
   return entry.finish();
 }
 
-void copy_viewer_scripts(const std::filesystem::path& from, const std::filesystem::path& to) {
-  for (const char* name : kViewerFiles)
-    io::write_file_atomically(to / name, io::read_file_bytes(from / name));
-}
-
 }  // namespace
 
 ViewedTriplet parse_viewed_triplet(const std::string& text) {
@@ -260,7 +239,7 @@ transfer::ReportViewer write_viewer(const std::filesystem::path& dir, const body
     return viewer;
   }
   std::filesystem::create_directories(dir / kMeshFolder);
-  copy_viewer_scripts(scripts, dir / kViewerFolder);
+  copy_viewer_scripts(scripts, dir / kViewerFolder, kViewerFiles);
   const transfer::CheckedMethod& subject = transfer::subject_of(report.methods);
   for (std::size_t s = 0; s < splits.size(); ++s) {
     const std::vector<double>& pmd = report.splits[s].method(subject.key).pmd.per_triplet;

@@ -2,12 +2,14 @@
 // and optional per-vertex colours (body parts, or vertex order as in the seed's Fig. 3); a
 // dataset triplet is written as NAME-identity, NAME-pose, NAME-target (and NAME-prediction with
 // --weights) side by side in one folder (docs/render.md). With --format gltf or glb, each body
-// is a skinned glTF mesh instead, a parameter file's B poses its animation (gltf_export.hpp).
+// is a skinned glTF mesh instead, a parameter file's B poses its animation (gltf_export.hpp),
+// and with --viewer each .glb gets a page that plays it (glb_player.hpp).
 #include <filesystem>
 #include <memory>
 #include <ostream>
 
 #include "commands.hpp"
+#include "glb_player.hpp"
 #include "gltf_export.hpp"
 #include "mesh_inputs.hpp"
 #include "named_option.hpp"
@@ -31,6 +33,7 @@ struct ExportOptions {
   std::string color = "none";
   std::string weights;
   int threads = 0;
+  bool viewer = false;  // with --format glb: a page beside each file that plays it
   bool quiet = false;
 };
 
@@ -77,16 +80,20 @@ void export_gltf_bodies(const ExportOptions& options, const std::string& format_
   const body::Model model = load_input_model(options.input);
   const std::vector<NamedBodyParams> bodies = load_input_params(options.input, model);
   create_output_folder(options.out);
+  const bool pages = options.viewer && write_player_scripts(options.out);
+  if (options.viewer && !pages) output.err << "warning: " << kPlayerMissing << "\n";
   for (const NamedBodyParams& body : bodies) {
     const std::filesystem::path path =
         std::filesystem::path(options.out) / (body.name + "." + format_name);
     const GltfExportSummary summary = export_gltf_body(path, model, body, options.color);
+    const std::filesystem::path page = pages ? write_glb_player(path) : std::filesystem::path();
     if (options.quiet) continue;
     output.out << "wrote " << path.string() << " (" << summary.keyframes << " keyframes; "
                << (summary.morph_targets ? "pose correctives as one morph target per keyframe"
                                          : "no pose correctives: the model has none")
                << "; 4 weights per vertex move " << summary.truncation_moved << " of "
                << summary.vertices << " vertices by more than 1 mm)\n";
+    if (pages) output.out << "wrote " << page.string() << " (plays it in a browser)\n";
   }
 }
 
@@ -99,6 +106,8 @@ void run_export(const ExportOptions& options, Output& output) {
       (format == io::ExportFormat::kObj || format == io::ExportFormat::kStl))
     fail("--color", options.color + ": ." + format_name +
                         " files hold no vertex colours; use --format ply or off");
+  if (options.viewer && format != io::ExportFormat::kGlb)
+    fail("--viewer", "writes a page that plays a .glb file; needs --format glb");
   if (!options.weights.empty() && options.input.from.empty())
     fail("--weights", "adds the network's prediction to a dataset triplet; needs --from");
   if (io::is_gltf(format)) return export_gltf_bodies(options, format_name, output);
@@ -141,6 +150,9 @@ void setup_export(CLI::App& app, Output& output) {
       ->check(CLI::IsMember({"none", "parts", "order"}));
   command->add_option("--weights", options->weights,
                       "with --from: NPT weights; adds NAME-prediction (the original variant)");
+  command->add_flag("--viewer", options->viewer,
+                    "with --format glb: beside each NAME.glb, NAME.html, a page that plays its "
+                    "animation (three.js, copied into viewer/)");
   add_threads_option(*command, options->threads);
   command->add_flag("--quiet", options->quiet, "print nothing on success");
   command->callback([options, &output] { run_export(*options, output); });

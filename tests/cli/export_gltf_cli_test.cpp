@@ -5,6 +5,7 @@
 // files, and refusals.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 #include <regex>
 
@@ -15,6 +16,8 @@
 #include "smplsynth/body/random_model.hpp"
 #include "smplsynth/body/vertex_parts.hpp"
 #include "smplsynth/dataset/triplet.hpp"
+#include "smplsynth/io/base64.hpp"
+#include "smplsynth/io/file.hpp"
 #include "smplsynth/io/npz.hpp"
 #include "support/gltf_reader.hpp"
 #include "support/test_data.hpp"
@@ -235,6 +238,48 @@ TEST(ExportGltfCli, Refusals) {
       smplsynth({"export", "--from", (dir / "data").string(), "--split", "train", "--index", "0",
                  "--weights", "w.pt", "--format", "glb", "--out", dir.path().string()}),
       1, {"--weights: the prediction is a mesh without body parameters"}));
+}
+
+// --viewer: beside NAME.glb, NAME.html and NAME.glb.js (the file's bytes as base64), the scripts in
+// viewer/ (the browser test, export_player_browser, plays the page); without three.js, the .glb
+// alone and one line saying so.
+TEST(ExportGltfCli, ViewerPageBesideTheGlb) {
+  ScratchDir dir;
+  const auto params = write_params(dir / "walk.npz", random_poses(3, 10, 5));
+  const auto out = dir / "out";
+  const Result result = smplsynth({"export", "--params", params.string(), "--format", "glb",
+                                   "--viewer", "--out", out.string()});
+  ASSERT_EQ(result.status, 0) << result.err;
+  if (!std::filesystem::exists(out / "viewer"))
+    GTEST_SKIP() << "smplsynth was built without three.js: " << result.err;
+  const auto text = [](const std::filesystem::path& path) {
+    const std::vector<std::byte> bytes = io::read_file_bytes(path);
+    return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  };
+  EXPECT_NE(text(out / "walk.glb.js").find(io::base64(io::read_file_bytes(out / "walk.glb"))),
+            std::string::npos);
+  const std::string page = text(out / "walk.html");
+  for (const char* script : {"viewer/three.min.js", "viewer/GLTFLoader.js",
+                             "viewer/OrbitControls.js", "walk.glb.js", "viewer/player.js"}) {
+    EXPECT_NE(page.find(std::string("<script src=\"") + script + "\">"), std::string::npos)
+        << script;
+    EXPECT_TRUE(std::filesystem::is_regular_file(out / script)) << script;
+  }
+  EXPECT_NE(result.out.find("walk.html"), std::string::npos) << result.out;
+
+  setenv("SMPLSYNTH_VIEWER", (dir / "no-viewer").c_str(), 1);
+  const Result alone = smplsynth({"export", "--params", params.string(), "--format", "glb",
+                                  "--viewer", "--out", (dir / "alone").string()});
+  unsetenv("SMPLSYNTH_VIEWER");
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  EXPECT_NE(alone.err.find("warning: no viewer page: three.js"), std::string::npos) << alone.err;
+  EXPECT_EQ(std::count(alone.err.begin(), alone.err.end(), '\n'), 1) << alone.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir / "alone" / "walk.glb"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "alone" / "walk.html"));
+  EXPECT_TRUE(fails_with(smplsynth({"export", "--params", params.string(), "--format", "gltf",
+                                    "--viewer", "--out", out.string()}),
+                         1,
+                         {"--viewer: writes a page that plays a .glb file; needs --format glb"}));
 }
 
 }  // namespace

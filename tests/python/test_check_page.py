@@ -113,6 +113,12 @@ class Browser:
             self.call(f"{domain}.enable")
         self.call("Page.navigate", url=url)
 
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *error):
+        self.close()
+
     def close(self):
         """Ends the browser and its helper processes (its process group), so that none writes
         in its profile while the test removes it."""
@@ -128,10 +134,11 @@ class Browser:
         os.killpg(self.process.pid, signal.SIGKILL)
 
 
-# The canvas read back through a 2D canvas: the share of pixels that are not the background
+# A canvas read back through a 2D canvas: the share of pixels that are not the background
 # (#f7f7f7), the share that are red (the prediction's error colours) and a hash of them all.
-PIXELS = """(() => {
-  const c = document.getElementById('viewer-canvas');
+def canvas_pixels(canvas_id):
+    return """(() => {
+  const c = document.getElementById('%s');
   const t = document.createElement('canvas');
   t.width = c.width; t.height = c.height;
   const g = t.getContext('2d');
@@ -145,7 +152,10 @@ PIXELS = """(() => {
   }
   const n = d.length / 4;
   return {lit: lit / n, red: red / n, hash: hash, width: t.width, height: t.height};
-})()"""
+})()""" % canvas_id
+
+
+PIXELS = canvas_pixels("viewer-canvas")
 
 # Every table of the page as rows of cell texts.
 TABLES = """Array.from(document.querySelectorAll('table')).map(t =>
@@ -171,6 +181,27 @@ def console_errors(events):
 def requested_urls(events):
     return [e["params"]["request"]["url"] for e in events
             if e.get("method") == "Network.requestWillBeSent"]
+
+
+def check_file_only(events, least):
+    """At least `least` requests, all for file:// URLs, and no console error."""
+    urls = requested_urls(events)
+    check(len(urls) >= least and all(u.startswith("file://") for u in urls),
+          f"{len(urls)} requests, all file://: {[u for u in urls if not u.startswith('file://')]}")
+    errors = console_errors(events)
+    check(not errors, f"no console error: {errors}")
+
+
+def without_browser():
+    """-> True, having said which, where chromium or python3-websocket is missing."""
+    missing = None if CHROMIUM else "chromium"
+    try:
+        import websocket  # noqa: F401
+    except ImportError:
+        missing = missing or "python3-websocket"
+    if missing:
+        print(f"skipped: {missing} is not installed (tools/dev.sh test installs it)")
+    return missing is not None
 
 
 def scaled(value):
@@ -244,13 +275,7 @@ def main():
     if len(sys.argv) != 3:
         raise SystemExit(__doc__)
     smplsynth, weights = sys.argv[1], sys.argv[2]
-    if not CHROMIUM:
-        print("skipped: chromium is not installed (tools/dev.sh test installs it)")
-        return SKIP
-    try:
-        import websocket  # noqa: F401
-    except ImportError:
-        print("skipped: python3-websocket is not installed (tools/dev.sh test installs it)")
+    if without_browser():
         return SKIP
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -265,8 +290,7 @@ def main():
                   "report has no viewer")
             return SKIP
         expected = json.loads((report / "check.json").read_text())
-        browser = Browser(tmp / "profile")
-        try:
+        with Browser(tmp / "profile") as browser:
             browser.warm_up(tmp)
             started = time.monotonic()
             browser.open((report / "index.html").as_uri())
@@ -290,13 +314,7 @@ def main():
                 check(toggled["hash"] != second["hash"], f"{toggle} changes the picture")
                 second = toggled
             check_tables(browser.evaluate(TABLES), expected)
-            urls = requested_urls(browser.events)
-            check(len(urls) >= 6 and all(u.startswith("file://") for u in urls),
-                  f"{len(urls)} requests, all file://: {[u for u in urls if not u.startswith('file://')]}")
-            errors = console_errors(browser.events)
-            check(not errors, f"no console error: {errors}")
-        finally:
-            browser.close()
+            check_file_only(browser.events, 6)
     finish()
     return 0
 
