@@ -141,6 +141,16 @@ add_test(NAME generated_dataset_h5py
                  $<TARGET_FILE:smplsynth-cli> ${PROJECT_BINARY_DIR}/share/smplsynth/default_body.npz)
 set_tests_properties(generated_dataset_h5py PROPERTIES TIMEOUT 300 COST 200)
 
+# generate --preset npt-released against a Python re-run of the NPT authors' generator (OBJ bytes).
+add_test(NAME npt_released_vs_authors
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_npt_released.py
+                 $<TARGET_FILE:smplsynth-cli>)
+set_tests_properties(npt_released_vs_authors PROPERTIES TIMEOUT 300 COST 300)
+
+# The two trainers' tests (tools/npt) test Python code; their few calls of the command are
+# covered under the sanitizers by the command's own tests, so they run in the plain builds only
+# (under ASan they took 6 of CI's CPU-minutes: docs/building.md).
+if(NOT SMPLSYNTH_SANITIZE)
 # tools/npt/train.py: 2-step runs on a tiny dataset, resume, and `smplsynth check` on its checkpoint.
 add_test(NAME train_py_smoke
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_train.py
@@ -148,18 +158,13 @@ add_test(NAME train_py_smoke
 # The longest tests start first (COST), so that none of them runs alone at the end of `ctest -j`.
 set_tests_properties(train_py_smoke PROPERTIES TIMEOUT 300 COST 1000)
 
-# generate --preset npt-released against a Python re-run of the NPT authors' generator (OBJ bytes).
-add_test(NAME npt_released_vs_authors
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_npt_released.py
-                 $<TARGET_FILE:smplsynth-cli>)
-set_tests_properties(npt_released_vs_authors PROPERTIES TIMEOUT 300 COST 300)
-
 # tools/npt/train_gpu.py on the CPU: its PyTorch LBS against `smplsynth forward`, the plan export,
 # a tiny training run, resume, the wall-clock budget, and `smplsynth check` on its weights.
 add_test(NAME gpu_path_py
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/python/test_gpu_path.py
                  $<TARGET_FILE:smplsynth-cli>)
 set_tests_properties(gpu_path_py PROPERTIES TIMEOUT 300 COST 900)
+endif()
 
 # `import smplsynth` (src/python/) under pytest (Debian python3-pytest), checked against the command
 # of the same build tree; absent where the module is not built (sanitizer builds: CMakeLists.txt).
